@@ -1,0 +1,155 @@
+//! The meridian element kernel: energy, residual, tangent and d residual / d kappa of one
+//! element, from its eight Hermite dofs. Pure function of element data; assembly is
+//! elsewhere ([`crate::assembly`]).
+//!
+//! Local dofs, in order: `(r_a, r'_a, z_a, z'_a, r_b, r'_b, z_b, z'_b)`, with ' = d/dS.
+//! At each Gauss point `q = B a`, and with the energy density per xi,
+//! `w(q) = 2 pi r0 J0 [w_m + w_b]`,
+//!
+//! ```text
+//!     E_e = sum_g w_g w(q_g),   R_e = sum_g w_g B^T dw/dq,   K_e = sum_g w_g B^T d2w/dq2 B.
+//! ```
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::hermite::{gauss_legendre, hermite_basis};
+use crate::jet::{Jet, NQ};
+use crate::strains::{RefPoint, Section, energy_density, energy_density_kappa, strains};
+
+pub type Vec8 = SVector<f64, 8>;
+pub type Mat8 = SMatrix<f64, 8, 8>;
+pub type BMat = SMatrix<f64, NQ, 8>;
+
+/// Precomputed data of one Gauss point.
+#[derive(Clone, Debug)]
+pub struct GaussPoint {
+    /// `q = B a`, q = (r, r_xi, r_xixi, z_xi, z_xixi).
+    pub b: BMat,
+    /// Quadrature weight times 2 pi r0 J0 (mm^2 per unit xi).
+    pub weight: f64,
+    pub reference: RefPoint,
+    /// Reference colatitude psi = S / R of the point (rad).
+    pub psi: f64,
+    /// Stimulus shape at this point: kappa_local = kappa * factor (0 in the passive region).
+    pub kappa_factor: f64,
+}
+
+/// Element data: its Gauss points and section.
+#[derive(Clone, Debug)]
+pub struct ElementData {
+    pub s_a: f64,
+    pub le: f64,
+    pub section: Section,
+    pub active: bool,
+    pub points: Vec<GaussPoint>,
+}
+
+impl ElementData {
+    /// Builds the Gauss-point data of an element on [s_a, s_a + le] of the sphere of
+    /// radius `radius`, from the reference Hermite dofs `a_ref`; `factor(psi)` gives the
+    /// stimulus shape (zero where passive).
+    pub fn new(
+        s_a: f64,
+        le: f64,
+        radius: f64,
+        a_ref: &Vec8,
+        section: Section,
+        active: bool,
+        factor: &dyn Fn(f64) -> f64,
+        n_gauss: usize,
+    ) -> Self {
+        let points = gauss_legendre(n_gauss)
+            .into_iter()
+            .map(|(xi, w)| {
+                let hb = hermite_basis(xi, le);
+                let mut b = BMat::zeros();
+                for k in 0..2 {
+                    for l in 0..2 {
+                        let (col_r, col_z, fun) = (4 * k + l, 4 * k + 2 + l, 2 * k + l);
+                        b[(0, col_r)] = hb.n[fun];
+                        b[(1, col_r)] = hb.d1[fun];
+                        b[(2, col_r)] = hb.d2[fun];
+                        b[(3, col_z)] = hb.d1[fun];
+                        b[(4, col_z)] = hb.d2[fun];
+                    }
+                }
+                let q0 = b * a_ref;
+                let reference = RefPoint::from_reference([q0[0], q0[1], q0[2], q0[3], q0[4]]);
+                let psi = (s_a + xi * le) / radius;
+                GaussPoint {
+                    b,
+                    weight: w * 2.0 * std::f64::consts::PI * reference.r0 * reference.j0,
+                    reference,
+                    psi,
+                    kappa_factor: if active { factor(psi) } else { 0.0 },
+                }
+            })
+            .collect();
+        ElementData {
+            s_a,
+            le,
+            section,
+            active,
+            points,
+        }
+    }
+}
+
+/// What the kernel computes beyond the energies.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Want {
+    pub residual: bool,
+    pub tangent: bool,
+    pub residual_kappa: bool,
+}
+
+/// The kernel's output for one element (N mm, N, N/mm and N for R_kappa per unit 1/mm).
+#[derive(Clone, Debug, Default)]
+pub struct ElementOutput {
+    pub membrane: f64,
+    pub bending: f64,
+    pub residual: Vec8,
+    pub tangent: Mat8,
+    pub residual_kappa: Vec8,
+}
+
+/// Energy (and derivatives, as asked) of one element at dofs `a` under stimulus `kappa`.
+pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &mut ElementOutput) {
+    out.membrane = 0.0;
+    out.bending = 0.0;
+    out.residual.fill(0.0);
+    out.tangent.fill(0.0);
+    out.residual_kappa.fill(0.0);
+    let derivatives = want.residual || want.tangent || want.residual_kappa;
+    for gp in &el.points {
+        let qv = gp.b * a;
+        let k_loc = kappa * gp.kappa_factor;
+        if !derivatives {
+            let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
+            let e = strains(&q, &gp.reference);
+            let (wm, wb) = energy_density(&e, k_loc, &el.section);
+            out.membrane += gp.weight * wm;
+            out.bending += gp.weight * wb;
+            continue;
+        }
+        let q: [Jet; NQ] = std::array::from_fn(|i| Jet::variable(qv[i], i));
+        let e = strains(&q, &gp.reference);
+        let (wm, wb) = energy_density(&e, k_loc, &el.section);
+        out.membrane += gp.weight * wm.v;
+        out.bending += gp.weight * wb.v;
+        let w = wm + wb;
+        if want.residual {
+            let g = SVector::<f64, NQ>::from_column_slice(&w.g);
+            out.residual += gp.b.transpose() * g * gp.weight;
+        }
+        if want.tangent {
+            let h = SMatrix::<f64, NQ, NQ>::from_fn(|i, j| w.h[i][j]);
+            out.tangent += gp.b.transpose() * h * gp.b * gp.weight;
+        }
+        if want.residual_kappa && gp.kappa_factor != 0.0 {
+            let wk = energy_density_kappa(&e, k_loc, &el.section);
+            let g = SVector::<f64, NQ>::from_column_slice(&wk.g);
+            out.residual_kappa += gp.b.transpose() * g * (gp.weight * gp.kappa_factor);
+        }
+    }
+}

@@ -1,0 +1,473 @@
+//! The discrete shell: dof map, assembly into a fixed sparsity pattern, observables.
+//!
+//! Unknowns per node (S-derivatives, ' = d/dS):
+//! - pole (S = 0): only r'; r = 0, z = R and z' = 0 (phi = 0) are held, which also removes
+//!   the rigid translation along z;
+//! - ordinary nodes: (r, r', z, z');
+//! - the active/passive interface: (r, z, phi, lambda-, lambda+). Position and tangent
+//!   angle are shared, but the stretch may jump (MODEL.md section 8): each side sees
+//!   (r', z') = lambda+- (cos phi, -sin phi). This local map is nonlinear, so its second
+//!   derivatives enter the tangent.
+//!
+//! The free edge needs nothing. An optional dead edge moment M per unit reference length
+//! (N mm/mm, positive curling the edge up) adds the potential -2 pi r0(L) M (theta - phi(L)).
+
+use crate::element::{ElementData, ElementOutput, Mat8, Vec8, Want, element_kernel};
+use crate::mesh::graded_nodes;
+use crate::params::{ParamError, ShellParams};
+use crate::strains::Section;
+
+/// The unknowns of one node.
+#[derive(Clone, Copy, Debug)]
+pub enum NodeDofs {
+    Pole { dr: usize },
+    Hermite { r: usize, dr: usize, z: usize, dz: usize },
+    Interface { r: usize, z: usize, phi: usize, lam_minus: usize, lam_plus: usize },
+}
+
+/// Everything the kernel and the scatter need for one element.
+#[derive(Clone, Debug)]
+struct Element {
+    data: ElementData,
+    /// The global unknowns this element touches, in slot order.
+    slots: Vec<usize>,
+    /// Offset of this element's block in the tangent stream.
+    stream_offset: usize,
+}
+
+/// The assembled quantities asked for; each is filled when present.
+pub struct Assembly<'a> {
+    /// dE/du (N or N mm per unit of the unknown).
+    pub residual: Option<&'a mut [f64]>,
+    /// Tangent values in the order of [`ShellModel::tangent_pattern`].
+    pub tangent: Option<&'a mut [f64]>,
+    /// d residual / d kappa (per 1/mm).
+    pub residual_kappa: Option<&'a mut [f64]>,
+}
+
+/// Energies of a state (N mm).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energies {
+    pub membrane: f64,
+    pub bending: f64,
+    /// Potential of the edge moment.
+    pub load: f64,
+}
+
+/// The discrete Koiter cap.
+#[derive(Clone, Debug)]
+pub struct ShellModel {
+    pub params: ShellParams,
+    /// Node arc lengths (mm).
+    pub nodes_s: Vec<f64>,
+    pub node_dofs: Vec<NodeDofs>,
+    /// Index of the interface node, if any.
+    pub interface_node: Option<usize>,
+    elements: Vec<Element>,
+    ndof: usize,
+    pattern: Vec<(usize, usize)>,
+    scales: Vec<f64>,
+    /// Dead edge moment per unit length M (N mm/mm).
+    pub edge_moment: f64,
+}
+
+impl ShellModel {
+    /// Builds the mesh, dof map, element data and tangent pattern.
+    pub fn new(params: ShellParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let rad = params.radius;
+        let length = rad * params.theta;
+        let interface = params.interface_s();
+        let nodes_s = graded_nodes(
+            length,
+            (rad * params.h).sqrt(),
+            params.grading,
+            interface,
+            params.elements,
+        );
+        let interface_node = interface.map(|si| {
+            nodes_s
+                .iter()
+                .position(|&s| s == si)
+                .expect("the mesher puts the interface on a node")
+        });
+        let mut ndof = 0;
+        let mut next = |k: usize| {
+            let first = ndof;
+            ndof += k;
+            first
+        };
+        let node_dofs: Vec<NodeDofs> = (0..nodes_s.len())
+            .map(|i| {
+                if i == 0 {
+                    NodeDofs::Pole { dr: next(1) }
+                } else if Some(i) == interface_node {
+                    let f = next(5);
+                    NodeDofs::Interface {
+                        r: f,
+                        z: f + 1,
+                        phi: f + 2,
+                        lam_minus: f + 3,
+                        lam_plus: f + 4,
+                    }
+                } else {
+                    let f = next(4);
+                    NodeDofs::Hermite {
+                        r: f,
+                        dr: f + 1,
+                        z: f + 2,
+                        dz: f + 3,
+                    }
+                }
+            })
+            .collect();
+        let sec_a = Section::new(params.e_active, params.h, params.nu);
+        let sec_p = Section::new(params.e_passive, params.h, params.nu);
+        let mut elements = Vec::with_capacity(params.elements);
+        let mut pattern = Vec::new();
+        for e in 0..nodes_s.len() - 1 {
+            let (s_a, s_b) = (nodes_s[e], nodes_s[e + 1]);
+            let active = params.is_active(0.5 * (s_a + s_b) / rad);
+            let a_ref = reference_element_dofs(rad, s_a, s_b);
+            let data = ElementData::new(
+                s_a,
+                s_b - s_a,
+                rad,
+                &a_ref,
+                if active { sec_a } else { sec_p },
+                active,
+                &|psi| params.profile_factor(psi),
+                params.gauss_points,
+            );
+            let mut slots = end_slots(node_dofs[e], End::A);
+            slots.extend(end_slots(node_dofs[e + 1], End::B));
+            let stream_offset = pattern.len();
+            for &gi in &slots {
+                for &gj in &slots {
+                    if gi >= gj {
+                        pattern.push((gi, gj));
+                    }
+                }
+            }
+            elements.push(Element {
+                data,
+                slots,
+                stream_offset,
+            });
+        }
+        let mut scales = vec![1.0; ndof];
+        for nd in &node_dofs {
+            match *nd {
+                NodeDofs::Pole { .. } => {}
+                NodeDofs::Hermite { r, z, .. } | NodeDofs::Interface { r, z, .. } => {
+                    scales[r] = rad;
+                    scales[z] = rad;
+                }
+            }
+        }
+        Ok(ShellModel {
+            params,
+            nodes_s,
+            node_dofs,
+            interface_node,
+            elements,
+            ndof,
+            pattern,
+            scales,
+            edge_moment: 0.0,
+        })
+    }
+
+    /// Number of unknowns.
+    pub fn ndof(&self) -> usize {
+        self.ndof
+    }
+
+    /// Lower-triangle (row >= col) positions of the tangent stream, one per stream value;
+    /// duplicates are to be summed.
+    pub fn tangent_pattern(&self) -> &[(usize, usize)] {
+        &self.pattern
+    }
+
+    /// Characteristic size of each unknown: R for positions, 1 for derivatives and angles.
+    pub fn unknown_scales(&self) -> &[f64] {
+        &self.scales
+    }
+
+    /// The stress-free reference cap.
+    pub fn reference_state(&self) -> Vec<f64> {
+        let rad = self.params.radius;
+        let mut u = vec![0.0; self.ndof];
+        for (i, nd) in self.node_dofs.iter().enumerate() {
+            let psi = self.nodes_s[i] / rad;
+            match *nd {
+                NodeDofs::Pole { dr } => u[dr] = 1.0,
+                NodeDofs::Hermite { r, dr, z, dz } => {
+                    u[r] = rad * psi.sin();
+                    u[dr] = psi.cos();
+                    u[z] = rad * psi.cos();
+                    u[dz] = -psi.sin();
+                }
+                NodeDofs::Interface {
+                    r,
+                    z,
+                    phi,
+                    lam_minus,
+                    lam_plus,
+                } => {
+                    u[r] = rad * psi.sin();
+                    u[z] = rad * psi.cos();
+                    u[phi] = psi;
+                    u[lam_minus] = 1.0;
+                    u[lam_plus] = 1.0;
+                }
+            }
+        }
+        u
+    }
+
+    /// Local Hermite dofs of element `e`, the Jacobian T = d a / d slots, and the second
+    /// derivatives of the nonlinear interface map, as (local dof, slot_phi, slot_lam, [d2/dphi2, d2/dphidlam]).
+    fn gather(&self, e: usize, u: &[f64]) -> (Vec8, Mat8, Vec<(usize, usize, usize, f64, f64)>) {
+        let el = &self.elements[e];
+        let mut a = Vec8::zeros();
+        let mut t = Mat8::zeros();
+        let mut second = Vec::new();
+        let mut slot = 0;
+        for (k, end) in [(0usize, End::A), (1, End::B)] {
+            let base = 4 * k;
+            match (self.node_dofs[e + k], end) {
+                (NodeDofs::Pole { dr }, _) => {
+                    a[base] = 0.0;
+                    a[base + 1] = u[dr];
+                    a[base + 2] = self.params.radius;
+                    a[base + 3] = 0.0;
+                    t[(base + 1, slot)] = 1.0;
+                    slot += 1;
+                }
+                (NodeDofs::Hermite { r, dr, z, dz }, _) => {
+                    for (l, g) in [r, dr, z, dz].into_iter().enumerate() {
+                        a[base + l] = u[g];
+                        t[(base + l, slot + l)] = 1.0;
+                    }
+                    slot += 4;
+                }
+                (
+                    NodeDofs::Interface {
+                        r,
+                        z,
+                        phi,
+                        lam_minus,
+                        lam_plus,
+                    },
+                    end,
+                ) => {
+                    let lam_dof = if end == End::B { lam_minus } else { lam_plus };
+                    let (ph, lam) = (u[phi], u[lam_dof]);
+                    let (s, c) = ph.sin_cos();
+                    let (sr, sz, sp, sl) = (slot, slot + 1, slot + 2, slot + 3);
+                    a[base] = u[r];
+                    a[base + 1] = lam * c;
+                    a[base + 2] = u[z];
+                    a[base + 3] = -lam * s;
+                    t[(base, sr)] = 1.0;
+                    t[(base + 1, sp)] = -lam * s;
+                    t[(base + 1, sl)] = c;
+                    t[(base + 2, sz)] = 1.0;
+                    t[(base + 3, sp)] = -lam * c;
+                    t[(base + 3, sl)] = -s;
+                    second.push((base + 1, sp, sl, -lam * c, -s));
+                    second.push((base + 3, sp, sl, lam * s, -c));
+                    slot += 4;
+                }
+            }
+        }
+        debug_assert_eq!(slot, el.slots.len());
+        (a, t, second)
+    }
+
+    /// Residual dE/du, tangent d2E/du2 (stream) and dR/dkappa at state `u` under the
+    /// stimulus `kappa` (1/mm), as asked by `out`; returns the energies.
+    pub fn assemble(&self, u: &[f64], kappa: f64, mut out: Assembly<'_>) -> Energies {
+        assert_eq!(u.len(), self.ndof, "state length (programmer error)");
+        if let Some(r) = out.residual.as_deref_mut() {
+            r.fill(0.0);
+        }
+        if let Some(r) = out.residual_kappa.as_deref_mut() {
+            r.fill(0.0);
+        }
+        let want = Want {
+            residual: out.residual.is_some() || out.tangent.is_some(),
+            tangent: out.tangent.is_some(),
+            residual_kappa: out.residual_kappa.is_some(),
+        };
+        let mut energies = Energies::default();
+        let mut ko = ElementOutput::default();
+        for (e, el) in self.elements.iter().enumerate() {
+            let (a, t, second) = self.gather(e, u);
+            element_kernel(&el.data, &a, kappa, want, &mut ko);
+            energies.membrane += ko.membrane;
+            energies.bending += ko.bending;
+            let m = el.slots.len();
+            if let Some(r) = out.residual.as_deref_mut() {
+                let rg = t.transpose() * ko.residual;
+                for (alpha, &g) in el.slots.iter().enumerate() {
+                    r[g] += rg[alpha];
+                }
+            }
+            if let Some(r) = out.residual_kappa.as_deref_mut() {
+                let rg = t.transpose() * ko.residual_kappa;
+                for (alpha, &g) in el.slots.iter().enumerate() {
+                    r[g] += rg[alpha];
+                }
+            }
+            if let Some(k) = out.tangent.as_deref_mut() {
+                let mut kg = t.transpose() * ko.tangent * t;
+                for &(local, sp, sl, d_pp, d_pl) in &second {
+                    let ri = ko.residual[local];
+                    kg[(sp, sp)] += ri * d_pp;
+                    kg[(sp, sl)] += ri * d_pl;
+                    kg[(sl, sp)] += ri * d_pl;
+                }
+                let mut pos = el.stream_offset;
+                for alpha in 0..m {
+                    for beta in 0..m {
+                        if el.slots[alpha] >= el.slots[beta] {
+                            k[pos] = kg[(alpha, beta)];
+                            pos += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if self.edge_moment != 0.0 {
+            energies.load = self.add_edge_moment(u, &mut out);
+        }
+        energies
+    }
+
+    /// Potential V = 2 pi r0(L) M phi(L) (up to a constant) of the dead edge moment, with
+    /// its derivatives added to `out`; returns V - V(reference).
+    fn add_edge_moment(&self, u: &[f64], out: &mut Assembly<'_>) -> f64 {
+        let NodeDofs::Hermite { dr, dz, .. } = *self.node_dofs.last().unwrap() else {
+            unreachable!("the edge node is an ordinary node")
+        };
+        let coef = 2.0 * std::f64::consts::PI
+            * self.params.radius
+            * self.params.theta.sin()
+            * self.edge_moment;
+        let (x, y) = (u[dr], u[dz]);
+        let rho2 = x * x + y * y;
+        let phi = (-y).atan2(x);
+        if let Some(r) = out.residual.as_deref_mut() {
+            r[dr] += coef * y / rho2;
+            r[dz] += coef * (-x / rho2);
+        }
+        if let Some(k) = out.tangent.as_deref_mut() {
+            let rho4 = rho2 * rho2;
+            let (hxx, hyy, hxy) = (-2.0 * x * y / rho4, 2.0 * x * y / rho4, (x * x - y * y) / rho4);
+            // The edge node's (r', z') pair appears in the last element's block.
+            let el = self.elements.last().unwrap();
+            let mut pos = el.stream_offset;
+            for &gi in &el.slots {
+                for &gj in &el.slots {
+                    if gi >= gj {
+                        let v = match (gi == dr || gi == dz, gj == dr || gj == dz) {
+                            (true, true) => match (gi == dr, gj == dr) {
+                                (true, true) => hxx,
+                                (false, false) => hyy,
+                                _ => hxy,
+                            },
+                            _ => 0.0,
+                        };
+                        k[pos] += coef * v;
+                        pos += 1;
+                    }
+                }
+            }
+        }
+        coef * (phi - self.params.theta)
+    }
+
+    /// d residual / d M of the edge moment (per N mm/mm) at state `u`.
+    pub fn edge_moment_force(&self, u: &[f64]) -> Vec<f64> {
+        let mut probe = self.clone();
+        probe.edge_moment = 1.0;
+        let mut r1 = vec![0.0; self.ndof];
+        let mut r0 = vec![0.0; self.ndof];
+        probe.assemble(u, 0.0, Assembly { residual: Some(&mut r1), tangent: None, residual_kappa: None });
+        probe.edge_moment = 0.0;
+        probe.assemble(u, 0.0, Assembly { residual: Some(&mut r0), tangent: None, residual_kappa: None });
+        r1.iter().zip(&r0).map(|(a, b)| a - b).collect()
+    }
+
+    /// Total potential energy (N mm) of state `u` under `kappa`.
+    pub fn energy(&self, u: &[f64], kappa: f64) -> f64 {
+        let e = self.assemble(
+            u,
+            kappa,
+            Assembly {
+                residual: None,
+                tangent: None,
+                residual_kappa: None,
+            },
+        );
+        e.membrane + e.bending + e.load
+    }
+
+    /// Number of elements.
+    pub fn n_elements(&self) -> usize {
+        self.elements.len()
+    }
+
+    /// Local Hermite dofs of element `e` at state `u` (r, r', z, z' at both ends).
+    pub fn element_dofs(&self, e: usize, u: &[f64]) -> Vec8 {
+        self.gather(e, u).0
+    }
+
+    /// Reference length of element `e` (mm).
+    pub fn element_length(&self, e: usize) -> f64 {
+        self.elements[e].data.le
+    }
+
+    /// Whether element `e` is active.
+    pub fn element_active(&self, e: usize) -> bool {
+        self.elements[e].data.active
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum End {
+    A,
+    B,
+}
+
+/// Global unknowns one element end touches, in slot order (see [`ShellModel::gather`]).
+fn end_slots(nd: NodeDofs, end: End) -> Vec<usize> {
+    match nd {
+        NodeDofs::Pole { dr } => vec![dr],
+        NodeDofs::Hermite { r, dr, z, dz } => vec![r, dr, z, dz],
+        NodeDofs::Interface {
+            r,
+            z,
+            phi,
+            lam_minus,
+            lam_plus,
+        } => vec![r, z, phi, if end == End::B { lam_minus } else { lam_plus }],
+    }
+}
+
+/// Hermite dofs of the reference sphere on [s_a, s_b].
+fn reference_element_dofs(rad: f64, s_a: f64, s_b: f64) -> Vec8 {
+    let (pa, pb) = (s_a / rad, s_b / rad);
+    Vec8::from_column_slice(&[
+        rad * pa.sin(),
+        pa.cos(),
+        rad * pa.cos(),
+        -pa.sin(),
+        rad * pb.sin(),
+        pb.cos(),
+        rad * pb.cos(),
+        -pb.sin(),
+    ])
+}

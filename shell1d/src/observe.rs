@@ -1,0 +1,129 @@
+//! Observables of a state (MODEL.md section 2) and the physical admissibility check.
+
+use crate::hermite::hermite_basis;
+use crate::model::{NodeDofs, ShellModel};
+
+/// One sampled point of the deformed meridian.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeridianPoint {
+    /// Reference arc length S (mm).
+    pub s: f64,
+    pub r: f64,
+    pub z: f64,
+    /// Tangent angle phi (rad), continuous along the meridian from phi = 0 at the pole.
+    pub phi: f64,
+    /// Meridional stretch lambda.
+    pub lambda: f64,
+}
+
+/// The observables of MODEL.md section 2 at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observables {
+    /// Edge rotation theta - phi(L) (rad): positive as the edge curls up.
+    pub dbeta_out: f64,
+    /// Interface rotation psi_i - phi(S_i) (rad), if there is an interface.
+    pub dbeta_in: Option<f64>,
+    /// Apex deflection relative to the edge, H0 - H with H = z(0) - z(L) (mm): positive as
+    /// the cap flattens, 2 H0 at the mirrored inversion.
+    pub apex_deflection: f64,
+}
+
+impl ShellModel {
+    /// The deformed meridian at `per_element` + 1 points per element (shared ends once).
+    pub fn meridian(&self, u: &[f64], per_element: usize) -> Vec<MeridianPoint> {
+        let per = per_element.max(1);
+        let mut pts = Vec::with_capacity(self.n_elements() * per + 1);
+        let mut phi_prev = 0.0;
+        for e in 0..self.n_elements() {
+            let a = self.element_dofs(e, u);
+            let le = self.element_length(e);
+            let s_a = self.nodes_s[e];
+            let start = if e == 0 { 0 } else { 1 };
+            for k in start..=per {
+                let xi = k as f64 / per as f64;
+                let b = hermite_basis(xi, le);
+                let dot = |c: &[f64; 4], off: usize| {
+                    c[0] * a[off] + c[1] * a[off + 1] + c[2] * a[off + 4] + c[3] * a[off + 5]
+                };
+                let (r, z) = (dot(&b.n, 0), dot(&b.n, 2));
+                let (rs, zs) = (dot(&b.d1, 0) / le, dot(&b.d1, 2) / le);
+                let raw = (-zs).atan2(rs);
+                let phi = unwrap(raw, phi_prev);
+                phi_prev = phi;
+                pts.push(MeridianPoint {
+                    s: s_a + xi * le,
+                    r,
+                    z,
+                    phi,
+                    lambda: (rs * rs + zs * zs).sqrt(),
+                });
+            }
+        }
+        pts
+    }
+
+    /// Observables of state `u`.
+    pub fn observe(&self, u: &[f64]) -> Observables {
+        let theta = self.params.theta;
+        let m = self.meridian(u, 2);
+        let last = m.last().unwrap();
+        let first = m[0];
+        let dbeta_in = self.interface_node.map(|i| {
+            let s_i = self.nodes_s[i];
+            let NodeDofs::Interface { phi, .. } = self.node_dofs[i] else {
+                unreachable!()
+            };
+            // The meridian's unwrapped angle there fixes the branch of u[phi].
+            let p = m.iter().find(|p| p.s == s_i).map(|p| p.phi).unwrap_or(u[phi]);
+            s_i / self.params.radius - unwrap(u[phi], p)
+        });
+        let h0 = self.params.radius * (1.0 - theta.cos());
+        Observables {
+            dbeta_out: theta - last.phi,
+            dbeta_in,
+            apex_deflection: h0 - (first.z - last.z),
+        }
+    }
+
+    /// Checks that the revolved surface of state `u` does not pass through itself: the
+    /// meridian stays off the axis (r > 0 away from the pole) and does not cross itself.
+    /// Returns a description of the first violation.
+    pub fn self_contact(&self, u: &[f64]) -> Option<String> {
+        let m = self.meridian(u, 2);
+        let tol = 1e-9 * self.params.radius;
+        if let Some(p) = m.iter().skip(1).find(|p| p.r <= tol) {
+            return Some(format!("the meridian reaches the axis at S = {:.4} mm", p.s));
+        }
+        let n = m.len();
+        for i in 0..n - 1 {
+            let (a0, a1) = ((m[i].r, m[i].z), (m[i + 1].r, m[i + 1].z));
+            for j in i + 2..n - 1 {
+                let (b0, b1) = ((m[j].r, m[j].z), (m[j + 1].r, m[j + 1].z));
+                if segments_cross(a0, a1, b0, b1) {
+                    return Some(format!(
+                        "the meridian crosses itself between S = {:.4} and S = {:.4} mm",
+                        m[i].s, m[j].s
+                    ));
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The representative of `raw` (mod 2 pi) closest to `reference`.
+fn unwrap(raw: f64, reference: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    raw + tau * ((reference - raw) / tau).round()
+}
+
+fn segments_cross(a0: (f64, f64), a1: (f64, f64), b0: (f64, f64), b1: (f64, f64)) -> bool {
+    let orient = |p: (f64, f64), q: (f64, f64), r: (f64, f64)| {
+        (q.0 - p.0) * (r.1 - p.1) - (q.1 - p.1) * (r.0 - p.0)
+    };
+    let d1 = orient(b0, b1, a0);
+    let d2 = orient(b0, b1, a1);
+    let d3 = orient(a0, a1, b0);
+    let d4 = orient(a0, a1, b1);
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}

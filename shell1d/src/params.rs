@@ -1,0 +1,211 @@
+//! The parameters of one shell problem, validated.
+
+use thiserror::Error;
+
+/// Where the stimulus acts (MODEL.md section 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Config {
+    /// Active for psi in [theta - theta_a, theta].
+    Edge,
+    /// Active for psi in [0, theta_a].
+    Bulk,
+    /// The whole cap is active (theta_a = theta).
+    Full,
+}
+
+impl Config {
+    pub fn name(self) -> &'static str {
+        match self {
+            Config::Edge => "edge",
+            Config::Bulk => "bulk",
+            Config::Full => "full",
+        }
+    }
+}
+
+/// A cap, its active region, its materials and its discretisation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShellParams {
+    /// Midsurface radius R (mm).
+    pub radius: f64,
+    /// Thickness h (mm).
+    pub h: f64,
+    /// Opening angle theta (rad).
+    pub theta: f64,
+    pub config: Config,
+    /// Angular size of the active region theta_a (rad); ignored (= theta) for `Full`.
+    pub theta_a: f64,
+    /// Poisson ratio nu.
+    pub nu: f64,
+    /// Young's modulus of the active region E_a (MPa).
+    pub e_active: f64,
+    /// Young's modulus of the passive region E_p (MPa).
+    pub e_passive: f64,
+    /// Optional stimulus shape on the active region: points (psi, factor), piecewise linear
+    /// in psi, constant beyond its ends; the local stimulus is kappa * factor(psi).
+    pub profile: Option<Vec<(f64, f64)>>,
+    /// Number of meridian elements.
+    pub elements: usize,
+    /// Strength of the mesh grading towards the edge and the interface (0 = uniform).
+    pub grading: f64,
+    /// Gauss points per element.
+    pub gauss_points: usize,
+}
+
+impl ShellParams {
+    /// The source paper's reference cap (R = 25, h = 1, theta = 0.8, nu = 0.5), fully
+    /// active, with the default discretisation.
+    pub fn reference_cap() -> Self {
+        ShellParams {
+            radius: 25.0,
+            h: 1.0,
+            theta: 0.8,
+            config: Config::Full,
+            theta_a: 0.8,
+            nu: 0.5,
+            e_active: 1.0,
+            e_passive: 1.0,
+            profile: None,
+            elements: DEFAULT_ELEMENTS,
+            grading: DEFAULT_GRADING,
+            gauss_points: 4,
+        }
+    }
+
+    /// The same cap with another active region; `fraction` = theta_a / theta.
+    pub fn with_active(mut self, config: Config, fraction: f64) -> Self {
+        self.config = config;
+        self.theta_a = if config == Config::Full {
+            self.theta
+        } else {
+            fraction * self.theta
+        };
+        self
+    }
+
+    /// Effective theta_a (theta for a full cap).
+    pub fn theta_a_eff(&self) -> f64 {
+        if self.config == Config::Full {
+            self.theta
+        } else {
+            self.theta_a
+        }
+    }
+
+    /// Reference arc length S of the active/passive interface, if there is one (mm).
+    pub fn interface_s(&self) -> Option<f64> {
+        let ta = self.theta_a_eff();
+        if ta >= self.theta {
+            return None;
+        }
+        match self.config {
+            Config::Edge => Some(self.radius * (self.theta - ta)),
+            Config::Bulk => Some(self.radius * ta),
+            Config::Full => None,
+        }
+    }
+
+    /// Whether colatitude psi (rad) lies in the active region (interior points only).
+    pub fn is_active(&self, psi: f64) -> bool {
+        let ta = self.theta_a_eff();
+        match self.config {
+            Config::Full => true,
+            Config::Edge => psi >= self.theta - ta,
+            Config::Bulk => psi <= ta,
+        }
+    }
+
+    /// Stimulus shape factor at psi (1 without a profile).
+    pub fn profile_factor(&self, psi: f64) -> f64 {
+        let Some(p) = &self.profile else { return 1.0 };
+        if psi <= p[0].0 {
+            return p[0].1;
+        }
+        for w in p.windows(2) {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            if psi <= x1 {
+                return y0 + (y1 - y0) * (psi - x0) / (x1 - x0);
+            }
+        }
+        p[p.len() - 1].1
+    }
+
+    /// Checks every parameter against its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let bad = |field: &'static str, value: f64, allowed: &'static str| {
+            Err(ParamError::OutOfRange {
+                field,
+                value,
+                allowed,
+            })
+        };
+        if !(self.radius > 0.0 && self.radius.is_finite()) {
+            return bad("cap.R", self.radius, "R > 0 (mm)");
+        }
+        if !(self.h > 0.0 && self.h.is_finite()) {
+            return bad("cap.h", self.h, "h > 0 (mm)");
+        }
+        if self.h >= self.radius {
+            return bad("cap.h", self.h, "h < R (a shell: h/R < 1)");
+        }
+        if !(self.theta > 0.0 && self.theta < std::f64::consts::PI) {
+            return bad("cap.theta", self.theta, "0 < theta < pi (rad)");
+        }
+        if self.config != Config::Full && !(self.theta_a > 0.0 && self.theta_a <= self.theta) {
+            return bad("active.theta_a", self.theta_a, "0 < theta_a <= theta (rad)");
+        }
+        if !(self.nu > -1.0 && self.nu <= 0.5) {
+            return bad("material.nu", self.nu, "-1 < nu <= 0.5");
+        }
+        if !(self.e_active > 0.0 && self.e_active.is_finite()) {
+            return bad("material.E_active", self.e_active, "E_active > 0 (MPa)");
+        }
+        if !(self.e_passive > 0.0 && self.e_passive.is_finite()) {
+            return bad("material.E_passive", self.e_passive, "E_passive > 0 (MPa)");
+        }
+        if self.elements < 2 || self.elements > 100_000 {
+            return bad("shell.elements", self.elements as f64, "2 <= elements <= 100000");
+        }
+        if !(self.grading >= 0.0 && self.grading <= 100.0) {
+            return bad("shell.grading", self.grading, "0 <= grading <= 100");
+        }
+        if !(1..=5).contains(&self.gauss_points) {
+            return bad("shell.gauss_points", self.gauss_points as f64, "1..=5");
+        }
+        if let Some(p) = &self.profile {
+            if p.is_empty() {
+                return Err(ParamError::Profile("the table is empty".into()));
+            }
+            for w in p.windows(2) {
+                if !(w[1].0 > w[0].0) {
+                    return Err(ParamError::Profile(format!(
+                        "psi must increase strictly (found {} after {})",
+                        w[1].0, w[0].0
+                    )));
+                }
+            }
+            if p.iter().any(|&(x, y)| !x.is_finite() || !y.is_finite()) {
+                return Err(ParamError::Profile("non-finite entry".into()));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Default number of elements: the mesh-convergence study (tests/shell_convergence.rs)
+/// puts its kappa_c error below 1e-6 relative on the reference cap.
+pub const DEFAULT_ELEMENTS: usize = 48;
+/// Default grading strength.
+pub const DEFAULT_GRADING: f64 = 4.0;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ParamError {
+    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error("active.profile: {0}")]
+    Profile(String),
+}
