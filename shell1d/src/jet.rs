@@ -170,8 +170,7 @@ mod tests {
         let e = 1e-5;
         let fx = (f(x0 + e, y0) - f(x0 - e, y0)) / (2.0 * e);
         let fy = (f(x0, y0 + e) - f(x0, y0 - e)) / (2.0 * e);
-        let fxy = (f(x0 + e, y0 + e) - f(x0 + e, y0 - e) - f(x0 - e, y0 + e)
-            + f(x0 - e, y0 - e))
+        let fxy = (f(x0 + e, y0 + e) - f(x0 + e, y0 - e) - f(x0 - e, y0 + e) + f(x0 - e, y0 - e))
             / (4.0 * e * e);
         let fxx = (f(x0 + e, y0) - 2.0 * f(x0, y0) + f(x0 - e, y0)) / (e * e);
         assert!((j.g[0] - fx).abs() < 1e-8);

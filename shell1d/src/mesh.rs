@@ -86,7 +86,10 @@ mod tests {
         assert!(nodes.windows(2).all(|w| w[1] > w[0]));
         let first = nodes[1] - nodes[0];
         let last = nodes[40] - nodes[39];
-        assert!(last < 0.5 * first, "edge element {last} vs pole element {first}");
+        assert!(
+            last < 0.5 * first,
+            "edge element {last} vs pole element {first}"
+        );
         let uniform = graded_nodes(20.0, 5.0, 0.0, None, 10);
         for (k, s) in uniform.iter().enumerate() {
             assert!((s - 2.0 * k as f64).abs() < 1e-9);

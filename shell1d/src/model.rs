@@ -20,9 +20,22 @@ use crate::strains::Section;
 /// The unknowns of one node.
 #[derive(Clone, Copy, Debug)]
 pub enum NodeDofs {
-    Pole { dr: usize },
-    Hermite { r: usize, dr: usize, z: usize, dz: usize },
-    Interface { r: usize, z: usize, phi: usize, lam_minus: usize, lam_plus: usize },
+    Pole {
+        dr: usize,
+    },
+    Hermite {
+        r: usize,
+        dr: usize,
+        z: usize,
+        dz: usize,
+    },
+    Interface {
+        r: usize,
+        z: usize,
+        phi: usize,
+        lam_minus: usize,
+        lam_plus: usize,
+    },
 }
 
 /// Everything the kernel and the scatter need for one element.
@@ -352,7 +365,8 @@ impl ShellModel {
         let NodeDofs::Hermite { dr, dz, .. } = *self.node_dofs.last().unwrap() else {
             unreachable!("the edge node is an ordinary node")
         };
-        let coef = 2.0 * std::f64::consts::PI
+        let coef = 2.0
+            * std::f64::consts::PI
             * self.params.radius
             * self.params.theta.sin()
             * self.edge_moment;
@@ -365,7 +379,11 @@ impl ShellModel {
         }
         if let Some(k) = out.tangent.as_deref_mut() {
             let rho4 = rho2 * rho2;
-            let (hxx, hyy, hxy) = (-2.0 * x * y / rho4, 2.0 * x * y / rho4, (x * x - y * y) / rho4);
+            let (hxx, hyy, hxy) = (
+                -2.0 * x * y / rho4,
+                2.0 * x * y / rho4,
+                (x * x - y * y) / rho4,
+            );
             // The edge node's (r', z') pair appears in the last element's block.
             let el = self.elements.last().unwrap();
             let mut pos = el.stream_offset;
@@ -395,9 +413,25 @@ impl ShellModel {
         probe.edge_moment = 1.0;
         let mut r1 = vec![0.0; self.ndof];
         let mut r0 = vec![0.0; self.ndof];
-        probe.assemble(u, 0.0, Assembly { residual: Some(&mut r1), tangent: None, residual_kappa: None });
+        probe.assemble(
+            u,
+            0.0,
+            Assembly {
+                residual: Some(&mut r1),
+                tangent: None,
+                residual_kappa: None,
+            },
+        );
         probe.edge_moment = 0.0;
-        probe.assemble(u, 0.0, Assembly { residual: Some(&mut r0), tangent: None, residual_kappa: None });
+        probe.assemble(
+            u,
+            0.0,
+            Assembly {
+                residual: Some(&mut r0),
+                tangent: None,
+                residual_kappa: None,
+            },
+        );
         r1.iter().zip(&r0).map(|(a, b)| a - b).collect()
     }
 

@@ -74,7 +74,11 @@ impl ShellModel {
                 unreachable!()
             };
             // The meridian's unwrapped angle there fixes the branch of u[phi].
-            let p = m.iter().find(|p| p.s == s_i).map(|p| p.phi).unwrap_or(u[phi]);
+            let p = m
+                .iter()
+                .find(|p| p.s == s_i)
+                .map(|p| p.phi)
+                .unwrap_or(u[phi]);
             s_i / self.params.radius - unwrap(u[phi], p)
         });
         let h0 = self.params.radius * (1.0 - theta.cos());
@@ -92,7 +96,10 @@ impl ShellModel {
         let m = self.meridian(u, 2);
         let tol = 1e-9 * self.params.radius;
         if let Some(p) = m.iter().skip(1).find(|p| p.r <= tol) {
-            return Some(format!("the meridian reaches the axis at S = {:.4} mm", p.s));
+            return Some(format!(
+                "the meridian reaches the axis at S = {:.4} mm",
+                p.s
+            ));
         }
         let n = m.len();
         for i in 0..n - 1 {

@@ -164,7 +164,11 @@ impl ShellParams {
             return bad("material.E_passive", self.e_passive, "E_passive > 0 (MPa)");
         }
         if self.elements < 2 || self.elements > 100_000 {
-            return bad("shell.elements", self.elements as f64, "2 <= elements <= 100000");
+            return bad(
+                "shell.elements",
+                self.elements as f64,
+                "2 <= elements <= 100000",
+            );
         }
         if !(self.grading >= 0.0 && self.grading <= 100.0) {
             return bad("shell.grading", self.grading, "0 <= grading <= 100");

@@ -28,7 +28,15 @@ fn deformed_state(m: &ShellModel) -> Vec<f64> {
 fn dense_tangent(m: &ShellModel, u: &[f64], kappa: f64) -> Vec<Vec<f64>> {
     let n = m.ndof();
     let mut vals = vec![0.0; m.tangent_pattern().len()];
-    m.assemble(u, kappa, Assembly { residual: None, tangent: Some(&mut vals), residual_kappa: None });
+    m.assemble(
+        u,
+        kappa,
+        Assembly {
+            residual: None,
+            tangent: Some(&mut vals),
+            residual_kappa: None,
+        },
+    );
     let mut k = vec![vec![0.0; n]; n];
     for (&(i, j), v) in m.tangent_pattern().iter().zip(&vals) {
         k[i][j] += v;
@@ -41,7 +49,15 @@ fn dense_tangent(m: &ShellModel, u: &[f64], kappa: f64) -> Vec<Vec<f64>> {
 
 fn residual(m: &ShellModel, u: &[f64], kappa: f64) -> Vec<f64> {
     let mut r = vec![0.0; m.ndof()];
-    m.assemble(u, kappa, Assembly { residual: Some(&mut r), tangent: None, residual_kappa: None });
+    m.assemble(
+        u,
+        kappa,
+        Assembly {
+            residual: Some(&mut r),
+            tangent: None,
+            residual_kappa: None,
+        },
+    );
     r
 }
 
@@ -52,8 +68,20 @@ fn check_model(m: &ShellModel, kappa: f64) {
     let r = residual(m, &u, kappa);
     let k = dense_tangent(m, &u, kappa);
     let mut rk = vec![0.0; n];
-    m.assemble(&u, kappa, Assembly { residual: None, tangent: None, residual_kappa: Some(&mut rk) });
-    let rmax = r.iter().zip(sc).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
+    m.assemble(
+        &u,
+        kappa,
+        Assembly {
+            residual: None,
+            tangent: None,
+            residual_kappa: Some(&mut rk),
+        },
+    );
+    let rmax = r
+        .iter()
+        .zip(sc)
+        .map(|(v, s)| (v * s).abs())
+        .fold(0.0, f64::max);
     let mut kmax: f64 = 0.0;
     for i in 0..n {
         for j in 0..n {
@@ -81,7 +109,11 @@ fn check_model(m: &ShellModel, kappa: f64) {
     let hk = 1e-6 * kappa.abs().max(1e-3);
     let rp = residual(m, &u, kappa + hk);
     let rm = residual(m, &u, kappa - hk);
-    let rkmax = rk.iter().zip(sc).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
+    let rkmax = rk
+        .iter()
+        .zip(sc)
+        .map(|(v, s)| (v * s).abs())
+        .fold(0.0, f64::max);
     let worst_rk = (0..n)
         .map(|i| (((rp[i] - rm[i]) / (2.0 * hk) - rk[i]) * sc[i]).abs() / rkmax)
         .fold(0.0, f64::max);
@@ -102,12 +134,18 @@ fn small_params(config: Config, fraction: f64) -> ShellParams {
 
 #[test]
 fn derivatives_edge() {
-    check_model(&ShellModel::new(small_params(Config::Edge, 0.45)).unwrap(), 0.06);
+    check_model(
+        &ShellModel::new(small_params(Config::Edge, 0.45)).unwrap(),
+        0.06,
+    );
 }
 
 #[test]
 fn derivatives_bulk() {
-    check_model(&ShellModel::new(small_params(Config::Bulk, 0.6)).unwrap(), 0.05);
+    check_model(
+        &ShellModel::new(small_params(Config::Bulk, 0.6)).unwrap(),
+        0.05,
+    );
 }
 
 #[test]
@@ -121,13 +159,25 @@ fn derivatives_full_with_profile_and_edge_moment() {
 
 #[test]
 fn stress_free_cap_is_an_equilibrium_at_zero_kappa() {
-    for (config, fraction) in [(Config::Full, 1.0), (Config::Edge, 0.5), (Config::Bulk, 0.5)] {
+    for (config, fraction) in [
+        (Config::Full, 1.0),
+        (Config::Edge, 0.5),
+        (Config::Bulk, 0.5),
+    ] {
         let m = ShellModel::new(small_params(config, fraction)).unwrap();
         let u0 = m.reference_state();
         let r = residual(&m, &u0, 0.0);
         let rk = {
             let mut rk = vec![0.0; m.ndof()];
-            m.assemble(&u0, 0.0, Assembly { residual: None, tangent: None, residual_kappa: Some(&mut rk) });
+            m.assemble(
+                &u0,
+                0.0,
+                Assembly {
+                    residual: None,
+                    tangent: None,
+                    residual_kappa: Some(&mut rk),
+                },
+            );
             rk
         };
         let scale = rk.iter().map(|v| v.abs()).fold(0.0, f64::max) * 0.04; // force of kappa = 1/R
@@ -144,17 +194,36 @@ fn rigid_translation_along_z_costs_no_energy() {
     let (rad, s_a, le): (f64, f64, f64) = (25.0, 3.0, 1.5);
     let (pa, pb) = (s_a / rad, (s_a + le) / rad);
     let a_ref = Vec8::from_column_slice(&[
-        rad * pa.sin(), pa.cos(), rad * pa.cos(), -pa.sin(),
-        rad * pb.sin(), pb.cos(), rad * pb.cos(), -pb.sin(),
+        rad * pa.sin(),
+        pa.cos(),
+        rad * pa.cos(),
+        -pa.sin(),
+        rad * pb.sin(),
+        pb.cos(),
+        rad * pb.cos(),
+        -pb.sin(),
     ]);
-    let el = ElementData::new(s_a, le, rad, &a_ref, Section::new(1.0, 1.0, 0.4), true, &|_| 1.0, 4);
+    let el = ElementData::new(
+        s_a,
+        le,
+        rad,
+        &a_ref,
+        Section::new(1.0, 1.0, 0.4),
+        true,
+        &|_| 1.0,
+        4,
+    );
     let deformed = a_ref + Vec8::from_column_slice(&[0.1, 0.05, -0.2, 0.03, 0.3, -0.04, 0.1, 0.02]);
     let mut shifted = deformed;
     shifted[2] += 7.3;
     shifted[6] += 7.3;
     let mut o1 = ElementOutput::default();
     let mut o2 = ElementOutput::default();
-    let want = Want { residual: true, tangent: false, residual_kappa: false };
+    let want = Want {
+        residual: true,
+        tangent: false,
+        residual_kappa: false,
+    };
     element_kernel(&el, &deformed, 0.05, want, &mut o1);
     element_kernel(&el, &shifted, 0.05, want, &mut o2);
     let e1 = o1.membrane + o1.bending;

@@ -1,0 +1,177 @@
+//! Exact location of a fold by the minimally augmented system (Govaerts 2000, ch. 4).
+//!
+//! With a border vector b (an approximation of the null vector; here the weighted path
+//! tangent), the bordered matrix
+//!
+//! ```text
+//! M(u, lambda) = [ K   b ]        M [v; g] = [0; 1]                              (5)
+//!                [ b^T 0 ]
+//! ```
+//!
+//! is regular at a fold, and g(u, lambda) = 0 exactly where K is singular (v is then its
+//! null vector). The fold is the regular solution of the n + 1 equations
+//!
+//! ```text
+//! R(u, lambda) = 0,   g(u, lambda) = 0,                                           (6)
+//! ```
+//!
+//! solved by Newton with the Jacobian [K R_lambda; g_u^T g_lambda]. For a symmetric K the
+//! left and right null vectors coincide, and
+//!
+//! ```text
+//! g_u      = -v^T (dK/du) v      = -d/de [K(u + e v) v]  at e = 0                 (7)
+//! g_lambda = -v^T (dK/dlambda) v = -v . d/de [R_lambda(u + e v)]                  (8)
+//! ```
+//!
+//! (mixed derivatives commute), taken here by central differences of the model's exact
+//! tangent and R_lambda: only the Newton matrix is approximate, not the equations (6), so
+//! the located lambda is exact to the Newton tolerance.
+
+use super::{Equilibrium, Fold, PathPoint, Settings, Workspace};
+use crate::linalg::stream_matvec;
+
+/// The augmented Newton iteration ends after a scaled correction below this: with
+/// quadratic convergence the remaining error is of order its square, below round-off.
+/// (The correction itself cannot go much lower: its round-off floor is 1e-11 to 1e-10.)
+const FOLD_STEP_TOLERANCE: f64 = 1e-8;
+
+/// Locates the fold between `a` and `b` (consecutive path points with opposite
+/// d lambda / ds), starting from the one closer to it. `ws` is left linearised anywhere.
+pub(crate) fn locate<P: Equilibrium>(
+    p: &P,
+    ws: &mut Workspace,
+    a: &PathPoint,
+    b: &PathPoint,
+    ta: (&[f64], f64),
+    tb: (&[f64], f64),
+    settings: &Settings,
+) -> Fold {
+    let n = p.dim();
+    let (start, t_start) = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
+        (a, ta)
+    } else {
+        (b, tb)
+    };
+    let mut u = start.u.clone();
+    let mut lambda = start.lambda;
+    let mut border: Vec<f64> = t_start.0.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
+    let pattern = p.tangent_pattern();
+    let mut kp = vec![0.0; pattern.len()];
+    let mut km = vec![0.0; pattern.len()];
+    let mut rlp = vec![0.0; n];
+    let mut rlm = vec![0.0; n];
+    let mut mv_p = vec![0.0; n];
+    let mut mv_m = vec![0.0; n];
+    let zeros = vec![0.0; n];
+    let mut last_step = f64::INFINITY;
+    let mut null = vec![0.0; n];
+    let eps = 1e-6;
+    for it in 0..30 {
+        let singular = ws.linearise(p, &u, lambda).is_err();
+        let res = ws.residual_norm(p);
+        if singular {
+            // K exactly singular in floating point: we stand on the fold if the previous
+            // Newton step was already small (quadratic convergence makes the next tiny).
+            if res <= settings.residual_tolerance && last_step < 1e-3 {
+                return Fold {
+                    lambda,
+                    u,
+                    null_vector: null,
+                    after: 0,
+                    located: inside_bracket(lambda, a, b),
+                    iterations: it,
+                    residual: res,
+                };
+            }
+            break;
+        }
+        let (v, g) = ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0);
+        if std::env::var("FOLD_DEBUG").is_ok() {
+            eprintln!("it {it} lambda {lambda:.15e} res {res:e} g {g:e} step {last_step:e}");
+        }
+        let nv = ws.dot_u(&v, &v).sqrt();
+        if !(nv.is_finite() && nv > 0.0) {
+            break;
+        }
+        let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
+        null.clone_from(&vh);
+        if res <= settings.residual_tolerance && last_step < FOLD_STEP_TOLERANCE {
+            return Fold {
+                lambda,
+                u,
+                null_vector: null,
+                after: 0,
+                located: inside_bracket(lambda, a, b),
+                iterations: it,
+                residual: res,
+            };
+        }
+        // (7) and (8) by central differences along the unit null direction.
+        let up: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
+        let um: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
+        p.evaluate(&up, lambda, None, Some(&mut kp), Some(&mut rlp));
+        p.evaluate(&um, lambda, None, Some(&mut km), Some(&mut rlm));
+        stream_matvec(pattern, &kp, &vh, &mut mv_p);
+        stream_matvec(pattern, &km, &vh, &mut mv_m);
+        let g_u: Vec<f64> = (0..n)
+            .map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps))
+            .collect();
+        let g_l: f64 = -nv
+            * nv
+            * (0..n)
+                .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
+                .sum::<f64>();
+        let rhs: Vec<f64> = ws.r.iter().map(|x| -x).collect();
+        let rl = ws.rl.clone();
+        let (du, dl) = ws.ldlt.solve_bordered(&rl, &g_u, g_l, &rhs, -g);
+        if !dl.is_finite() {
+            break;
+        }
+        last_step = ws.norm(&du, dl);
+        for i in 0..n {
+            u[i] += du[i];
+        }
+        lambda += dl;
+        border = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
+        if last_step > 1.0 {
+            break;
+        }
+    }
+    // Fallback: the extremum of the cubic Hermite interpolant of lambda(s) between a and b.
+    let (s0, s1) = (a.s, b.s);
+    let h = s1 - s0;
+    let cubic = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * a.lambda
+            + (t3 - 2.0 * t2 + t) * h * a.dlambda_ds
+            + (-2.0 * t3 + 3.0 * t2) * b.lambda
+            + (t3 - t2) * h * b.dlambda_ds
+    };
+    let best = (0..=1000)
+        .map(|k| cubic(k as f64 / 1000.0))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let nearer = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
+        a
+    } else {
+        b
+    };
+    Fold {
+        lambda: best,
+        u: nearer.u.clone(),
+        null_vector: null,
+        after: 0,
+        located: false,
+        iterations: 30,
+        residual: f64::NAN,
+    }
+}
+
+/// A located maximum fold must not lie below the bracketing points (a minimum, above).
+fn inside_bracket(lambda: f64, a: &PathPoint, b: &PathPoint) -> bool {
+    let tol = 1e-9 * (a.lambda.abs() + b.lambda.abs()).max(1e-300);
+    if a.dlambda_ds > 0.0 {
+        lambda >= a.lambda.max(b.lambda) - tol
+    } else {
+        lambda <= a.lambda.min(b.lambda) + tol
+    }
+}

@@ -1,0 +1,538 @@
+//! Pseudo-arclength path following with fold detection and exact fold location, for any
+//! model behind [`Equilibrium`].
+//!
+//! Why not load control: at a fold d kappa / ds = 0 and the tangent K = dR/du is singular,
+//! so Newton at fixed kappa fails just where the answer is. Following the path by its
+//! arclength s instead (Keller 1977) keeps the bordered system regular through the fold.
+//!
+//! With y = (u, lambda), the scaled inner product (the arclength metric)
+//!
+//! ```text
+//! <a, b>_W = (1/n) sum_i a_i b_i / c_i^2 + a_lambda b_lambda / c_lambda^2       (1)
+//! ```
+//!
+//! uses each unknown's characteristic size c_i (R for displacements, 1 for rotations) and
+//! c_lambda (1/R for kappa), so steps are dimensionless and mesh independent. A step is
+//!
+//! ```text
+//! predictor   y_p = y_k + ds t_k                                               (2)
+//! corrector   R(u, lambda) = 0,   <t_k, y - y_p>_W = 0                          (3)
+//! tangent     K t_u + R_lambda t_lambda = 0,  ||t||_W = 1,  <t, t_k>_W > 0       (4)
+//! ```
+//!
+//! (3) is solved by Newton with block elimination on K; ds adapts to the Newton count.
+//! A fold lies between two points where t_lambda changes sign (2 -> 4); it is confirmed when
+//! the number of negative pivots of K changes by one there (the tangent passing through
+//! singularity), and then located by the minimally augmented system ([`fold`]) so that the
+//! fold value is exact to the discretisation, not to the step size. An inertia change
+//! without a sign change of t_lambda is a bifurcation point, recorded as such.
+
+pub mod fold;
+#[cfg(test)]
+mod samples;
+
+use crate::linalg::{LinalgError, SkylineLdlt};
+
+/// What a model gives the path follower: residual R(u, lambda), its symmetric tangent
+/// K = dR/du as a stream over a fixed lower-triangle pattern, and R_lambda = dR/dlambda.
+pub trait Equilibrium {
+    /// Number of unknowns.
+    fn dim(&self) -> usize;
+    /// Lower-triangle positions (row >= col) of the tangent stream; duplicates summed.
+    fn tangent_pattern(&self) -> &[(usize, usize)];
+    /// Characteristic size of each unknown (c_i in (1)).
+    fn unknown_scales(&self) -> &[f64];
+    /// Characteristic size of the load parameter (c_lambda in (1)).
+    fn lambda_scale(&self) -> f64;
+    /// The equilibrium at lambda = 0 the path starts from.
+    fn initial_state(&self) -> Vec<f64>;
+    /// Residual, tangent stream and R_lambda at (u, lambda), each when asked.
+    fn evaluate(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    );
+    /// Whether the path may go on from this equilibrium.
+    fn check(&self, u: &[f64], lambda: f64) -> Verdict;
+}
+
+/// A model's judgement of an equilibrium state.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    Continue,
+    /// The path has reached its end (for the cap: everted past the mirrored shape).
+    Finished(String),
+    /// The state is unphysical (for the cap: self-contact); nothing from here is reported.
+    Inadmissible(String),
+}
+
+/// Settings of the path follower (dimensionless arclength of (1)).
+#[derive(Clone, Debug)]
+pub struct Settings {
+    pub ds_initial: f64,
+    pub ds_min: f64,
+    pub ds_max: f64,
+    pub max_steps: usize,
+    /// Newton converges when the scaled correction ||(du, dlambda)||_W of (1) falls below
+    /// `step_tolerance` while the residual max_i |R_i c_i|, relative to the force of a unit
+    /// scaled stimulus max_i |R_lambda,i c_i| c_lambda, is below `residual_tolerance`. The
+    /// residual alone cannot be the criterion: membrane forces dwarf the stimulus' force in
+    /// thin caps (by 12 R^2/h^2), so its round-off floor is 1e-9 to 1e-7 of that scale.
+    pub step_tolerance: f64,
+    pub residual_tolerance: f64,
+    pub max_newton: usize,
+    /// Newton iterations per step the step-size control aims at.
+    pub target_newton: usize,
+    /// The path stops when lambda leaves [lambda_min, lambda_max].
+    pub lambda_min: f64,
+    pub lambda_max: f64,
+    /// Stop at the first fold once it is located (skips the inverted branch).
+    pub stop_at_first_fold: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            ds_initial: 0.05,
+            ds_min: 1e-7,
+            ds_max: 0.4,
+            max_steps: 2000,
+            step_tolerance: 1e-7,
+            residual_tolerance: 1e-4,
+            max_newton: 12,
+            target_newton: 4,
+            lambda_min: f64::NEG_INFINITY,
+            lambda_max: f64::INFINITY,
+            stop_at_first_fold: false,
+        }
+    }
+}
+
+/// One converged point of the path.
+#[derive(Clone, Debug)]
+pub struct PathPoint {
+    /// Arclength (1) from the start.
+    pub s: f64,
+    pub lambda: f64,
+    pub u: Vec<f64>,
+    /// lambda component of the unit tangent (4): d lambda / ds.
+    pub dlambda_ds: f64,
+    /// Negative pivots of K: 0 on a stable branch.
+    pub negative_pivots: usize,
+    pub newton_iterations: usize,
+}
+
+/// A located fold.
+#[derive(Clone, Debug)]
+pub struct Fold {
+    pub lambda: f64,
+    pub u: Vec<f64>,
+    /// Null vector of K at the fold (unit in (1)).
+    pub null_vector: Vec<f64>,
+    /// Index of the path point just after the fold.
+    pub after: usize,
+    /// Whether the augmented system converged; if not, lambda is the extremum of the
+    /// cubic through the bracketing points, and `located` says so.
+    pub located: bool,
+    pub iterations: usize,
+    /// Scaled residual at the located fold.
+    pub residual: f64,
+}
+
+/// Why the path ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Termination {
+    Finished(String),
+    Inadmissible(String),
+    LambdaRange,
+    MaxSteps,
+    StoppedAtFold,
+    /// The solve failed; the path holds what was computed before.
+    Failed(String),
+}
+
+/// Timings of the path's parts (seconds).
+#[derive(Clone, Debug, Default)]
+pub struct Timings {
+    pub assembly: f64,
+    pub factorisation: f64,
+    pub solves: f64,
+    pub fold_location: f64,
+    pub total: f64,
+}
+
+/// The computed path.
+#[derive(Clone, Debug)]
+pub struct Path {
+    pub points: Vec<PathPoint>,
+    pub folds: Vec<Fold>,
+    /// Indices of points just after an inertia change that was not a fold.
+    pub bifurcations: Vec<usize>,
+    pub termination: Termination,
+    pub timings: Timings,
+    pub factorisations: usize,
+    /// Steps rejected (no convergence, drift or turn too large, unconfirmed fold).
+    pub rejected_steps: usize,
+}
+
+/// Largest turn of the unit tangent accepted in one step (rad).
+pub const MAX_TURN: f64 = 0.35;
+
+impl Path {
+    /// The first fold, the snap-through point.
+    pub fn first_fold(&self) -> Option<&Fold> {
+        self.folds.first()
+    }
+}
+
+/// Scratch space and the factorisation, sized once per model.
+pub(crate) struct Workspace {
+    pub ldlt: SkylineLdlt,
+    pub k: Vec<f64>,
+    pub r: Vec<f64>,
+    pub rl: Vec<f64>,
+    pub w: Vec<f64>,
+    pub wl: f64,
+    pub force_scale: f64,
+    pub timings: Timings,
+    pub factorisations: usize,
+}
+
+impl Workspace {
+    pub fn new<P: Equilibrium>(p: &P) -> Self {
+        let n = p.dim();
+        let w = p
+            .unknown_scales()
+            .iter()
+            .map(|c| 1.0 / (n as f64 * c * c))
+            .collect();
+        let cl = p.lambda_scale();
+        Workspace {
+            ldlt: SkylineLdlt::from_pattern(n, p.tangent_pattern()),
+            k: vec![0.0; p.tangent_pattern().len()],
+            r: vec![0.0; n],
+            rl: vec![0.0; n],
+            w,
+            wl: 1.0 / (cl * cl),
+            force_scale: 1.0,
+            timings: Timings::default(),
+            factorisations: 0,
+        }
+    }
+
+    /// Residual, R_lambda and factorised tangent at (u, lambda).
+    pub fn linearise<P: Equilibrium>(
+        &mut self,
+        p: &P,
+        u: &[f64],
+        lambda: f64,
+    ) -> Result<(), LinalgError> {
+        let t0 = std::time::Instant::now();
+        p.evaluate(
+            u,
+            lambda,
+            Some(&mut self.r),
+            Some(&mut self.k),
+            Some(&mut self.rl),
+        );
+        let t1 = std::time::Instant::now();
+        self.ldlt.load(&self.k);
+        let res = self.ldlt.factor();
+        self.factorisations += 1;
+        self.timings.assembly += (t1 - t0).as_secs_f64();
+        self.timings.factorisation += t1.elapsed().as_secs_f64();
+        res
+    }
+
+    pub fn residual_only<P: Equilibrium>(&mut self, p: &P, u: &[f64], lambda: f64) {
+        let t0 = std::time::Instant::now();
+        p.evaluate(u, lambda, Some(&mut self.r), None, None);
+        self.timings.assembly += t0.elapsed().as_secs_f64();
+    }
+
+    /// Scaled residual norm max_i |R_i c_i| / force_scale.
+    pub fn residual_norm<P: Equilibrium>(&self, p: &P) -> f64 {
+        self.r
+            .iter()
+            .zip(p.unknown_scales())
+            .map(|(r, c)| (r * c).abs())
+            .fold(0.0, f64::max)
+            / self.force_scale
+    }
+
+    pub fn solve(&mut self, b: &mut [f64]) {
+        let t0 = std::time::Instant::now();
+        self.ldlt.solve_in_place(b);
+        self.timings.solves += t0.elapsed().as_secs_f64();
+    }
+
+    /// <a, b>_W of (1) on the u parts.
+    pub fn dot_u(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&self.w)
+            .map(|((x, y), w)| x * y * w)
+            .sum()
+    }
+
+    pub fn norm(&self, du: &[f64], dl: f64) -> f64 {
+        (self.dot_u(du, du) + dl * dl * self.wl).sqrt()
+    }
+
+    /// Unit tangent (4) at the point last linearised, oriented along `previous`.
+    pub fn tangent(&mut self, previous: Option<(&[f64], f64)>) -> (Vec<f64>, f64) {
+        let mut b = self.rl.clone();
+        self.solve(&mut b);
+        let mut tu: Vec<f64> = b.iter().map(|v| -v).collect();
+        let mut tl = 1.0;
+        let nrm = self.norm(&tu, tl);
+        tu.iter_mut().for_each(|v| *v /= nrm);
+        tl /= nrm;
+        let sign = match previous {
+            Some((pu, pl)) => self.dot_u(&tu, pu) + tl * pl * self.wl,
+            None => tl,
+        };
+        if sign < 0.0 {
+            tu.iter_mut().for_each(|v| *v = -*v);
+            tl = -tl;
+        }
+        (tu, tl)
+    }
+}
+
+/// Follows the equilibrium path of `p` from (initial_state, 0); `progress` sees each point.
+pub fn follow<P: Equilibrium>(
+    p: &P,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Path {
+    let start = std::time::Instant::now();
+    let n = p.dim();
+    let mut ws = Workspace::new(p);
+    let mut path = Path {
+        points: Vec::new(),
+        folds: Vec::new(),
+        bifurcations: Vec::new(),
+        termination: Termination::MaxSteps,
+        timings: Timings::default(),
+        factorisations: 0,
+        rejected_steps: 0,
+    };
+    let finish = |mut path: Path, ws: Workspace, t: Termination| {
+        path.termination = t;
+        path.timings = ws.timings.clone();
+        path.timings.total = start.elapsed().as_secs_f64();
+        path.factorisations = ws.factorisations;
+        path
+    };
+
+    // The start: an equilibrium at lambda = 0, and the force scale of a unit stimulus.
+    let u0 = p.initial_state();
+    if let Err(e) = ws.linearise(p, &u0, 0.0) {
+        return finish(
+            path,
+            ws,
+            Termination::Failed(format!("singular tangent at the start: {e}")),
+        );
+    }
+    ws.force_scale = ws
+        .rl
+        .iter()
+        .zip(p.unknown_scales())
+        .map(|(r, c)| (r * c).abs())
+        .fold(0.0, f64::max)
+        * p.lambda_scale();
+    if !(ws.force_scale > 0.0) {
+        return finish(
+            path,
+            ws,
+            Termination::Failed("the load parameter does not load the model (R_lambda = 0)".into()),
+        );
+    }
+    let r0 = ws.residual_norm(p);
+    if r0 > 1e3 * settings.residual_tolerance {
+        return finish(
+            path,
+            ws,
+            Termination::Failed(format!(
+                "the initial state is not an equilibrium (scaled residual {r0:e})"
+            )),
+        );
+    }
+    let (mut tu, mut tl) = ws.tangent(None);
+    path.points.push(PathPoint {
+        s: 0.0,
+        lambda: 0.0,
+        u: u0,
+        dlambda_ds: tl,
+        negative_pivots: ws.ldlt.negative_pivots(),
+        newton_iterations: 0,
+    });
+    progress(&path.points[0]);
+    let mut ds = settings.ds_initial;
+    let mut retries_for_unconfirmed = 0;
+
+    for _step in 0..settings.max_steps {
+        let prev = path.points.last().unwrap().clone();
+        // Predictor (2) and corrector (3).
+        let mut u: Vec<f64> = prev.u.iter().zip(&tu).map(|(a, t)| a + ds * t).collect();
+        let mut lambda = prev.lambda + ds * tl;
+        let (up, lp) = (u.clone(), lambda);
+        let mut converged = false;
+        let mut iterations = 0;
+        for it in 0..settings.max_newton {
+            if ws.linearise(p, &u, lambda).is_err() {
+                break;
+            }
+            let res = ws.residual_norm(p);
+            if !res.is_finite() {
+                break;
+            }
+            let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
+            let c = ws.dot_u(&tu, &du_pred) + tl * (lambda - lp) * ws.wl;
+            let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
+            ws.solve(&mut a);
+            let mut b = ws.rl.clone();
+            ws.solve(&mut b);
+            let dl = (-c - ws.dot_u(&tu, &a)) / (tl * ws.wl - ws.dot_u(&tu, &b));
+            let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
+            let step = ws.norm(&du, dl);
+            for i in 0..n {
+                u[i] += du[i];
+            }
+            lambda += dl;
+            if !step.is_finite() || step > 10.0 * ds.max(0.1) {
+                break;
+            }
+            // Quadratic convergence: after a correction of size `step` the error is of
+            // order step^2, so a small correction ends the iteration without another
+            // residual evaluation.
+            if step < settings.step_tolerance && res < settings.residual_tolerance {
+                converged = true;
+                iterations = it + 1;
+                break;
+            }
+        }
+        if !converged {
+            if std::env::var("PATH_DEBUG").is_ok() {
+                eprintln!("ds {ds:.3e} no convergence");
+            }
+            path.rejected_steps += 1;
+            ds *= 0.5;
+            if ds < settings.ds_min {
+                let last = path.points.last().unwrap();
+                let msg = format!(
+                    "Newton failed to converge even with the smallest step (ds = {:.1e}) after lambda = {:.6e}",
+                    settings.ds_min, last.lambda
+                );
+                return finish(path, ws, Termination::Failed(msg));
+            }
+            continue;
+        }
+        // Tangent (4) and inertia at the new point, from the last Newton factorisation: it
+        // was taken a correction of less than `step_tolerance` away, so the tangent differs
+        // by O(step_tolerance) and the inertia only within that distance of a singularity
+        // (which the fold confirmation below then catches).
+        let negative = ws.ldlt.negative_pivots();
+        let (tu_new, tl_new) = ws.tangent(Some((&tu, tl)));
+        // Guard against path jumping: the corrector must stay near the predictor and the
+        // tangent must turn by less than MAX_TURN per step; otherwise the step may have
+        // skipped a pair of folds (inertia 0 -> 1 -> 0 unseen) or landed on another branch.
+        let drift = {
+            let du: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
+            ws.norm(&du, lambda - lp)
+        };
+        let turn = ws.dot_u(&tu_new, &tu) + tl_new * tl * ws.wl;
+        if std::env::var("PATH_DEBUG").is_ok() {
+            eprintln!(
+                "ds {ds:.3e} it {iterations} drift {drift:.3e} turn {:.3}",
+                turn.min(1.0).acos()
+            );
+        }
+        if (drift > 0.5 * ds || turn < MAX_TURN.cos()) && ds > settings.ds_min {
+            path.rejected_steps += 1;
+            ds *= 0.5;
+            continue;
+        }
+        let fold_here = prev.dlambda_ds * tl_new < 0.0;
+        let inertia_change = negative as isize - prev.negative_pivots as isize;
+        if fold_here && inertia_change.unsigned_abs() != 1 && retries_for_unconfirmed < 4 {
+            // A sign change of d lambda/ds without exactly one eigenvalue crossing: the step
+            // may have jumped over more than one event; look again with a smaller step.
+            retries_for_unconfirmed += 1;
+            path.rejected_steps += 1;
+            ds *= 0.25;
+            continue;
+        }
+        retries_for_unconfirmed = 0;
+        match p.check(&u, lambda) {
+            Verdict::Continue => {}
+            Verdict::Finished(why) => {
+                push_point(
+                    &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
+                );
+                return finish(path, ws, Termination::Finished(why));
+            }
+            Verdict::Inadmissible(why) => return finish(path, ws, Termination::Inadmissible(why)),
+        }
+        push_point(
+            &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
+        );
+        let idx = path.points.len() - 1;
+        if fold_here {
+            let t0 = std::time::Instant::now();
+            let f = fold::locate(
+                p,
+                &mut ws,
+                &path.points[idx - 1],
+                &path.points[idx],
+                (&tu, tl),
+                (&tu_new, tl_new),
+                settings,
+            );
+            ws.timings.fold_location += t0.elapsed().as_secs_f64();
+            path.folds.push(Fold { after: idx, ..f });
+            if settings.stop_at_first_fold {
+                return finish(path, ws, Termination::StoppedAtFold);
+            }
+        } else if inertia_change != 0 {
+            path.bifurcations.push(idx);
+        }
+        // The linearisation in `ws` may have been replaced by the fold location; the new
+        // tangent is kept from above.
+        tu = tu_new;
+        tl = tl_new;
+        if !(lambda >= settings.lambda_min && lambda <= settings.lambda_max) {
+            return finish(path, ws, Termination::LambdaRange);
+        }
+        let factor = (settings.target_newton as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
+        ds = (ds * factor).min(settings.ds_max);
+    }
+    finish(path, ws, Termination::MaxSteps)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn push_point(
+    path: &mut Path,
+    prev: &PathPoint,
+    ds: f64,
+    lambda: f64,
+    u: Vec<f64>,
+    dlambda_ds: f64,
+    negative_pivots: usize,
+    newton_iterations: usize,
+    progress: &mut dyn FnMut(&PathPoint),
+) {
+    path.points.push(PathPoint {
+        s: prev.s + ds,
+        lambda,
+        u,
+        dlambda_ds,
+        negative_pivots,
+        newton_iterations,
+    });
+    progress(path.points.last().unwrap());
+}

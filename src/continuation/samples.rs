@@ -1,0 +1,247 @@
+//! Tiny problems with known folds for testing the path follower on its own.
+//!
+//! Each is the gradient system of an energy E(u) - lambda f . u, so the tangent is
+//! symmetric, as for the shell and the solid.
+
+use super::*;
+
+/// A chain of `n` linear springs (stiffness k) ending in a softening spring:
+/// R_0 = x_0 - x_0^2/2 - lambda + k (x_0 - x_1), R_i = k (2 x_i - x_{i-1} - x_{i+1}) ...
+/// with the last node tied to the wall. On the path all springs but the softening one
+/// carry the same force, and the fold sits where d/dx (x - x^2/2) = 0 in the softening
+/// spring: lambda_c = 1/2 exactly, whatever n and k.
+pub struct SoftChain {
+    pub n: usize,
+    pub k: f64,
+    pattern: Vec<(usize, usize)>,
+    scales: Vec<f64>,
+}
+
+impl SoftChain {
+    pub fn new(n: usize, k: f64) -> Self {
+        // Unknowns: x_0 (softening spring elongation) and the positions y_1..y_{n} of a
+        // series chain from the load point: the load acts on y_n; spring i connects
+        // y_{i-1} and y_i (y_0 = x_0), the softening spring connects the wall and x_0.
+        let mut pattern = Vec::new();
+        for i in 0..=n {
+            pattern.push((i, i));
+            if i > 0 {
+                pattern.push((i, i - 1));
+            }
+        }
+        SoftChain {
+            n,
+            k,
+            pattern,
+            scales: vec![1.0; n + 1],
+        }
+    }
+}
+
+impl Equilibrium for SoftChain {
+    fn dim(&self) -> usize {
+        self.n + 1
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        &self.pattern
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        &self.scales
+    }
+    fn lambda_scale(&self) -> f64 {
+        1.0
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        vec![0.0; self.n + 1]
+    }
+    fn evaluate(
+        &self,
+        y: &[f64],
+        lambda: f64,
+        r: Option<&mut [f64]>,
+        t: Option<&mut [f64]>,
+        rl: Option<&mut [f64]>,
+    ) {
+        // E = x0^2/2 - x0^3/6 + sum_i k/2 (y_i - y_{i-1})^2 - lambda y_n.
+        let m = self.n + 1;
+        if let Some(r) = r {
+            r.fill(0.0);
+            r[0] = y[0] - 0.5 * y[0] * y[0];
+            for i in 1..m {
+                let f = self.k * (y[i] - y[i - 1]);
+                r[i] += f;
+                r[i - 1] -= f;
+            }
+            r[m - 1] -= lambda;
+        }
+        if let Some(t) = t {
+            let mut pos = 0;
+            for i in 0..m {
+                let mut d = if i == 0 { 1.0 - y[0] } else { 0.0 };
+                if i > 0 {
+                    d += self.k;
+                }
+                if i + 1 < m {
+                    d += self.k;
+                }
+                t[pos] = d;
+                pos += 1;
+                if i > 0 {
+                    t[pos] = -self.k;
+                    pos += 1;
+                }
+            }
+        }
+        if let Some(rl) = rl {
+            rl.fill(0.0);
+            rl[m - 1] = -1.0;
+        }
+    }
+    fn check(&self, y: &[f64], _lambda: f64) -> Verdict {
+        if y[0] > 1.5 {
+            Verdict::Finished("x0 > 1.5".into())
+        } else {
+            Verdict::Continue
+        }
+    }
+}
+
+/// One unknown with R = g(x) - lambda, for a given g with g(0) = 0.
+pub struct Scalar {
+    pub g: fn(f64) -> f64,
+    pub dg: fn(f64) -> f64,
+    pub x_end: f64,
+    pattern: Vec<(usize, usize)>,
+}
+
+impl Scalar {
+    pub fn new(g: fn(f64) -> f64, dg: fn(f64) -> f64, x_end: f64) -> Self {
+        Scalar {
+            g,
+            dg,
+            x_end,
+            pattern: vec![(0, 0)],
+        }
+    }
+}
+
+impl Equilibrium for Scalar {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        &self.pattern
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        &[1.0]
+    }
+    fn lambda_scale(&self) -> f64 {
+        1.0
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        vec![0.0]
+    }
+    fn evaluate(
+        &self,
+        x: &[f64],
+        lambda: f64,
+        r: Option<&mut [f64]>,
+        t: Option<&mut [f64]>,
+        rl: Option<&mut [f64]>,
+    ) {
+        if let Some(r) = r {
+            r[0] = (self.g)(x[0]) - lambda;
+        }
+        if let Some(t) = t {
+            t[0] = (self.dg)(x[0]);
+        }
+        if let Some(rl) = rl {
+            rl[0] = -1.0;
+        }
+    }
+    fn check(&self, x: &[f64], _lambda: f64) -> Verdict {
+        if x[0] > self.x_end {
+            Verdict::Finished(format!("x > {}", self.x_end))
+        } else {
+            Verdict::Continue
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chain_fold_is_one_half_for_any_step() {
+        for &(n, k) in &[(1, 1.0), (5, 3.0), (30, 0.5)] {
+            for &ds in &[0.01, 0.1, 0.3] {
+                let p = SoftChain::new(n, k);
+                let s = Settings {
+                    ds_initial: ds,
+                    ds_max: ds,
+                    max_steps: 100_000,
+                    ..Settings::default()
+                };
+                let path = follow(&p, &s, &mut |_| {});
+                let f = path.first_fold().expect("a fold");
+                assert!(f.located);
+                assert!(
+                    (f.lambda - 0.5).abs() < 1e-12,
+                    "n={n} ds={ds}: {}",
+                    f.lambda
+                );
+                assert!((f.u[0] - 1.0).abs() < 1e-6, "x0 at the fold {}", f.u[0]);
+                // Stable before, one negative eigenvalue after.
+                assert_eq!(path.points[f.after - 1].negative_pivots, 0);
+                assert_eq!(path.points[f.after].negative_pivots, 1);
+                assert!(
+                    matches!(
+                        path.termination,
+                        Termination::Finished(_) | Termination::LambdaRange
+                    ),
+                    "n={n} ds={ds}: {:?} after {} points, last lambda {} x0 {}",
+                    path.termination,
+                    path.points.len(),
+                    path.points.last().unwrap().lambda,
+                    path.points.last().unwrap().u[0]
+                );
+            }
+        }
+    }
+
+    /// g(x) = x^3 - 3 x^2 + 2.5 x has a maximum at x = 1 - 1/sqrt(6) and a minimum at
+    /// 1 + 1/sqrt(6): two folds; the first is the maximum.
+    #[test]
+    fn s_curve_has_two_folds_first_is_the_maximum() {
+        let g = |x: f64| x * x * x - 3.0 * x * x + 2.5 * x;
+        let p = Scalar::new(g, |x| 3.0 * x * x - 6.0 * x + 2.5, 2.5);
+        let path = follow(&p, &Settings::default(), &mut |_| {});
+        assert_eq!(path.folds.len(), 2);
+        let x1 = 1.0 - 1.0 / 6f64.sqrt();
+        let x2 = 1.0 + 1.0 / 6f64.sqrt();
+        assert!((path.folds[0].lambda - g(x1)).abs() < 1e-13);
+        assert!((path.folds[1].lambda - g(x2)).abs() < 1e-13);
+        assert!(path.folds.iter().all(|f| f.located));
+    }
+
+    #[test]
+    fn monotonic_path_has_no_fold() {
+        let p = Scalar::new(|x| x + x * x * x, |x| 1.0 + 3.0 * x * x, 2.0);
+        let path = follow(&p, &Settings::default(), &mut |_| {});
+        assert!(path.folds.is_empty());
+        assert!(matches!(path.termination, Termination::Finished(_)));
+        assert!(path.points.iter().all(|q| q.negative_pivots == 0));
+    }
+
+    #[test]
+    fn failure_keeps_the_path() {
+        // The residual becomes NaN beyond x = 0.5: the follower must stop with Failed and
+        // keep the points it had.
+        let p = Scalar::new(|x| if x < 0.5 { x } else { f64::NAN }, |_| 1.0, 10.0);
+        let path = follow(&p, &Settings::default(), &mut |_| {});
+        assert!(matches!(path.termination, Termination::Failed(_)));
+        assert!(path.points.len() > 3);
+        assert!(path.points.last().unwrap().lambda < 0.5);
+    }
+}

@@ -1,0 +1,11 @@
+//! # snapcap: when does a spherical cap snap under a localized curvature stimulus?
+//!
+//! The root crate owns what the models share: the path follower ([`continuation`]) and
+//! its linear algebra ([`linalg`]), case files ([`case`]), the shell driver ([`shell`]),
+//! reports ([`report`]) and the CLI.
+
+pub mod case;
+pub mod continuation;
+pub mod linalg;
+pub mod report;
+pub mod shell;

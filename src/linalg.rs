@@ -1,0 +1,303 @@
+//! Sparse symmetric linear algebra for the path follower: a skyline (profile) LDL^T
+//! factorisation whose profile is fixed once from the model's tangent pattern, with a
+//! precomputed stream-to-profile scatter map, and bordered solves.
+//!
+//! The D of LDL^T gives the inertia (Sylvester's law): the number of negative pivots is
+//! the number of negative eigenvalues, which confirms folds. No pivoting is done: the
+//! tangents are symmetric, positive definite on stable branches and have one or a few
+//! negative eigenvalues elsewhere, where a zero pivot is reported as an error. For the 1D
+//! shell the profile is a band of half-width at most 8, so a factorisation costs O(64 n).
+
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum LinalgError {
+    #[error("zero or non-finite pivot {value} at unknown {index}: the tangent is singular")]
+    ZeroPivot { index: usize, value: f64 },
+}
+
+/// LDL^T of a symmetric matrix in row-profile storage.
+#[derive(Clone, Debug)]
+pub struct SkylineLdlt {
+    n: usize,
+    /// First column of the profile of each row.
+    first: Vec<usize>,
+    /// Start of each row in `a` / `l`.
+    offset: Vec<usize>,
+    /// Profile position of each tangent-stream value.
+    scatter: Vec<usize>,
+    /// Assembled matrix (lower profile, diagonal included).
+    a: Vec<f64>,
+    /// Factor: strictly lower L in the off-diagonal positions, D on the diagonal.
+    l: Vec<f64>,
+    negative: usize,
+}
+
+impl SkylineLdlt {
+    /// Fixes the profile from a stream of lower-triangle positions (row >= col).
+    pub fn from_pattern(n: usize, pattern: &[(usize, usize)]) -> Self {
+        let mut first: Vec<usize> = (0..n).collect();
+        for &(i, j) in pattern {
+            assert!(
+                i >= j && i < n,
+                "pattern entry ({i},{j}) not lower triangle of {n}"
+            );
+            first[i] = first[i].min(j);
+        }
+        let mut offset = vec![0; n + 1];
+        for i in 0..n {
+            offset[i + 1] = offset[i] + (i - first[i] + 1);
+        }
+        let scatter = pattern
+            .iter()
+            .map(|&(i, j)| offset[i] + (j - first[i]))
+            .collect();
+        let len = offset[n];
+        SkylineLdlt {
+            n,
+            first,
+            offset,
+            scatter,
+            a: vec![0.0; len],
+            l: vec![0.0; len],
+            negative: 0,
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Sums a tangent stream (in pattern order) into the matrix, replacing its values.
+    pub fn load(&mut self, stream: &[f64]) {
+        assert_eq!(
+            stream.len(),
+            self.scatter.len(),
+            "stream length (programmer error)"
+        );
+        self.a.fill(0.0);
+        for (&p, &v) in self.scatter.iter().zip(stream) {
+            self.a[p] += v;
+        }
+    }
+
+    /// y = A x with the loaded (unfactored) matrix.
+    pub fn matvec(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        for i in 0..self.n {
+            let (fi, off) = (self.first[i], self.offset[i]);
+            let row = &self.a[off..off + (i - fi + 1)];
+            let mut acc = 0.0;
+            for (k, &v) in row.iter().enumerate() {
+                let j = fi + k;
+                acc += v * x[j];
+                if j != i {
+                    y[j] += v * x[i];
+                }
+            }
+            y[i] += acc;
+        }
+    }
+
+    /// Factorises the loaded matrix: A = L D L^T (row-oriented Crout).
+    pub fn factor(&mut self) -> Result<(), LinalgError> {
+        self.l.copy_from_slice(&self.a);
+        self.negative = 0;
+        for i in 0..self.n {
+            let (fi, oi) = (self.first[i], self.offset[i]);
+            // g_ij = a_ij - sum_{k<j} g_ik l_jk, stored in place; then l_ij = g_ij / d_j.
+            for j in fi..i {
+                let (fj, oj) = (self.first[j], self.offset[j]);
+                let k0 = fi.max(fj);
+                let mut s = 0.0;
+                for k in k0..j {
+                    s += self.l[oi + (k - fi)] * self.l[oj + (k - fj)];
+                }
+                self.l[oi + (j - fi)] -= s;
+            }
+            let mut d = self.l[oi + (i - fi)];
+            for j in fi..i {
+                let g = self.l[oi + (j - fi)];
+                let dj = self.l[self.offset[j] + (j - self.first[j])];
+                let lij = g / dj;
+                d -= g * lij;
+                self.l[oi + (j - fi)] = lij;
+            }
+            if d == 0.0 || !d.is_finite() {
+                return Err(LinalgError::ZeroPivot { index: i, value: d });
+            }
+            if d < 0.0 {
+                self.negative += 1;
+            }
+            self.l[oi + (i - fi)] = d;
+        }
+        Ok(())
+    }
+
+    /// Number of negative pivots of the last factorisation (= negative eigenvalues).
+    pub fn negative_pivots(&self) -> usize {
+        self.negative
+    }
+
+    /// Solves A x = b in place with the last factorisation.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        for i in 0..self.n {
+            let (fi, oi) = (self.first[i], self.offset[i]);
+            let mut s = b[i];
+            for k in fi..i {
+                s -= self.l[oi + (k - fi)] * b[k];
+            }
+            b[i] = s;
+        }
+        for i in 0..self.n {
+            b[i] /= self.l[self.offset[i] + (i - self.first[i])];
+        }
+        for i in (0..self.n).rev() {
+            let (fi, oi) = (self.first[i], self.offset[i]);
+            let xi = b[i];
+            for k in fi..i {
+                b[k] -= self.l[oi + (k - fi)] * xi;
+            }
+        }
+    }
+
+    /// Solves the bordered system
+    ///
+    /// ```text
+    /// [ A    b ] [x]   [f]
+    /// [ c^T  d ] [y] = [g]
+    /// ```
+    ///
+    /// by block elimination with A's factor, followed by one step of iterative refinement
+    /// on the whole bordered system. Block elimination alone loses accuracy when A is
+    /// nearly singular (at a fold); the refinement step restores it as long as the bordered
+    /// matrix itself is well conditioned (Govaerts 2000, ch. 3).
+    pub fn solve_bordered(
+        &self,
+        b: &[f64],
+        c: &[f64],
+        d: f64,
+        f: &[f64],
+        g: f64,
+    ) -> (Vec<f64>, f64) {
+        let n = self.n;
+        let mut ab = b.to_vec();
+        self.solve_in_place(&mut ab);
+        let schur = d - dot(c, &ab);
+        let eliminate = |f: &[f64], g: f64| {
+            let mut af = f.to_vec();
+            self.solve_in_place(&mut af);
+            let y = (g - dot(c, &af)) / schur;
+            for i in 0..n {
+                af[i] -= y * ab[i];
+            }
+            (af, y)
+        };
+        let (mut x, mut y) = eliminate(f, g);
+        let mut ax = vec![0.0; n];
+        self.matvec(&x, &mut ax);
+        let rf: Vec<f64> = (0..n).map(|i| f[i] - ax[i] - b[i] * y).collect();
+        let rg = g - dot(c, &x) - d * y;
+        let (dx, dy) = eliminate(&rf, rg);
+        for i in 0..n {
+            x[i] += dx[i];
+        }
+        y += dy;
+        (x, y)
+    }
+}
+
+/// y = A x for a symmetric matrix given as a lower-triangle stream (duplicates summed).
+pub fn stream_matvec(pattern: &[(usize, usize)], values: &[f64], x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for (&(i, j), &v) in pattern.iter().zip(values) {
+        y[i] += v * x[j];
+        if i != j {
+            y[j] += v * x[i];
+        }
+    }
+}
+
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric indefinite "arrow + band" matrix with known eigenvalue signs: the
+    /// tridiagonal (-1, 2, -1) minus sigma I has eigenvalues 2 - 2 cos(k pi/(n+1)) - sigma.
+    fn laplacian_minus(n: usize, sigma: f64) -> (Vec<(usize, usize)>, Vec<f64>) {
+        let mut p = Vec::new();
+        let mut v = Vec::new();
+        for i in 0..n {
+            // Split each diagonal entry in two to check that duplicates are summed.
+            p.push((i, i));
+            v.push(1.0 - 0.5 * sigma);
+            p.push((i, i));
+            v.push(1.0 - 0.5 * sigma);
+            if i > 0 {
+                p.push((i, i - 1));
+                v.push(-1.0);
+            }
+        }
+        (p, v)
+    }
+
+    #[test]
+    fn inertia_and_solve_match_the_spectrum() {
+        let n = 50;
+        for &sigma in &[0.0, 0.05, 0.7] {
+            let (p, v) = laplacian_minus(n, sigma);
+            let mut m = SkylineLdlt::from_pattern(n, &p);
+            m.load(&v);
+            m.factor().unwrap();
+            let expected = (1..=n)
+                .filter(|&k| {
+                    2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < sigma
+                })
+                .count();
+            assert_eq!(m.negative_pivots(), expected, "sigma = {sigma}");
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+            let mut b = vec![0.0; n];
+            stream_matvec(&p, &v, &x, &mut b);
+            let mut b2 = vec![0.0; n];
+            m.matvec(&x, &mut b2);
+            assert!(b.iter().zip(&b2).all(|(a, c)| (a - c).abs() < 1e-14));
+            m.solve_in_place(&mut b);
+            let err = x
+                .iter()
+                .zip(&b)
+                .map(|(a, c)| (a - c).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-10, "sigma = {sigma}: {err:e}");
+        }
+    }
+
+    #[test]
+    fn bordered_solve_with_singular_block() {
+        // A = diag(0, 1, 2, ...) is singular, but [A e0; e0^T 0] is not.
+        let n = 6;
+        let p: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        let mut v: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        v[0] = 1e-13; // nearly singular, as at a located fold
+        let mut m = SkylineLdlt::from_pattern(n, &p);
+        m.load(&v);
+        m.factor().unwrap();
+        let mut b = vec![0.0; n];
+        b[0] = 1.0;
+        b[3] = 0.5;
+        let c = b.clone();
+        let f: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let (x, y) = m.solve_bordered(&b, &c, 0.0, &f, 2.0);
+        // Check the residual of the bordered system.
+        let mut ax = vec![0.0; n];
+        m.matvec(&x, &mut ax);
+        let r1 = (0..n)
+            .map(|i| (ax[i] + b[i] * y - f[i]).abs())
+            .fold(0.0, f64::max);
+        let r2 = (dot(&c, &x) - 2.0).abs();
+        assert!(r1 < 1e-9 && r2 < 1e-9, "{r1:e} {r2:e}");
+    }
+}

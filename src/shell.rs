@@ -1,0 +1,179 @@
+//! The shell model behind the path follower, and the driver that turns a path into a
+//! snap-through result.
+
+use shell1d::{Assembly, Config, Observables, ShellModel, ShellParams};
+
+use crate::continuation::{self, Equilibrium, Path, PathPoint, Settings, Termination, Verdict};
+
+/// The cap as an [`Equilibrium`] with lambda = kappa (1/mm).
+///
+/// End of the path (the "no fold" criterion): the edge has rotated past the mirrored,
+/// inverted orientation by a margin, `dbeta_out > (2 + EVERSION_MARGIN) theta`, with the
+/// state stable; a cap that gets there without a fold everts smoothly. A state whose
+/// meridian touches the axis or crosses itself is inadmissible, and nothing beyond it is
+/// reported.
+#[derive(Clone, Debug)]
+pub struct ShellProblem {
+    pub model: ShellModel,
+}
+
+/// Margin past the mirrored edge orientation (in units of theta) that ends a path.
+pub const EVERSION_MARGIN: f64 = 0.25;
+
+impl Equilibrium for ShellProblem {
+    fn dim(&self) -> usize {
+        self.model.ndof()
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        self.model.tangent_pattern()
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        self.model.unknown_scales()
+    }
+    fn lambda_scale(&self) -> f64 {
+        1.0 / self.model.params.radius
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.model.reference_state()
+    }
+    fn evaluate(
+        &self,
+        u: &[f64],
+        kappa: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    ) {
+        self.model.assemble(
+            u,
+            kappa,
+            Assembly {
+                residual,
+                tangent,
+                residual_kappa: residual_lambda,
+            },
+        );
+    }
+    fn check(&self, u: &[f64], _kappa: f64) -> Verdict {
+        if let Some(why) = self.model.self_contact(u) {
+            return Verdict::Inadmissible(why);
+        }
+        let theta = self.model.params.theta;
+        let o = self.model.observe(u);
+        if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
+            return Verdict::Finished(format!(
+                "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
+                o.dbeta_out,
+                2.0 * theta
+            ));
+        }
+        Verdict::Continue
+    }
+}
+
+/// Default path-following settings for the cap: kappa R up to 40.
+pub fn default_settings(params: &ShellParams) -> Settings {
+    Settings {
+        lambda_max: 40.0 / params.radius,
+        lambda_min: -40.0 / params.radius,
+        ..Settings::default()
+    }
+}
+
+/// The state at the first fold.
+#[derive(Clone, Debug)]
+pub struct SnapPoint {
+    /// kappa_c (1/mm).
+    pub kappa_c: f64,
+    pub observables: Observables,
+    pub u: Vec<f64>,
+    /// Whether the minimally augmented system converged (else: cubic estimate).
+    pub located: bool,
+}
+
+/// The outcome of one shell computation.
+#[derive(Clone, Debug)]
+pub struct ShellRun {
+    pub problem: ShellProblem,
+    pub path: Path,
+    pub snap: Option<SnapPoint>,
+    pub seconds: f64,
+}
+
+impl ShellRun {
+    /// The observables at every path point.
+    pub fn observables(&self) -> Vec<Observables> {
+        self.path
+            .points
+            .iter()
+            .map(|p| self.problem.model.observe(&p.u))
+            .collect()
+    }
+
+    /// A plain statement of the outcome.
+    pub fn outcome(&self) -> String {
+        match (&self.snap, &self.path.termination) {
+            (Some(s), _) => format!("snap-through at kappa_c = {:.6e} 1/mm", s.kappa_c),
+            (None, Termination::Finished(why)) => {
+                format!("no fold: the cap everts smoothly ({why})")
+            }
+            (None, Termination::Inadmissible(why)) => {
+                format!("no physical fold: {why} before any fold")
+            }
+            (None, Termination::LambdaRange) => {
+                "no fold up to the largest stimulus followed (kappa R = 40)".into()
+            }
+            (None, Termination::MaxSteps) => "no fold within the step limit".into(),
+            (None, Termination::StoppedAtFold) => unreachable!(),
+            (None, Termination::Failed(why)) => format!("solve failed: {why}"),
+        }
+    }
+
+    pub fn failed(&self) -> Option<&str> {
+        match &self.path.termination {
+            Termination::Failed(why) if self.snap.is_none() => Some(why),
+            _ => None,
+        }
+    }
+}
+
+/// Follows the path of the cap `params` and extracts its snap-through point.
+pub fn run_shell(
+    params: ShellParams,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Result<ShellRun, shell1d::ParamError> {
+    let t0 = std::time::Instant::now();
+    let model = ShellModel::new(params)?;
+    let problem = ShellProblem { model };
+    let path = continuation::follow(&problem, settings, progress);
+    let snap = path.first_fold().map(|f| SnapPoint {
+        kappa_c: f.lambda,
+        observables: problem.model.observe(&f.u),
+        u: f.u.clone(),
+        located: f.located,
+    });
+    Ok(ShellRun {
+        problem,
+        path,
+        snap,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// kappa_c of a cap (None when it has no fold), stopping at the fold.
+pub fn kappa_c(params: ShellParams) -> Result<Option<f64>, shell1d::ParamError> {
+    let mut s = default_settings(&params);
+    s.stop_at_first_fold = true;
+    Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.kappa_c))
+}
+
+/// The same cap with the whole cap active.
+pub fn fully_active(params: &ShellParams) -> ShellParams {
+    ShellParams {
+        config: Config::Full,
+        theta_a: params.theta,
+        profile: None,
+        ..params.clone()
+    }
+}
