@@ -17,6 +17,9 @@ pub struct ShellProblem {
     pub model: ShellModel,
 }
 
+/// kappa R that serves as the stimulus' scale in the arclength.
+pub const STIMULUS_SCALE: f64 = 10.0;
+
 /// Margin past the mirrored edge orientation (in units of theta) that ends a path.
 pub const EVERSION_MARGIN: f64 = 0.25;
 
@@ -30,8 +33,12 @@ impl Equilibrium for ShellProblem {
     fn unknown_scales(&self) -> &[f64] {
         self.model.unknown_scales()
     }
+    /// kappa is scaled by 10/R, the size of stimulus that everts a cap (kappa_c R is 1 to
+    /// 10 over the ranges of MODEL.md), so that kappa and the displacements (over R) weigh
+    /// alike in the arclength. Weighting kappa more makes the fold a sharp corner of the
+    /// scaled path and costs 2-3 times the steps, for the same kappa_c.
     fn lambda_scale(&self) -> f64 {
-        1.0 / self.model.params.radius
+        STIMULUS_SCALE / self.model.params.radius
     }
     fn initial_state(&self) -> Vec<f64> {
         self.model.reference_state()

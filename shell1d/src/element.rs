@@ -13,8 +13,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::hermite::{gauss_legendre, hermite_basis};
-use crate::jet::{Jet, NQ};
-use crate::strains::{RefPoint, Section, energy_density, energy_density_kappa, strains};
+use crate::jet::NQ;
+use crate::strains::{RefPoint, Section, energy_density, strain_derivatives, strains};
 
 pub type Vec8 = SVector<f64, 8>;
 pub type Mat8 = SMatrix<f64, 8, 8>;
@@ -132,24 +132,57 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
             out.bending += gp.weight * wb;
             continue;
         }
-        let q: [Jet; NQ] = std::array::from_fn(|i| Jet::variable(qv[i], i));
-        let e = strains(&q, &gp.reference);
-        let (wm, wb) = energy_density(&e, k_loc, &el.section);
-        out.membrane += gp.weight * wm.v;
-        out.bending += gp.weight * wb.v;
-        let w = wm + wb;
+        let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
+        let d = strain_derivatives(&q, &gp.reference);
+        let (wm, wb) = energy_density(&d.e, k_loc, &el.section);
+        out.membrane += gp.weight * wm;
+        out.bending += gp.weight * wb;
+        // w = 1/2 e^T H e (+ kappa shifts): dw/dq = sum_i sigma_i de_i/dq and
+        // d2w/dq2 = sum_ij H_ij de_i/dq de_j/dq^T + sum_i sigma_i d2e_i/dq2.
+        let sec = &el.section;
+        let (b_s, b_t) = (d.e[2] + k_loc, d.e[3] + k_loc);
+        let sigma = [
+            sec.c * (d.e[0] + sec.nu * d.e[1]),
+            sec.c * (d.e[1] + sec.nu * d.e[0]),
+            sec.d * (b_s + sec.nu * b_t),
+            sec.d * (b_t + sec.nu * b_s),
+        ];
+        let mut g = SVector::<f64, NQ>::zeros();
+        for k in 0..4 {
+            for i in 0..NQ {
+                g[i] += sigma[k] * d.g[k][i];
+            }
+        }
         if want.residual {
-            let g = SVector::<f64, NQ>::from_column_slice(&w.g);
             out.residual += gp.b.transpose() * g * gp.weight;
         }
         if want.tangent {
-            let h = SMatrix::<f64, NQ, NQ>::from_fn(|i, j| w.h[i][j]);
+            let mut h = SMatrix::<f64, NQ, NQ>::zeros();
+            for (stiff, a, b) in [(sec.c, 0, 1), (sec.d, 2, 3)] {
+                for i in 0..NQ {
+                    for j in 0..NQ {
+                        h[(i, j)] += stiff
+                            * (d.g[a][i] * d.g[a][j]
+                                + d.g[b][i] * d.g[b][j]
+                                + sec.nu * (d.g[a][i] * d.g[b][j] + d.g[b][i] * d.g[a][j]));
+                    }
+                }
+            }
+            for k in 0..4 {
+                if sigma[k] != 0.0 {
+                    for i in 0..NQ {
+                        for j in 0..NQ {
+                            h[(i, j)] += sigma[k] * d.h[k][i][j];
+                        }
+                    }
+                }
+            }
             out.tangent += gp.b.transpose() * h * gp.b * gp.weight;
         }
         if want.residual_kappa && gp.kappa_factor != 0.0 {
-            let wk = energy_density_kappa(&e, k_loc, &el.section);
-            let g = SVector::<f64, NQ>::from_column_slice(&wk.g);
-            out.residual_kappa += gp.b.transpose() * g * (gp.weight * gp.kappa_factor);
+            let c = sec.d * (1.0 + sec.nu) * gp.weight * gp.kappa_factor;
+            let gk = SVector::<f64, NQ>::from_fn(|i, _| d.g[2][i] + d.g[3][i]);
+            out.residual_kappa += gp.b.transpose() * gk * c;
         }
     }
 }

@@ -322,20 +322,26 @@ impl ShellModel {
             energies.membrane += ko.membrane;
             energies.bending += ko.bending;
             let m = el.slots.len();
+            // Elements between two ordinary nodes map their dofs one to one: skip T.
+            let identity = m == 8 && second.is_empty();
             if let Some(r) = out.residual.as_deref_mut() {
-                let rg = t.transpose() * ko.residual;
+                let rg = if identity { ko.residual } else { t.transpose() * ko.residual };
                 for (alpha, &g) in el.slots.iter().enumerate() {
                     r[g] += rg[alpha];
                 }
             }
             if let Some(r) = out.residual_kappa.as_deref_mut() {
-                let rg = t.transpose() * ko.residual_kappa;
+                let rg = if identity {
+                    ko.residual_kappa
+                } else {
+                    t.transpose() * ko.residual_kappa
+                };
                 for (alpha, &g) in el.slots.iter().enumerate() {
                     r[g] += rg[alpha];
                 }
             }
             if let Some(k) = out.tangent.as_deref_mut() {
-                let mut kg = t.transpose() * ko.tangent * t;
+                let mut kg = if identity { ko.tangent } else { t.transpose() * ko.tangent * t };
                 for &(local, sp, sl, d_pp, d_pl) in &second {
                     let ri = ko.residual[local];
                     kg[(sp, sp)] += ri * d_pp;

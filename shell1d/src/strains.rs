@@ -136,3 +136,127 @@ mod tests {
         assert!((e[3] - (s - 1.0) / rad).abs() < 1e-15);
     }
 }
+
+/// The four strains with their exact gradients and Hessians with respect to
+/// `q = (r, r_xi, r_xixi, z_xi, z_xixi)`, written out by hand for the assembly's hot path.
+/// [`strains`] evaluated on [`crate::jet::Jet`] is the reference they are tested against.
+#[derive(Clone, Copy, Debug)]
+pub struct StrainDerivatives {
+    pub e: [f64; 4],
+    pub g: [[f64; 5]; 4],
+    pub h: [[[f64; 5]; 5]; 4],
+}
+
+/// Strains and derivatives at `q`; the same formulas as [`strains`], differentiated with
+/// m = (r_xi^2 + z_xi^2)^(-1/2), N = r_xixi z_xi - z_xixi r_xi, p_s = N m / J0^2 - bs0,
+/// p_t = -r z_xi m / r0^2 - bt0.
+pub fn strain_derivatives(q: &[f64; 5], p: &RefPoint) -> StrainDerivatives {
+    const R: usize = 0;
+    const RX: usize = 1;
+    const RXX: usize = 2;
+    const ZX: usize = 3;
+    const ZXX: usize = 4;
+    let [r, rx, rxx, zx, zxx] = *q;
+    let inv_j2 = 1.0 / (p.j0 * p.j0);
+    let inv_r02 = 1.0 / (p.r0 * p.r0);
+    let a2 = rx * rx + zx * zx;
+    let m = 1.0 / a2.sqrt();
+    let m3 = m * m * m;
+    let m5 = m3 * m * m;
+    // Derivatives of m with respect to (r_xi, z_xi).
+    let m_rx = -rx * m3;
+    let m_zx = -zx * m3;
+    let m_rxrx = -m3 + 3.0 * rx * rx * m5;
+    let m_rxzx = 3.0 * rx * zx * m5;
+    let m_zxzx = -m3 + 3.0 * zx * zx * m5;
+    let mut d = StrainDerivatives {
+        e: [0.0; 4],
+        g: [[0.0; 5]; 4],
+        h: [[[0.0; 5]; 5]; 4],
+    };
+    // g_s = (a2 / J0^2 - 1) / 2
+    d.e[0] = 0.5 * (a2 * inv_j2 - 1.0);
+    d.g[0][RX] = rx * inv_j2;
+    d.g[0][ZX] = zx * inv_j2;
+    d.h[0][RX][RX] = inv_j2;
+    d.h[0][ZX][ZX] = inv_j2;
+    // g_t = (r^2 / r0^2 - 1) / 2
+    d.e[1] = 0.5 * (r * r * inv_r02 - 1.0);
+    d.g[1][R] = r * inv_r02;
+    d.h[1][R][R] = inv_r02;
+    // p_s = N m / J0^2 - bs0
+    let n = rxx * zx - zxx * rx;
+    let mut ng = [0.0; 5];
+    ng[RX] = -zxx;
+    ng[RXX] = zx;
+    ng[ZX] = rxx;
+    ng[ZXX] = -rx;
+    let mut mg = [0.0; 5];
+    mg[RX] = m_rx;
+    mg[ZX] = m_zx;
+    let mut mh = [[0.0; 5]; 5];
+    mh[RX][RX] = m_rxrx;
+    mh[RX][ZX] = m_rxzx;
+    mh[ZX][RX] = m_rxzx;
+    mh[ZX][ZX] = m_zxzx;
+    let mut nh = [[0.0; 5]; 5];
+    nh[RXX][ZX] = 1.0;
+    nh[ZX][RXX] = 1.0;
+    nh[ZXX][RX] = -1.0;
+    nh[RX][ZXX] = -1.0;
+    d.e[2] = n * m * inv_j2 - p.bs0;
+    for i in 0..5 {
+        d.g[2][i] = (ng[i] * m + n * mg[i]) * inv_j2;
+        for j in 0..5 {
+            d.h[2][i][j] =
+                (nh[i][j] * m + ng[i] * mg[j] + ng[j] * mg[i] + n * mh[i][j]) * inv_j2;
+        }
+    }
+    // p_t = -Q / r0^2 - bt0 with Q = r z_xi m
+    let q_ = r * zx * m;
+    d.e[3] = -q_ * inv_r02 - p.bt0;
+    let mut qg = [0.0; 5];
+    qg[R] = zx * m;
+    qg[RX] = r * zx * m_rx;
+    qg[ZX] = r * m + r * zx * m_zx;
+    let mut qh = [[0.0; 5]; 5];
+    qh[R][RX] = zx * m_rx;
+    qh[R][ZX] = m + zx * m_zx;
+    qh[RX][RX] = r * zx * m_rxrx;
+    qh[RX][ZX] = r * m_rx + r * zx * m_rxzx;
+    qh[ZX][ZX] = 2.0 * r * m_zx + r * zx * m_zxzx;
+    qh[RX][R] = qh[R][RX];
+    qh[ZX][R] = qh[R][ZX];
+    qh[ZX][RX] = qh[RX][ZX];
+    for i in 0..5 {
+        d.g[3][i] = -qg[i] * inv_r02;
+        for j in 0..5 {
+            d.h[3][i][j] = -qh[i][j] * inv_r02;
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod derivative_tests {
+    use super::*;
+    use crate::jet::Jet;
+
+    #[test]
+    fn hand_derivatives_match_the_jet_reference() {
+        let p = RefPoint { r0: 7.3, j0: 1.2, bs0: 0.041, bt0: 0.038 };
+        let q = [7.9, 1.05, -0.07, -0.52, -0.03];
+        let d = strain_derivatives(&q, &p);
+        let qj: [Jet; 5] = std::array::from_fn(|i| Jet::variable(q[i], i));
+        let ej = strains(&qj, &p);
+        for k in 0..4 {
+            assert!((d.e[k] - ej[k].v).abs() < 1e-15, "strain {k}");
+            for i in 0..5 {
+                assert!((d.g[k][i] - ej[k].g[i]).abs() < 1e-14, "grad {k} {i}");
+                for j in 0..5 {
+                    assert!((d.h[k][i][j] - ej[k].h[i][j]).abs() < 1e-13, "hess {k} {i} {j}");
+                }
+            }
+        }
+    }
+}

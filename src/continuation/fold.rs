@@ -34,6 +34,106 @@ use crate::linalg::stream_matvec;
 /// quadratic convergence the remaining error is of order its square, below round-off.
 /// (The correction itself cannot go much lower: its round-off floor is 1e-11 to 1e-10.)
 const FOLD_STEP_TOLERANCE: f64 = 1e-8;
+const MAX_ITERATIONS: usize = 30;
+
+/// A converged solution of the augmented system (6).
+pub(crate) struct Augmented {
+    pub u: Vec<f64>,
+    pub lambda: f64,
+    pub null_vector: Vec<f64>,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// Newton on (6) from (u0, lambda0) with the initial border `t_u` (a path tangent's u part).
+pub(crate) fn solve_augmented<P: Equilibrium>(
+    p: &P,
+    ws: &mut Workspace,
+    u0: &[f64],
+    lambda0: f64,
+    t_u: &[f64],
+    settings: &Settings,
+) -> Option<Augmented> {
+    let n = p.dim();
+    let mut u = u0.to_vec();
+    let mut lambda = lambda0;
+    let mut border: Vec<f64> = t_u.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
+    let pattern = p.tangent_pattern();
+    let mut kp = vec![0.0; pattern.len()];
+    let mut km = vec![0.0; pattern.len()];
+    let mut rlp = vec![0.0; n];
+    let mut rlm = vec![0.0; n];
+    let mut mv_p = vec![0.0; n];
+    let mut mv_m = vec![0.0; n];
+    let zeros = vec![0.0; n];
+    let mut last_step = f64::INFINITY;
+    let mut null = vec![0.0; n];
+    let eps = 1e-6;
+    for it in 0..MAX_ITERATIONS {
+        let singular = ws.linearise(p, &u, lambda).is_err();
+        let res = ws.residual_norm(p);
+        if singular {
+            // K exactly singular in floating point: we stand on the fold if the previous
+            // Newton step was already small (quadratic convergence makes the next tiny).
+            if res <= settings.residual_tolerance && last_step < 1e-3 {
+                return Some(Augmented { u, lambda, null_vector: null, iterations: it, residual: res });
+            }
+            return None;
+        }
+        let (v, g) = ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0);
+        if std::env::var("FOLD_DEBUG").is_ok() {
+            eprintln!("it {it} lambda {lambda:.15e} res {res:e} g {g:e} step {last_step:e}");
+        }
+        let nv = ws.dot_u(&v, &v).sqrt();
+        if !(nv.is_finite() && nv > 0.0) {
+            return None;
+        }
+        let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
+        null.clone_from(&vh);
+        if res <= settings.residual_tolerance && last_step < FOLD_STEP_TOLERANCE {
+            return Some(Augmented { u, lambda, null_vector: null, iterations: it, residual: res });
+        }
+        // (7) and (8) by central differences along the unit null direction.
+        let up: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
+        let um: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
+        p.evaluate(&up, lambda, None, Some(&mut kp), Some(&mut rlp));
+        p.evaluate(&um, lambda, None, Some(&mut km), Some(&mut rlm));
+        stream_matvec(pattern, &kp, &vh, &mut mv_p);
+        stream_matvec(pattern, &km, &vh, &mut mv_m);
+        let g_u: Vec<f64> = (0..n).map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps)).collect();
+        let g_l: f64 = -nv * nv * (0..n).map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps)).sum::<f64>();
+        let rhs: Vec<f64> = ws.r.iter().map(|x| -x).collect();
+        let rl = ws.rl.clone();
+        let (du, dl) = ws.ldlt.solve_bordered(&rl, &g_u, g_l, &rhs, -g);
+        if !dl.is_finite() {
+            return None;
+        }
+        last_step = ws.norm(&du, dl);
+        for i in 0..n {
+            u[i] += du[i];
+        }
+        lambda += dl;
+        border = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
+        if last_step > 1.0 {
+            return None;
+        }
+    }
+    None
+}
+
+/// Confirms a located fold by the tangent passing through singularity: the inertia of K
+/// on either side of the fold along its null vector differs by exactly one (the
+/// nondegeneracy condition v^T (dK/du)[v] v != 0 of a fold). Returns the two counts.
+pub(crate) fn confirm<P: Equilibrium>(p: &P, ws: &mut Workspace, f: &Augmented) -> Option<(usize, usize)> {
+    let delta = 1e-4;
+    let mut counts = [0usize; 2];
+    for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
+        let u: Vec<f64> = f.u.iter().zip(&f.null_vector).map(|(x, v)| x + sign * delta * v).collect();
+        ws.linearise(p, &u, f.lambda).ok()?;
+        counts[k] = ws.ldlt.negative_pivots();
+    }
+    (counts[0].abs_diff(counts[1]) == 1).then_some((counts[0], counts[1]))
+}
 
 /// Locates the fold between `a` and `b` (consecutive path points with opposite
 /// d lambda / ds), starting from the one closer to it. `ws` is left linearised anywhere.
@@ -46,95 +146,18 @@ pub(crate) fn locate<P: Equilibrium>(
     tb: (&[f64], f64),
     settings: &Settings,
 ) -> Fold {
-    let n = p.dim();
-    let (start, t_start) = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
-        (a, ta)
-    } else {
-        (b, tb)
-    };
-    let mut u = start.u.clone();
-    let mut lambda = start.lambda;
-    let mut border: Vec<f64> = t_start.0.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
-    let pattern = p.tangent_pattern();
-    let mut kp = vec![0.0; pattern.len()];
-    let mut km = vec![0.0; pattern.len()];
-    let mut rlp = vec![0.0; n];
-    let mut rlm = vec![0.0; n];
-    let mut mv_p = vec![0.0; n];
-    let mut mv_m = vec![0.0; n];
-    let zeros = vec![0.0; n];
-    let mut last_step = f64::INFINITY;
-    let mut null = vec![0.0; n];
-    let eps = 1e-6;
-    for it in 0..30 {
-        let singular = ws.linearise(p, &u, lambda).is_err();
-        let res = ws.residual_norm(p);
-        if singular {
-            // K exactly singular in floating point: we stand on the fold if the previous
-            // Newton step was already small (quadratic convergence makes the next tiny).
-            if res <= settings.residual_tolerance && last_step < 1e-3 {
-                return Fold {
-                    lambda,
-                    u,
-                    null_vector: null,
-                    after: 0,
-                    located: inside_bracket(lambda, a, b),
-                    iterations: it,
-                    residual: res,
-                };
-            }
-            break;
-        }
-        let (v, g) = ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0);
-        if std::env::var("FOLD_DEBUG").is_ok() {
-            eprintln!("it {it} lambda {lambda:.15e} res {res:e} g {g:e} step {last_step:e}");
-        }
-        let nv = ws.dot_u(&v, &v).sqrt();
-        if !(nv.is_finite() && nv > 0.0) {
-            break;
-        }
-        let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
-        null.clone_from(&vh);
-        if res <= settings.residual_tolerance && last_step < FOLD_STEP_TOLERANCE {
+    let (start, t_start) = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() { (a, ta) } else { (b, tb) };
+    if let Some(f) = solve_augmented(p, ws, &start.u, start.lambda, t_start.0, settings) {
+        if inside_bracket(f.lambda, a, b) {
             return Fold {
-                lambda,
-                u,
-                null_vector: null,
+                lambda: f.lambda,
+                u: f.u,
+                null_vector: f.null_vector,
                 after: 0,
-                located: inside_bracket(lambda, a, b),
-                iterations: it,
-                residual: res,
+                located: true,
+                iterations: f.iterations,
+                residual: f.residual,
             };
-        }
-        // (7) and (8) by central differences along the unit null direction.
-        let up: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
-        let um: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
-        p.evaluate(&up, lambda, None, Some(&mut kp), Some(&mut rlp));
-        p.evaluate(&um, lambda, None, Some(&mut km), Some(&mut rlm));
-        stream_matvec(pattern, &kp, &vh, &mut mv_p);
-        stream_matvec(pattern, &km, &vh, &mut mv_m);
-        let g_u: Vec<f64> = (0..n)
-            .map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps))
-            .collect();
-        let g_l: f64 = -nv
-            * nv
-            * (0..n)
-                .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
-                .sum::<f64>();
-        let rhs: Vec<f64> = ws.r.iter().map(|x| -x).collect();
-        let rl = ws.rl.clone();
-        let (du, dl) = ws.ldlt.solve_bordered(&rl, &g_u, g_l, &rhs, -g);
-        if !dl.is_finite() {
-            break;
-        }
-        last_step = ws.norm(&du, dl);
-        for i in 0..n {
-            u[i] += du[i];
-        }
-        lambda += dl;
-        border = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
-        if last_step > 1.0 {
-            break;
         }
     }
     // Fallback: the extremum of the cubic Hermite interpolant of lambda(s) between a and b.
@@ -158,16 +181,16 @@ pub(crate) fn locate<P: Equilibrium>(
     Fold {
         lambda: best,
         u: nearer.u.clone(),
-        null_vector: null,
+        null_vector: Vec::new(),
         after: 0,
         located: false,
-        iterations: 30,
+        iterations: MAX_ITERATIONS,
         residual: f64::NAN,
     }
 }
 
 /// A located maximum fold must not lie below the bracketing points (a minimum, above).
-fn inside_bracket(lambda: f64, a: &PathPoint, b: &PathPoint) -> bool {
+pub(crate) fn inside_bracket(lambda: f64, a: &PathPoint, b: &PathPoint) -> bool {
     let tol = 1e-9 * (a.lambda.abs() + b.lambda.abs()).max(1e-300);
     if a.dlambda_ds > 0.0 {
         lambda >= a.lambda.max(b.lambda) - tol

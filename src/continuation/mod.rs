@@ -123,6 +123,8 @@ pub struct PathPoint {
     /// Negative pivots of K: 0 on a stable branch.
     pub negative_pivots: usize,
     pub newton_iterations: usize,
+    /// This point is a located fold (d lambda / ds = 0 there).
+    pub is_fold: bool,
 }
 
 /// A located fold.
@@ -132,7 +134,7 @@ pub struct Fold {
     pub u: Vec<f64>,
     /// Null vector of K at the fold (unit in (1)).
     pub null_vector: Vec<f64>,
-    /// Index of the path point just after the fold.
+    /// Index of the first path point at or after the fold.
     pub after: usize,
     /// Whether the augmented system converged; if not, lambda is the extremum of the
     /// cubic through the bracketing points, and `located` says so.
@@ -245,12 +247,6 @@ impl Workspace {
         self.timings.assembly += (t1 - t0).as_secs_f64();
         self.timings.factorisation += t1.elapsed().as_secs_f64();
         res
-    }
-
-    pub fn residual_only<P: Equilibrium>(&mut self, p: &P, u: &[f64], lambda: f64) {
-        let t0 = std::time::Instant::now();
-        p.evaluate(u, lambda, Some(&mut self.r), None, None);
-        self.timings.assembly += t0.elapsed().as_secs_f64();
     }
 
     /// Scaled residual norm max_i |R_i c_i| / force_scale.
@@ -370,6 +366,7 @@ pub fn follow<P: Equilibrium>(
         dlambda_ds: tl,
         negative_pivots: ws.ldlt.negative_pivots(),
         newton_iterations: 0,
+        is_fold: false,
     });
     progress(&path.points[0]);
     let mut ds = settings.ds_initial;
@@ -452,7 +449,12 @@ pub fn follow<P: Equilibrium>(
                 turn.min(1.0).acos()
             );
         }
-        if (drift > 0.5 * ds || turn < MAX_TURN.cos()) && ds > settings.ds_min {
+        // A large turn is expected across a confirmed fold (the tangent's lambda part
+        // changes sign there), so it is accepted when exactly one eigenvalue crossed.
+        let confirmed_fold = prev.dlambda_ds * tl_new < 0.0
+            && (ws.ldlt.negative_pivots() as isize - prev.negative_pivots as isize).abs() == 1;
+        let turned_too_far = turn < MAX_TURN.cos() && !(confirmed_fold && turn > 0.0);
+        if (drift > 0.5 * ds || turned_too_far) && ds > settings.ds_min {
             path.rejected_steps += 1;
             ds *= 0.5;
             continue;
@@ -498,11 +500,9 @@ pub fn follow<P: Equilibrium>(
             if settings.stop_at_first_fold {
                 return finish(path, ws, Termination::StoppedAtFold);
             }
-        } else if inertia_change != 0 {
+        } else if inertia_change != 0 && !prev.is_fold {
             path.bifurcations.push(idx);
         }
-        // The linearisation in `ws` may have been replaced by the fold location; the new
-        // tangent is kept from above.
         tu = tu_new;
         tl = tl_new;
         if !(lambda >= settings.lambda_min && lambda <= settings.lambda_max) {
@@ -510,6 +510,55 @@ pub fn follow<P: Equilibrium>(
         }
         let factor = (settings.target_newton as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
         ds = (ds * factor).min(settings.ds_max);
+        // Anticipate a fold: when d lambda/ds, extrapolated linearly in s, vanishes within
+        // the next step, solve the augmented system from here rather than stepping through
+        // the strongly curved stretch of path around the fold.
+        if !fold_here && prev.dlambda_ds * tl > 0.0 && tl.abs() < prev.dlambda_ds.abs() {
+            let slope = (tl - prev.dlambda_ds) / (path.points[idx].s - prev.s);
+            let ahead = -tl / slope;
+            if ahead < 1.5 * ds {
+                let t0 = std::time::Instant::now();
+                let here = path.points[idx].clone();
+                let found = fold::solve_augmented(p, &mut ws, &here.u, here.lambda, &tu, settings)
+                    .and_then(|f| {
+                        let du: Vec<f64> = f.u.iter().zip(&here.u).map(|(a, b)| a - b).collect();
+                        let dist = ws.norm(&du, f.lambda - here.lambda);
+                        let ahead_ok = (f.lambda - here.lambda) * tl >= 0.0 && dist < 3.0 * ahead.max(ds);
+                        (ahead_ok && fold::confirm(p, &mut ws, &f).is_some()).then_some((f, dist))
+                    });
+                ws.timings.fold_location += t0.elapsed().as_secs_f64();
+                if let Some((f, dist)) = found {
+                    let mut v = f.null_vector.clone();
+                    if ws.dot_u(&v, &tu) < 0.0 {
+                        v.iter_mut().for_each(|x| *x = -*x);
+                    }
+                    path.points.push(PathPoint {
+                        s: here.s + dist,
+                        lambda: f.lambda,
+                        u: f.u.clone(),
+                        dlambda_ds: 0.0,
+                        negative_pivots: here.negative_pivots,
+                        newton_iterations: f.iterations,
+                        is_fold: true,
+                    });
+                    progress(path.points.last().unwrap());
+                    path.folds.push(Fold {
+                        lambda: f.lambda,
+                        u: f.u,
+                        null_vector: v.clone(),
+                        after: idx + 1,
+                        located: true,
+                        iterations: f.iterations,
+                        residual: f.residual,
+                    });
+                    if settings.stop_at_first_fold {
+                        return finish(path, ws, Termination::StoppedAtFold);
+                    }
+                    tu = v;
+                    tl = 0.0;
+                }
+            }
+        }
     }
     finish(path, ws, Termination::MaxSteps)
 }
@@ -533,6 +582,7 @@ fn push_point(
         dlambda_ds,
         negative_pivots,
         newton_iterations,
+        is_fold: false,
     });
     progress(path.points.last().unwrap());
 }

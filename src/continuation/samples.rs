@@ -194,7 +194,8 @@ mod tests {
                 assert!((f.u[0] - 1.0).abs() < 1e-6, "x0 at the fold {}", f.u[0]);
                 // Stable before, one negative eigenvalue after.
                 assert_eq!(path.points[f.after - 1].negative_pivots, 0);
-                assert_eq!(path.points[f.after].negative_pivots, 1);
+                let beyond = path.points[f.after..].iter().find(|q| !q.is_fold).unwrap();
+                assert_eq!(beyond.negative_pivots, 1);
                 assert!(
                     matches!(
                         path.termination,
