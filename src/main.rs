@@ -1,1 +1,322 @@
-fn main() {}
+//! The snapcap command line: `snapcap shell CASE.toml`, `snapcap demo`.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use snapcap::case::{Case, CaseError};
+use snapcap::report::{ShellResult, write_path_csv, write_profile_csv};
+use snapcap::shell::{default_settings, fully_active, run_shell};
+
+#[derive(Parser)]
+#[command(name = "snapcap", version, about = "When does a spherical cap snap under a localized curvature stimulus?")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve one cap with the 1D axisymmetric Koiter shell: kappa_c and the path.
+    Shell(ShellArgs),
+    /// The embedded default: the reference cap fully active, and its edge and bulk
+    /// variants at theta_a/theta = 0.5 and 0.9, as a table (and results/ files).
+    Demo {
+        /// Directory for the demo's results.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
+}
+
+/// Every case key as a flag of the same name; a flag overrides the case file.
+#[derive(Args, Clone, Debug, Default)]
+struct CaseArgs {
+    /// Case file (TOML); without it the source paper's reference cap.
+    case: Option<PathBuf>,
+    /// [cap] R: midsurface radius (mm), > 0.
+    #[arg(long = "R")]
+    radius: Option<f64>,
+    /// [cap] h: thickness (mm), 0 < h < R.
+    #[arg(long)]
+    h: Option<f64>,
+    /// [cap] theta: opening angle (rad), 0 < theta < pi.
+    #[arg(long)]
+    theta: Option<f64>,
+    /// [active] config: edge | bulk | full.
+    #[arg(long)]
+    config: Option<String>,
+    /// [active] theta_a: active region size (rad), 0 < theta_a <= theta.
+    #[arg(long = "theta_a")]
+    theta_a: Option<f64>,
+    /// [active] fraction: theta_a / theta, in (0, 1].
+    #[arg(long)]
+    fraction: Option<f64>,
+    /// [material] nu: Poisson ratio, -1 < nu <= 0.5.
+    #[arg(long)]
+    nu: Option<f64>,
+    /// [material] E_active (MPa), > 0.
+    #[arg(long = "E_active")]
+    e_active: Option<f64>,
+    /// [material] E_passive (MPa), > 0.
+    #[arg(long = "E_passive")]
+    e_passive: Option<f64>,
+    /// [shell] elements: meridian elements.
+    #[arg(long)]
+    elements: Option<usize>,
+    /// [shell] grading: mesh grading strength, 0 = uniform.
+    #[arg(long)]
+    grading: Option<f64>,
+    /// [path] kappa_max_R: largest |kappa R| followed.
+    #[arg(long = "kappa_max_R")]
+    kappa_max_r: Option<f64>,
+}
+
+#[derive(Args)]
+struct ShellArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// Print one JSON object on stdout (everything else goes to stderr).
+    #[arg(long)]
+    json: bool,
+    /// Write the path as CSV.
+    #[arg(long)]
+    path: Option<PathBuf>,
+    /// Write the meridian at the start and at the fold as CSV.
+    #[arg(long)]
+    profile: Option<PathBuf>,
+}
+
+impl CaseArgs {
+    fn load(&self) -> Result<Case, CaseError> {
+        let mut case = match &self.case {
+            Some(p) => {
+                let text = std::fs::read_to_string(p).map_err(|source| CaseError::Io {
+                    path: p.display().to_string(),
+                    source,
+                })?;
+                let case: Case = toml::from_str(&text).map_err(|e| CaseError::Parse {
+                    path: p.display().to_string(),
+                    message: e.to_string(),
+                })?;
+                case
+            }
+            None => Case::default(),
+        };
+        if let Some(v) = self.radius {
+            case.cap.radius = v;
+        }
+        if let Some(v) = self.h {
+            case.cap.h = v;
+        }
+        if let Some(v) = self.theta {
+            case.cap.theta = v;
+        }
+        if let Some(v) = &self.config {
+            case.active.config = v.clone();
+        }
+        if let Some(v) = self.theta_a {
+            case.active.theta_a = Some(v);
+            case.active.fraction = None;
+        }
+        if let Some(v) = self.fraction {
+            case.active.fraction = Some(v);
+            case.active.theta_a = None;
+        }
+        if let Some(v) = self.nu {
+            case.material.nu = v;
+        }
+        if let Some(v) = self.e_active {
+            case.material.e_active = v;
+        }
+        if let Some(v) = self.e_passive {
+            case.material.e_passive = v;
+        }
+        if let Some(v) = self.elements {
+            case.shell.elements = Some(v);
+        }
+        if let Some(v) = self.grading {
+            case.shell.grading = v;
+        }
+        if let Some(v) = self.kappa_max_r {
+            case.path.kappa_max_r = v;
+        }
+        case.validate()?;
+        Ok(case)
+    }
+}
+
+fn spinner(show: bool) -> ProgressBar {
+    if !show || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new_spinner();
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} [{elapsed}]") {
+        pb.set_style(style);
+    }
+    pb
+}
+
+fn shell(args: ShellArgs) -> ExitCode {
+    let case = match args.case.load() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let params = case.shell_params();
+    let mut settings = default_settings(&params);
+    settings.lambda_max = case.path.kappa_max_r / params.radius;
+    settings.lambda_min = -settings.lambda_max;
+    settings.max_steps = case.path.max_steps;
+    let pb = spinner(true);
+    let radius = params.radius;
+    let run = match run_shell(params.clone(), &settings, &mut |q| {
+        pb.set_message(format!("shell: kappa R = {:.4}, s = {:.3}", q.lambda * radius, q.s));
+        pb.tick();
+    }) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    pb.finish_and_clear();
+    let kappa_full = if params.config == shell1d::Config::Full {
+        run.snap.as_ref().map(|s| s.kappa_c)
+    } else {
+        let p = fully_active(&params);
+        let mut s = default_settings(&p);
+        s.stop_at_first_fold = true;
+        run_shell(p, &s, &mut |_| {}).ok().and_then(|r| r.snap.map(|s| s.kappa_c))
+    };
+    let result = ShellResult::new(&run, kappa_full);
+    if let Some(p) = &args.path {
+        if let Err(e) = write_path_csv(&run, p) {
+            eprintln!("error: writing {}: {e}", p.display());
+            return ExitCode::from(2);
+        }
+    }
+    if let Some(p) = &args.profile {
+        if let Err(e) = write_profile_csv(&run, p) {
+            eprintln!("error: writing {}: {e}", p.display());
+            return ExitCode::from(2);
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&result).expect("serialisable"));
+    } else {
+        print_result(&case, &result, &run);
+    }
+    if run.failed().is_some() {
+        eprintln!("error: {}", run.outcome());
+        return ExitCode::from(3);
+    }
+    ExitCode::SUCCESS
+}
+
+fn fmt(v: Option<f64>, prec: usize) -> String {
+    v.map(|x| format!("{x:.prec$}")).unwrap_or_else(|| "-".into())
+}
+
+fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
+    let p = &run.problem.model.params;
+    println!(
+        "shell: R = {} mm, h = {} mm, theta = {} rad, {} (theta_a = {:.4} rad = {:.3} theta), nu = {}, E_a = {} MPa, E_p = {} MPa",
+        p.radius,
+        p.h,
+        p.theta,
+        case.active.config,
+        p.theta_a_eff(),
+        p.theta_a_eff() / p.theta,
+        p.nu,
+        p.e_active,
+        p.e_passive
+    );
+    println!("       {} elements, {} unknowns, {} path points, {:.1} ms", r.elements, r.dofs, r.path_points, r.seconds * 1e3);
+    println!("{}", r.outcome);
+    println!("  kappa_c              {} 1/mm", fmt(r.kappa_c, 8));
+    println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
+    println!("  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)", fmt(r.prefactor, 5));
+    println!("  depth                {:.4}   (theta / sqrt(h/R))", r.depth);
+    println!("  theta_a/sqrt(h/R)    {:.4}", r.theta_a_over_sqrt_h_r);
+    println!("  kappa_c/kappa_c^full {}", fmt(r.kappa_c_over_full, 5));
+    println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
+    println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
+    println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
+    if r.folds.len() > 1 {
+        let list: Vec<String> = r.folds.iter().map(|k| format!("{:.5}", k * p.radius)).collect();
+        println!("  folds along the path (kappa R): {}", list.join(", "));
+    }
+}
+
+fn demo(out: PathBuf) -> ExitCode {
+    let caps = [
+        ("full", 1.0),
+        ("edge", 0.9),
+        ("edge", 0.5),
+        ("bulk", 0.9),
+        ("bulk", 0.5),
+    ];
+    println!("snapcap demo: the source paper's cap R = 25 mm, h = 1 mm, theta = 0.8 rad, nu = 0.5 (shell model)");
+    println!("{:<6} {:>9} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8}", "config", "theta_a/θ", "kappa_c", "kappa_c R", "C", "κc/κc^full", "dbeta_out", "dbeta_in", "ms");
+    let mut results = Vec::new();
+    let mut kappa_full = None;
+    for (config, fraction) in caps {
+        let mut case = Case::default();
+        case.active.config = config.into();
+        case.active.fraction = (config != "full").then_some(fraction);
+        let params = case.shell_params();
+        let settings = default_settings(&params);
+        let run = match run_shell(params, &settings, &mut |_| {}) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        if config == "full" {
+            kappa_full = run.snap.as_ref().map(|s| s.kappa_c);
+        }
+        let r = ShellResult::new(&run, kappa_full);
+        println!(
+            "{:<6} {:>9.2} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8.2}",
+            config,
+            fraction,
+            fmt(r.kappa_c, 7),
+            fmt(r.kappa_c_r, 5),
+            fmt(r.prefactor, 4),
+            fmt(r.kappa_c_over_full, 4),
+            fmt(r.dbeta_out, 4),
+            fmt(r.dbeta_in, 4),
+            r.seconds * 1e3
+        );
+        if let Err(e) = std::fs::create_dir_all(&out)
+            .map_err(anyhow::Error::from)
+            .and_then(|_| write_path_csv(&run, &out.join(format!("demo_{config}_{fraction}_path.csv"))))
+            .and_then(|_| write_profile_csv(&run, &out.join(format!("demo_{config}_{fraction}_profile.csv"))))
+        {
+            eprintln!("error: writing results to {}: {e}", out.display());
+            return ExitCode::from(2);
+        }
+        results.push(r);
+    }
+    let json = out.join("demo_shell.jsonl");
+    let lines: Vec<String> = results.iter().map(|r| serde_json::to_string(r).expect("serialisable")).collect();
+    if let Err(e) = std::fs::write(&json, lines.join("\n") + "\n") {
+        eprintln!("error: writing {}: {e}", json.display());
+        return ExitCode::from(2);
+    }
+    println!("results: {} (JSON lines), *_path.csv and *_profile.csv", json.display());
+    ExitCode::SUCCESS
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Shell(a) => shell(a),
+        Command::Demo { out } => demo(out),
+    }
+}

@@ -1,1 +1,182 @@
+//! Derived figures of MODEL.md section 2, the machine-readable result (DESIGN.md), and
+//! the CSV records of a path and of meridian profiles.
 
+use serde::Serialize;
+use shell1d::ShellParams;
+
+use crate::shell::ShellRun;
+
+/// The figures every report carries.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Derived {
+    /// kappa_c R (dimensionless).
+    pub kappa_c_r: Option<f64>,
+    /// C = kappa_c R (1 + nu) sqrt(h/R) / theta (Pezzulla et al. 2018).
+    pub prefactor: Option<f64>,
+    /// theta / sqrt(h/R).
+    pub depth: f64,
+    /// theta_a / sqrt(h/R).
+    pub theta_a_over_sqrt_h_r: f64,
+    /// kappa_c / kappa_c^full of the same cap.
+    pub kappa_c_over_full: Option<f64>,
+}
+
+impl Derived {
+    pub fn new(p: &ShellParams, kappa_c: Option<f64>, kappa_c_full: Option<f64>) -> Self {
+        let s = (p.h / p.radius).sqrt();
+        Derived {
+            kappa_c_r: kappa_c.map(|k| k * p.radius),
+            prefactor: kappa_c.map(|k| k * p.radius * (1.0 + p.nu) * s / p.theta),
+            depth: p.theta / s,
+            theta_a_over_sqrt_h_r: p.theta_a_eff() / s,
+            kappa_c_over_full: match (kappa_c, kappa_c_full) {
+                (Some(k), Some(f)) => Some(k / f),
+                _ => None,
+            },
+        }
+    }
+}
+
+/// The JSON object of `snapcap shell --json` (DESIGN.md's contract).
+#[derive(Clone, Debug, Serialize)]
+pub struct ShellResult {
+    pub model: &'static str,
+    pub config: &'static str,
+    /// kappa_c (1/mm), null when there is no fold.
+    pub kappa_c: Option<f64>,
+    pub fold: bool,
+    #[serde(rename = "kappa_c_R")]
+    pub kappa_c_r: Option<f64>,
+    pub prefactor: Option<f64>,
+    pub depth: f64,
+    #[serde(rename = "theta_a_over_sqrt_h_R")]
+    pub theta_a_over_sqrt_h_r: f64,
+    /// kappa_c of the same cap fully active (1/mm).
+    pub kappa_c_full: Option<f64>,
+    pub kappa_c_over_full: Option<f64>,
+    /// At the fold (rad, rad, mm).
+    pub dbeta_out: Option<f64>,
+    pub dbeta_in: Option<f64>,
+    pub apex_deflection: Option<f64>,
+    /// Whether the fold was located by the augmented system (else: interpolated).
+    pub fold_located: Option<bool>,
+    pub outcome: String,
+    pub dofs: usize,
+    pub elements: usize,
+    pub path_points: usize,
+    pub folds: Vec<f64>,
+    pub seconds: f64,
+}
+
+impl ShellResult {
+    pub fn new(run: &ShellRun, kappa_c_full: Option<f64>) -> Self {
+        let p = &run.problem.model.params;
+        let kappa_c = run.snap.as_ref().map(|s| s.kappa_c);
+        let d = Derived::new(p, kappa_c, kappa_c_full);
+        ShellResult {
+            model: "shell",
+            config: p.config.name(),
+            kappa_c,
+            fold: kappa_c.is_some(),
+            kappa_c_r: d.kappa_c_r,
+            prefactor: d.prefactor,
+            depth: d.depth,
+            theta_a_over_sqrt_h_r: d.theta_a_over_sqrt_h_r,
+            kappa_c_full,
+            kappa_c_over_full: d.kappa_c_over_full,
+            dbeta_out: run.snap.as_ref().map(|s| s.observables.dbeta_out),
+            dbeta_in: run.snap.as_ref().and_then(|s| s.observables.dbeta_in),
+            apex_deflection: run.snap.as_ref().map(|s| s.observables.apex_deflection),
+            fold_located: run.snap.as_ref().map(|s| s.located),
+            outcome: run.outcome(),
+            dofs: run.problem.model.ndof(),
+            elements: run.problem.model.n_elements(),
+            path_points: run.path.points.len(),
+            folds: run.path.folds.iter().map(|f| f.lambda).collect(),
+            seconds: run.seconds,
+        }
+    }
+}
+
+/// One row of the path CSV.
+#[derive(Serialize)]
+struct PathRow {
+    s: f64,
+    kappa: f64,
+    #[serde(rename = "kappa_R")]
+    kappa_r: f64,
+    dbeta_out: f64,
+    dbeta_in: Option<f64>,
+    apex_deflection: f64,
+    membrane_energy: f64,
+    bending_energy: f64,
+    stable: bool,
+    negative_pivots: usize,
+    fold: bool,
+}
+
+/// Writes the path as CSV: arclength, kappa (1/mm), kappa R, dbeta_out, dbeta_in (rad),
+/// apex deflection (mm), energies (N mm), stability (no negative pivot), fold flag.
+pub fn write_path_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Result<()> {
+    let m = &run.problem.model;
+    let mut w = csv::Writer::from_path(path)?;
+    for q in &run.path.points {
+        let o = m.observe(&q.u);
+        let e = m.assemble(&q.u, q.lambda, shell1d::Assembly { residual: None, tangent: None, residual_kappa: None });
+        w.serialize(PathRow {
+            s: q.s,
+            kappa: q.lambda,
+            kappa_r: q.lambda * m.params.radius,
+            dbeta_out: o.dbeta_out,
+            dbeta_in: o.dbeta_in,
+            apex_deflection: o.apex_deflection,
+            membrane_energy: e.membrane,
+            bending_energy: e.bending,
+            stable: q.negative_pivots == 0,
+            negative_pivots: q.negative_pivots,
+            fold: q.is_fold,
+        })?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct ProfileRow {
+    state: &'static str,
+    kappa: f64,
+    #[serde(rename = "S")]
+    s: f64,
+    psi: f64,
+    r: f64,
+    z: f64,
+    phi: f64,
+    lambda: f64,
+}
+
+/// Writes the deformed meridian (r, z in mm; phi in rad; stretch) at the start and at the
+/// fold (8 points per element).
+pub fn write_profile_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Result<()> {
+    let m = &run.problem.model;
+    let mut w = csv::Writer::from_path(path)?;
+    let mut states = vec![("start", 0.0, run.path.points[0].u.clone())];
+    if let Some(s) = &run.snap {
+        states.push(("fold", s.kappa_c, s.u.clone()));
+    }
+    for (state, kappa, u) in states {
+        for p in m.meridian(&u, 8) {
+            w.serialize(ProfileRow {
+                state,
+                kappa,
+                s: p.s,
+                psi: p.s / m.params.radius,
+                r: p.r,
+                z: p.z,
+                phi: p.phi,
+                lambda: p.lambda,
+            })?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}

@@ -35,4 +35,4 @@ pub mod strains;
 
 pub use model::{Assembly, Energies, NodeDofs, ShellModel};
 pub use observe::{MeridianPoint, Observables};
-pub use params::{Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams};
+pub use params::{Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams, default_elements};

@@ -74,7 +74,8 @@ pub struct ShellModel {
     /// Node arc lengths (mm).
     pub nodes_s: Vec<f64>,
     pub node_dofs: Vec<NodeDofs>,
-    /// Index of the interface node, if any.
+    /// Index of the interface node, if any (its stretch is split unless
+    /// `params.continuous_stretch`).
     pub interface_node: Option<usize>,
     elements: Vec<Element>,
     ndof: usize,
@@ -114,7 +115,7 @@ impl ShellModel {
             .map(|i| {
                 if i == 0 {
                     NodeDofs::Pole { dr: next(1) }
-                } else if Some(i) == interface_node {
+                } else if Some(i) == interface_node && !params.continuous_stretch {
                     let f = next(5);
                     NodeDofs::Interface {
                         r: f,

@@ -1,7 +1,7 @@
 //! Observables of a state (MODEL.md section 2) and the physical admissibility check.
 
 use crate::hermite::hermite_basis;
-use crate::model::{NodeDofs, ShellModel};
+use crate::model::ShellModel;
 
 /// One sampled point of the deformed meridian.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,16 +70,12 @@ impl ShellModel {
         let first = m[0];
         let dbeta_in = self.interface_node.map(|i| {
             let s_i = self.nodes_s[i];
-            let NodeDofs::Interface { phi, .. } = self.node_dofs[i] else {
-                unreachable!()
-            };
-            // The meridian's unwrapped angle there fixes the branch of u[phi].
-            let p = m
+            let phi = m
                 .iter()
                 .find(|p| p.s == s_i)
                 .map(|p| p.phi)
-                .unwrap_or(u[phi]);
-            s_i / self.params.radius - unwrap(u[phi], p)
+                .expect("the interface is a node and nodes are sampled");
+            s_i / self.params.radius - phi
         });
         let h0 = self.params.radius * (1.0 - theta.cos());
         Observables {

@@ -50,6 +50,10 @@ pub struct ShellParams {
     pub grading: f64,
     /// Gauss points per element.
     pub gauss_points: usize,
+    /// Force a continuous stretch at the active/passive interface (an ordinary C1 node).
+    /// Wrong physics (MODEL.md section 8), kept to demonstrate the first-order convergence
+    /// it causes; the default `false` lets the stretch jump.
+    pub continuous_stretch: bool,
 }
 
 impl ShellParams {
@@ -69,6 +73,7 @@ impl ShellParams {
             elements: DEFAULT_ELEMENTS,
             grading: DEFAULT_GRADING,
             gauss_points: 4,
+            continuous_stretch: false,
         }
     }
 
@@ -196,9 +201,17 @@ impl ShellParams {
     }
 }
 
-/// Default number of elements: the mesh-convergence study (tests/shell_convergence.rs)
-/// puts its kappa_c error below 1e-6 relative on the reference cap.
-pub const DEFAULT_ELEMENTS: usize = 48;
+/// Default number of elements, by the cap's depth theta / sqrt(h/R) (the number of bending
+/// boundary-layer widths along the meridian): 8 per width, at least 24. On the reference
+/// cap (depth 4: 32 elements) the mesh-convergence study (tests/shell_convergence.rs) puts
+/// the kappa_c error below 1e-6 relative.
+pub fn default_elements(radius: f64, h: f64, theta: f64) -> usize {
+    let depth = theta / (h / radius).sqrt();
+    ((8.0 * depth).round() as usize).clamp(24, 400)
+}
+
+/// Default number of elements of the reference cap.
+pub const DEFAULT_ELEMENTS: usize = 32;
 /// Default grading strength.
 pub const DEFAULT_GRADING: f64 = 4.0;
 
