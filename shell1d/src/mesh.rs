@@ -53,12 +53,13 @@ pub fn graded_nodes(
         counts[imax] = target.max(2) as usize;
     }
     let mut nodes = vec![0.0];
-    for ((xs, cum), &n) in segs.iter().zip(&counts) {
+    for (((xs, cum), &n), w) in segs.iter().zip(&counts).zip(breaks.windows(2)) {
         let end = cum[FINE];
         let mut k = 0;
         for j in 1..=n {
             if j == n {
-                nodes.push(xs[FINE]);
+                // The segment's end exactly, so the interface is a node bit for bit.
+                nodes.push(w[1]);
                 break;
             }
             let target = end * j as f64 / n as f64;
@@ -75,6 +76,15 @@ pub fn graded_nodes(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn awkward_interfaces_are_nodes_exactly() {
+        for k in 1..200 {
+            let si = 45.25 * 0.85 * (1.0 - 0.005 * k as f64);
+            let nodes = graded_nodes(45.25 * 0.85, (45.25f64 * 0.5).sqrt(), 4.0, Some(si), 60);
+            assert!(nodes.contains(&si), "interface {si}");
+        }
+    }
 
     #[test]
     fn interface_is_a_node_and_grading_refines_the_edge() {
