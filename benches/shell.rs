@@ -1,1 +1,76 @@
-fn main() {}
+//! Criterion benchmarks of the shell model: kappa_c of the reference cap on the default
+//! mesh (the speed target), and its parts: one assembly of residual, tangent and
+//! R_kappa, one LDL^T factorisation, one solve.
+//!
+//!     cargo bench --bench shell
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use shell1d::{Assembly, Config, ShellModel, ShellParams};
+use snapcap::linalg::SkylineLdlt;
+use snapcap::shell::{default_settings, run_shell};
+use std::hint::black_box;
+
+fn bench_kappa_c(c: &mut Criterion) {
+    for (name, p) in [
+        ("kappa_c/full", ShellParams::reference_cap()),
+        ("kappa_c/edge_0.5", ShellParams::reference_cap().with_active(Config::Edge, 0.5)),
+    ] {
+        // Report the split once, from the path follower's own timers.
+        let mut s = default_settings(&p);
+        s.stop_at_first_fold = true;
+        let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
+        let t = &run.path.timings;
+        eprintln!(
+            "{name}: kappa_c = {:.10e}, {} points, {} factorisations, {} rejected steps; assembly {:.2} ms, factorisation {:.2} ms, solves {:.2} ms, fold location {:.2} ms (within), total {:.2} ms",
+            run.snap.as_ref().unwrap().kappa_c,
+            run.path.points.len(),
+            run.path.factorisations,
+            run.path.rejected_steps,
+            t.assembly * 1e3,
+            t.factorisation * 1e3,
+            t.solves * 1e3,
+            t.fold_location * 1e3,
+            t.total * 1e3
+        );
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let mut s = default_settings(&p);
+                s.stop_at_first_fold = true;
+                black_box(run_shell(p.clone(), &s, &mut |_| {}).unwrap().snap.unwrap().kappa_c)
+            })
+        });
+    }
+}
+
+fn bench_parts(c: &mut Criterion) {
+    let m = ShellModel::new(ShellParams::reference_cap()).unwrap();
+    let u = m.reference_state();
+    let n = m.ndof();
+    let mut r = vec![0.0; n];
+    let mut rk = vec![0.0; n];
+    let mut k = vec![0.0; m.tangent_pattern().len()];
+    c.bench_function("assembly/residual+tangent+R_kappa", |b| {
+        b.iter(|| {
+            m.assemble(&u, 0.05, Assembly { residual: Some(&mut r), tangent: Some(&mut k), residual_kappa: Some(&mut rk) });
+            black_box(&k);
+        })
+    });
+    let mut ldlt = SkylineLdlt::from_pattern(n, m.tangent_pattern());
+    c.bench_function("ldlt/load+factor", |b| {
+        b.iter(|| {
+            ldlt.load(&k);
+            ldlt.factor().unwrap();
+        })
+    });
+    let mut x = rk.clone();
+    c.bench_function("ldlt/solve", |b| {
+        b.iter(|| {
+            x.copy_from_slice(&rk);
+            ldlt.solve_in_place(&mut x);
+            black_box(&x);
+        })
+    });
+}
+
+criterion_group!(benches, bench_kappa_c, bench_parts);
+criterion_main!(benches);

@@ -20,6 +20,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Solve one cap with the 1D axisymmetric Koiter shell: kappa_c and the path.
+    #[command(allow_negative_numbers = true)]
     Shell(ShellArgs),
     /// The embedded default: the reference cap fully active, and its edge and bulk
     /// variants at theta_a/theta = 0.5 and 0.9, as a table (and results/ files).

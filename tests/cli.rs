@@ -1,0 +1,148 @@
+//! The command line as a user meets it: exit codes, messages naming the field and its
+//! allowed range, the JSON contract of DESIGN.md, the CSV outputs and the demo.
+
+use std::process::Command;
+
+fn snapcap(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_snapcap")).args(args).output().expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("snapcap-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn bad_flags_exit_2_naming_the_field_and_range() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--h", "0"], "cap.h", "h > 0"),
+        (&["--h", "-1"], "cap.h", "h > 0"),
+        (&["--R", "-3"], "cap.R", "R > 0"),
+        (&["--theta", "0"], "cap.theta", "0 < theta < pi"),
+        (&["--theta", "3.2"], "cap.theta", "0 < theta < pi"),
+        (&["--config", "edge", "--theta_a", "0.9"], "active.theta_a", "theta_a <= theta"),
+        (&["--config", "edge", "--theta_a", "0"], "active.theta_a", "0 < theta_a"),
+        (&["--config", "bulk", "--theta_a", "-0.1"], "active.theta_a", "0 < theta_a"),
+        (&["--nu", "0.7"], "material.nu", "-1 < nu <= 0.5"),
+        (&["--nu", "-1"], "material.nu", "-1 < nu <= 0.5"),
+        (&["--E_active", "0"], "material.E_active", "> 0"),
+        (&["--E_passive", "-1"], "material.E_passive", "> 0"),
+        (&["--config", "ring"], "active.config", "\"edge\", \"bulk\" or \"full\""),
+    ];
+    for (args, field, allowed) in cases {
+        let mut a = vec!["shell"];
+        a.extend_from_slice(args);
+        let (code, _, err) = snapcap(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(field) && err.contains(allowed), "{args:?}: {err}");
+    }
+    let (code, _, err) = snapcap(&["shell", "--h", "thick"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--h") && err.contains("thick"), "{err}");
+}
+
+#[test]
+fn bad_case_files_exit_2() {
+    let d = tmp("cases");
+    let unknown = d.join("unknown.toml");
+    std::fs::write(&unknown, "[cap]\nR = 25.0\nthickness = 1.0\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", unknown.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown field") && err.contains("thickness"), "{err}");
+    let malformed = d.join("malformed.toml");
+    std::fs::write(&malformed, "[cap\nR = 25.0\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", malformed.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("malformed.toml") && err.contains("line 1"), "{err}");
+    let wrong_type = d.join("type.toml");
+    std::fs::write(&wrong_type, "[cap]\nh = \"thin\"\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", wrong_type.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    let bad_range = d.join("range.toml");
+    std::fs::write(&bad_range, "[active]\nconfig = \"edge\"\nfraction = 1.5\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", bad_range.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("active.fraction"), "{err}");
+    let (code, _, err) = snapcap(&["shell", d.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("missing.toml"), "{err}");
+}
+
+#[test]
+fn json_contract_and_outputs() {
+    let d = tmp("json");
+    let case = d.join("edge.toml");
+    std::fs::write(
+        &case,
+        "[cap]\nR = 25.0\nh = 1.0\ntheta = 0.8\n[active]\nconfig = \"edge\"\nfraction = 0.5\n[material]\nnu = 0.5\nE_active = 1.0\nE_passive = 1.0\n",
+    )
+    .unwrap();
+    let path = d.join("path.csv");
+    let profile = d.join("profile.csv");
+    let (code, out, err) = snapcap(&[
+        "shell",
+        case.to_str().unwrap(),
+        "--json",
+        "--path",
+        path.to_str().unwrap(),
+        "--profile",
+        profile.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).expect("one JSON object on stdout");
+    for key in ["model", "kappa_c", "fold", "kappa_c_R", "prefactor", "depth", "dbeta_out", "dbeta_in", "dofs", "seconds"] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["model"], "shell");
+    assert_eq!(v["fold"], true);
+    let kc = v["kappa_c"].as_f64().unwrap();
+    let lib = snapcap::shell::kappa_c(shell1d::ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5))
+        .unwrap()
+        .unwrap();
+    assert!((kc - lib).abs() < 1e-9 * lib);
+    assert!((v["kappa_c_R"].as_f64().unwrap() - 25.0 * kc).abs() < 1e-12);
+    assert!((v["depth"].as_f64().unwrap() - 4.0).abs() < 1e-12);
+    assert!(v["kappa_c_over_full"].as_f64().unwrap() < 1.0);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(header, "s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold");
+    assert!(csv.lines().count() > 10);
+    assert!(csv.lines().any(|l| l.ends_with(",true")), "the fold is marked in the path");
+    let prof = std::fs::read_to_string(&profile).unwrap();
+    assert!(prof.lines().any(|l| l.starts_with("start,")) && prof.lines().any(|l| l.starts_with("fold,")));
+}
+
+#[test]
+fn a_cap_without_fold_is_a_success_with_fold_false() {
+    let (code, out, err) = snapcap(&["shell", "--config", "edge", "--fraction", "0.3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["fold"], false);
+    assert!(v["kappa_c"].is_null());
+    assert!(v["outcome"].as_str().unwrap().starts_with("no fold"));
+    let (code, out, _) = snapcap(&["shell", "--config", "edge", "--fraction", "0.3"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("no fold: the cap everts smoothly"), "{out}");
+}
+
+#[test]
+fn demo_runs_and_writes_results() {
+    let d = tmp("demo");
+    let (code, out, err) = snapcap(&["demo", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for config in ["full", "edge", "bulk"] {
+        assert!(out.lines().any(|l| l.starts_with(config)), "{out}");
+    }
+    let jsonl = std::fs::read_to_string(d.join("demo_shell.jsonl")).unwrap();
+    assert_eq!(jsonl.lines().count(), 5);
+    for line in jsonl.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v["fold"], true);
+    }
+}
