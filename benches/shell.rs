@@ -13,7 +13,10 @@ use std::hint::black_box;
 fn bench_kappa_c(c: &mut Criterion) {
     for (name, p) in [
         ("kappa_c/full", ShellParams::reference_cap()),
-        ("kappa_c/edge_0.5", ShellParams::reference_cap().with_active(Config::Edge, 0.5)),
+        (
+            "kappa_c/edge_0.5",
+            ShellParams::reference_cap().with_active(Config::Edge, 0.5),
+        ),
     ] {
         // Report the split once, from the path follower's own timers.
         let mut s = default_settings(&p);
@@ -36,7 +39,13 @@ fn bench_kappa_c(c: &mut Criterion) {
             b.iter(|| {
                 let mut s = default_settings(&p);
                 s.stop_at_first_fold = true;
-                black_box(run_shell(p.clone(), &s, &mut |_| {}).unwrap().snap.unwrap().kappa_c)
+                black_box(
+                    run_shell(p.clone(), &s, &mut |_| {})
+                        .unwrap()
+                        .snap
+                        .unwrap()
+                        .kappa_c,
+                )
             })
         });
     }
@@ -51,7 +60,15 @@ fn bench_parts(c: &mut Criterion) {
     let mut k = vec![0.0; m.tangent_pattern().len()];
     c.bench_function("assembly/residual+tangent+R_kappa", |b| {
         b.iter(|| {
-            m.assemble(&u, 0.05, Assembly { residual: Some(&mut r), tangent: Some(&mut k), residual_kappa: Some(&mut rk) });
+            m.assemble(
+                &u,
+                0.05,
+                Assembly {
+                    residual: Some(&mut r),
+                    tangent: Some(&mut k),
+                    residual_kappa: Some(&mut rk),
+                },
+            );
             black_box(&k);
         })
     });

@@ -10,7 +10,13 @@ fn snap(p: ShellParams) -> Option<(f64, f64, f64)> {
     let mut s = default_settings(&p);
     s.stop_at_first_fold = true;
     let run = run_shell(p, &s, &mut |_| {}).ok()?;
-    run.snap.map(|s| (s.kappa_c, s.observables.dbeta_out, s.observables.dbeta_in.unwrap_or(f64::NAN)))
+    run.snap.map(|s| {
+        (
+            s.kappa_c,
+            s.observables.dbeta_out,
+            s.observables.dbeta_in.unwrap_or(f64::NAN),
+        )
+    })
 }
 
 fn cap(radius: f64, h: f64, theta: f64, nu: f64) -> ShellParams {
@@ -29,8 +35,15 @@ fn main() {
         let base = cap(radius, h, theta, 0.5);
         let sq = (h / radius).sqrt();
         let full = snap(base.clone()).expect("full cap snaps").0;
-        println!("\ncap R = {radius}, h = {h}, theta = {theta}: depth {:.3}, kappa_c^full R = {:.6}", theta / sq, full * radius);
-        println!("{:>8} {:>10} | {:>10} {:>10} {:>10} | {:>10} {:>10}", "ta/theta", "ta/sqrt", "edge", "dbeta_out", "dbeta_in", "bulk", "dbeta_out");
+        println!(
+            "\ncap R = {radius}, h = {h}, theta = {theta}: depth {:.3}, kappa_c^full R = {:.6}",
+            theta / sq,
+            full * radius
+        );
+        println!(
+            "{:>8} {:>10} | {:>10} {:>10} {:>10} | {:>10} {:>10}",
+            "ta/theta", "ta/sqrt", "edge", "dbeta_out", "dbeta_in", "bulk", "dbeta_out"
+        );
         for k in 0..=14 {
             let f = 0.3 + 0.05 * k as f64;
             let e = snap(base.clone().with_active(Config::Edge, f));
@@ -50,7 +63,10 @@ fn main() {
         }
     }
     println!("\nprefactor C = kappa_c R (1+nu) sqrt(h/R) / theta, fully active caps");
-    println!("{:>7} {:>5} {:>5} {:>5} {:>7} {:>7} {:>10} {:>8}", "R", "h", "theta", "nu", "h/R", "depth", "kappa_c R", "C");
+    println!(
+        "{:>7} {:>5} {:>5} {:>5} {:>7} {:>7} {:>10} {:>8}",
+        "R", "h", "theta", "nu", "h/R", "depth", "kappa_c R", "C"
+    );
     for (radius, h, theta, nu) in [
         (25.0, 1.0, 0.8, 0.5),
         (9.65, 1.3, 1.14, 0.5),
@@ -70,7 +86,11 @@ fn main() {
                 kc * radius,
                 kc * radius * (1.0 + nu) * sq / theta
             ),
-            None => println!("{radius:>7} {h:>5} {theta:>5} {nu:>5} {:>7.4} {:>7.3}    no fold", h / radius, theta / sq),
+            None => println!(
+                "{radius:>7} {h:>5} {theta:>5} {nu:>5} {:>7.4} {:>7.3}    no fold",
+                h / radius,
+                theta / sq
+            ),
         }
     }
 }

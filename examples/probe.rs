@@ -14,7 +14,10 @@ fn main() {
     let mut p = ShellParams::reference_cap().with_active(cfg, frac);
     p.elements = ne;
     p.continuous_stretch = std::env::var("CONT").is_ok();
-    p.grading = std::env::var("GRAD").ok().and_then(|v| v.parse().ok()).unwrap_or(p.grading);
+    p.grading = std::env::var("GRAD")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(p.grading);
     let mut s = default_settings(&p);
     s.ds_max = dsmax;
     s.target_newton = tn;
@@ -39,6 +42,9 @@ fn main() {
         run.path.timings
     );
     if let Some(s) = &run.snap {
-        println!("{:.12e} {:.10} {:?}", s.kappa_c, s.observables.dbeta_out, s.observables.dbeta_in);
+        println!(
+            "{:.12e} {:.10} {:?}",
+            s.kappa_c, s.observables.dbeta_out, s.observables.dbeta_in
+        );
     }
 }

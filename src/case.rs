@@ -271,7 +271,9 @@ impl Case {
                 } else {
                     Err(invalid(
                         "active.theta_a",
-                        format!("{ta} is out of range: allowed 0 < theta_a <= theta = {theta} (rad)"),
+                        format!(
+                            "{ta} is out of range: allowed 0 < theta_a <= theta = {theta} (rad)"
+                        ),
                     ))
                 }
             }
@@ -300,28 +302,46 @@ impl Case {
             if v > 0.0 && v.is_finite() {
                 Ok(())
             } else {
-                Err(invalid(field, format!("{v} is out of range: allowed {} > 0 ({unit})", field.rsplit('.').next().unwrap())))
+                Err(invalid(
+                    field,
+                    format!(
+                        "{v} is out of range: allowed {} > 0 ({unit})",
+                        field.rsplit('.').next().unwrap()
+                    ),
+                ))
             }
         };
         pos("cap.R", c.radius, "mm")?;
         pos("cap.h", c.h, "mm")?;
         if c.h >= c.radius {
-            return Err(invalid("cap.h", format!("{} is out of range: allowed h < R = {} (mm)", c.h, c.radius)));
+            return Err(invalid(
+                "cap.h",
+                format!("{} is out of range: allowed h < R = {} (mm)", c.h, c.radius),
+            ));
         }
         if !(c.theta > 0.0 && c.theta < std::f64::consts::PI) {
-            return Err(invalid("cap.theta", format!("{} is out of range: allowed 0 < theta < pi (rad)", c.theta)));
+            return Err(invalid(
+                "cap.theta",
+                format!("{} is out of range: allowed 0 < theta < pi (rad)", c.theta),
+            ));
         }
         self.theta_a()?;
         let m = &self.material;
         if !(m.nu > -1.0 && m.nu <= 0.5) {
-            return Err(invalid("material.nu", format!("{} is out of range: allowed -1 < nu <= 0.5", m.nu)));
+            return Err(invalid(
+                "material.nu",
+                format!("{} is out of range: allowed -1 < nu <= 0.5", m.nu),
+            ));
         }
         pos("material.E_active", m.e_active, "MPa")?;
         pos("material.E_passive", m.e_passive, "MPa")?;
-        if let Some(p) = &self.active.profile {
-            if p.psi.len() != p.factor.len() || p.psi.is_empty() {
-                return Err(invalid("active.profile", "psi and factor must be non-empty and of equal length"));
-            }
+        if let Some(p) = &self.active.profile
+            && (p.psi.len() != p.factor.len() || p.psi.is_empty())
+        {
+            return Err(invalid(
+                "active.profile",
+                "psi and factor must be non-empty and of equal length",
+            ));
         }
         match self.stimulus.kind.as_str() {
             "gradient" | "bilayer" => {}
@@ -332,12 +352,18 @@ impl Case {
                 ));
             }
         }
-        if let Some(f) = self.stimulus.outer_fraction {
-            if !(f > 0.0 && f < 1.0) {
-                return Err(invalid("stimulus.outer_fraction", format!("{f} is out of range: allowed 0 < outer_fraction < 1")));
-            }
+        if let Some(f) = self.stimulus.outer_fraction
+            && !(f > 0.0 && f < 1.0)
+        {
+            return Err(invalid(
+                "stimulus.outer_fraction",
+                format!("{f} is out of range: allowed 0 < outer_fraction < 1"),
+            ));
         }
-        for (field, v) in [("stimulus.E_outer", self.stimulus.e_outer), ("stimulus.E_inner", self.stimulus.e_inner)] {
+        for (field, v) in [
+            ("stimulus.E_outer", self.stimulus.e_outer),
+            ("stimulus.E_inner", self.stimulus.e_inner),
+        ] {
             if let Some(v) = v {
                 pos(field, v, "MPa")?;
             }
@@ -345,23 +371,29 @@ impl Case {
         match self.solid.mesher.as_str() {
             "builtin" | "gmsh" => {}
             other => {
-                return Err(invalid("solid.mesher", format!("\"{other}\" is not allowed: use \"builtin\" or \"gmsh\"")));
+                return Err(invalid(
+                    "solid.mesher",
+                    format!("\"{other}\" is not allowed: use \"builtin\" or \"gmsh\""),
+                ));
             }
         }
-        if !(self.path.kappa_max_r > 0.0) {
-            return Err(invalid("path.kappa_max_R", format!("{} is out of range: allowed > 0", self.path.kappa_max_r)));
+        if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
+            return Err(invalid(
+                "path.kappa_max_R",
+                format!("{} is out of range: allowed > 0", self.path.kappa_max_r),
+            ));
         }
         if self.path.max_steps == 0 {
             return Err(invalid("path.max_steps", "0 is out of range: allowed >= 1"));
         }
-        self.shell_params()
-            .validate()
-            .map_err(|e| match e {
-                shell1d::ParamError::OutOfRange { field, value, allowed } => {
-                    invalid(field, format!("{value} is out of range: allowed {allowed}"))
-                }
-                shell1d::ParamError::Profile(m) => invalid("active.profile", m),
-            })
+        self.shell_params().validate().map_err(|e| match e {
+            shell1d::ParamError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => invalid(field, format!("{value} is out of range: allowed {allowed}")),
+            shell1d::ParamError::Profile(m) => invalid("active.profile", m),
+        })
     }
 
     /// The shell model's parameters (call after [`Case::validate`]).
@@ -376,15 +408,16 @@ impl Case {
             nu: self.material.nu,
             e_active: self.material.e_active,
             e_passive: self.material.e_passive,
-            profile: self
-                .active
-                .profile
-                .as_ref()
-                .map(|p| p.psi.iter().copied().zip(p.factor.iter().copied()).collect()),
-            elements: self
-                .shell
-                .elements
-                .unwrap_or_else(|| shell1d::default_elements(self.cap.radius, self.cap.h, self.cap.theta)),
+            profile: self.active.profile.as_ref().map(|p| {
+                p.psi
+                    .iter()
+                    .copied()
+                    .zip(p.factor.iter().copied())
+                    .collect()
+            }),
+            elements: self.shell.elements.unwrap_or_else(|| {
+                shell1d::default_elements(self.cap.radius, self.cap.h, self.cap.theta)
+            }),
             grading: self.shell.grading,
             gauss_points: self.shell.gauss_points,
             continuous_stretch: false,
@@ -410,8 +443,14 @@ mod tests {
             ("[cap]\nh = -1.0", "cap.h"),
             ("[cap]\nR = 0.0", "cap.R"),
             ("[cap]\ntheta = 3.5", "cap.theta"),
-            ("[active]\nconfig = \"edge\"\ntheta_a = 0.9", "active.theta_a"),
-            ("[active]\nconfig = \"edge\"\ntheta_a = 0.0", "active.theta_a"),
+            (
+                "[active]\nconfig = \"edge\"\ntheta_a = 0.9",
+                "active.theta_a",
+            ),
+            (
+                "[active]\nconfig = \"edge\"\ntheta_a = 0.0",
+                "active.theta_a",
+            ),
             ("[active]\nconfig = \"rim\"", "active.config"),
             ("[material]\nnu = 0.6", "material.nu"),
             ("[material]\nE_active = 0.0", "material.E_active"),
@@ -421,7 +460,9 @@ mod tests {
             let e = Case::from_toml(text, "t").unwrap_err().to_string();
             assert!(e.starts_with(field), "{text}: {e}");
         }
-        let e = Case::from_toml("[cap]\nradius = 3.0", "t").unwrap_err().to_string();
+        let e = Case::from_toml("[cap]\nradius = 3.0", "t")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("unknown field") && e.contains("radius"), "{e}");
         let e = Case::from_toml("[cap\nR = 3", "t").unwrap_err().to_string();
         assert!(e.contains("not valid"), "{e}");

@@ -4,6 +4,9 @@
 //! its linear algebra ([`linalg`]), case files ([`case`]), the shell driver ([`shell`]),
 //! reports ([`report`]) and the CLI.
 
+// Index loops mirror the index notation of the algorithms they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub mod case;
 pub mod continuation;
 pub mod linalg;

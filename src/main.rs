@@ -11,7 +11,11 @@ use snapcap::report::{ShellResult, write_path_csv, write_profile_csv};
 use snapcap::shell::{default_settings, fully_active, run_shell};
 
 #[derive(Parser)]
-#[command(name = "snapcap", version, about = "When does a spherical cap snap under a localized curvature stimulus?")]
+#[command(
+    name = "snapcap",
+    version,
+    about = "When does a spherical cap snap under a localized curvature stimulus?"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -21,7 +25,7 @@ struct Cli {
 enum Command {
     /// Solve one cap with the 1D axisymmetric Koiter shell: kappa_c and the path.
     #[command(allow_negative_numbers = true)]
-    Shell(ShellArgs),
+    Shell(Box<ShellArgs>),
     /// The embedded default: the reference cap fully active, and its edge and bulk
     /// variants at theta_a/theta = 0.5 and 0.9, as a table (and results/ files).
     Demo {
@@ -175,7 +179,11 @@ fn shell(args: ShellArgs) -> ExitCode {
     let pb = spinner(true);
     let radius = params.radius;
     let run = match run_shell(params.clone(), &settings, &mut |q| {
-        pb.set_message(format!("shell: kappa R = {:.4}, s = {:.3}", q.lambda * radius, q.s));
+        pb.set_message(format!(
+            "shell: kappa R = {:.4}, s = {:.3}",
+            q.lambda * radius,
+            q.s
+        ));
         pb.tick();
     }) {
         Ok(r) => r,
@@ -191,20 +199,22 @@ fn shell(args: ShellArgs) -> ExitCode {
         let p = fully_active(&params);
         let mut s = default_settings(&p);
         s.stop_at_first_fold = true;
-        run_shell(p, &s, &mut |_| {}).ok().and_then(|r| r.snap.map(|s| s.kappa_c))
+        run_shell(p, &s, &mut |_| {})
+            .ok()
+            .and_then(|r| r.snap.map(|s| s.kappa_c))
     };
     let result = ShellResult::new(&run, kappa_full);
-    if let Some(p) = &args.path {
-        if let Err(e) = write_path_csv(&run, p) {
-            eprintln!("error: writing {}: {e}", p.display());
-            return ExitCode::from(2);
-        }
+    if let Some(p) = &args.path
+        && let Err(e) = write_path_csv(&run, p)
+    {
+        eprintln!("error: writing {}: {e}", p.display());
+        return ExitCode::from(2);
     }
-    if let Some(p) = &args.profile {
-        if let Err(e) = write_profile_csv(&run, p) {
-            eprintln!("error: writing {}: {e}", p.display());
-            return ExitCode::from(2);
-        }
+    if let Some(p) = &args.profile
+        && let Err(e) = write_profile_csv(&run, p)
+    {
+        eprintln!("error: writing {}: {e}", p.display());
+        return ExitCode::from(2);
     }
     if args.json {
         println!("{}", serde_json::to_string(&result).expect("serialisable"));
@@ -219,7 +229,8 @@ fn shell(args: ShellArgs) -> ExitCode {
 }
 
 fn fmt(v: Option<f64>, prec: usize) -> String {
-    v.map(|x| format!("{x:.prec$}")).unwrap_or_else(|| "-".into())
+    v.map(|x| format!("{x:.prec$}"))
+        .unwrap_or_else(|| "-".into())
 }
 
 fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
@@ -236,19 +247,35 @@ fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
         p.e_active,
         p.e_passive
     );
-    println!("       {} elements, {} unknowns, {} path points, {:.1} ms", r.elements, r.dofs, r.path_points, r.seconds * 1e3);
+    println!(
+        "       {} elements, {} unknowns, {} path points, {:.1} ms",
+        r.elements,
+        r.dofs,
+        r.path_points,
+        r.seconds * 1e3
+    );
     println!("{}", r.outcome);
     println!("  kappa_c              {} 1/mm", fmt(r.kappa_c, 8));
     println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
-    println!("  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)", fmt(r.prefactor, 5));
-    println!("  depth                {:.4}   (theta / sqrt(h/R))", r.depth);
+    println!(
+        "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",
+        fmt(r.prefactor, 5)
+    );
+    println!(
+        "  depth                {:.4}   (theta / sqrt(h/R))",
+        r.depth
+    );
     println!("  theta_a/sqrt(h/R)    {:.4}", r.theta_a_over_sqrt_h_r);
     println!("  kappa_c/kappa_c^full {}", fmt(r.kappa_c_over_full, 5));
     println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
     println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
     println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
     if r.folds.len() > 1 {
-        let list: Vec<String> = r.folds.iter().map(|k| format!("{:.5}", k * p.radius)).collect();
+        let list: Vec<String> = r
+            .folds
+            .iter()
+            .map(|k| format!("{:.5}", k * p.radius))
+            .collect();
         println!("  folds along the path (kappa R): {}", list.join(", "));
     }
 }
@@ -261,8 +288,21 @@ fn demo(out: PathBuf) -> ExitCode {
         ("bulk", 0.9),
         ("bulk", 0.5),
     ];
-    println!("snapcap demo: the source paper's cap R = 25 mm, h = 1 mm, theta = 0.8 rad, nu = 0.5 (shell model)");
-    println!("{:<6} {:>9} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8}", "config", "theta_a/θ", "kappa_c", "kappa_c R", "C", "κc/κc^full", "dbeta_out", "dbeta_in", "ms");
+    println!(
+        "snapcap demo: the source paper's cap R = 25 mm, h = 1 mm, theta = 0.8 rad, nu = 0.5 (shell model)"
+    );
+    println!(
+        "{:<6} {:>9} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8}",
+        "config",
+        "theta_a/θ",
+        "kappa_c",
+        "kappa_c R",
+        "C",
+        "κc/κc^full",
+        "dbeta_out",
+        "dbeta_in",
+        "ms"
+    );
     let mut results = Vec::new();
     let mut kappa_full = None;
     for (config, fraction) in caps {
@@ -296,8 +336,18 @@ fn demo(out: PathBuf) -> ExitCode {
         );
         if let Err(e) = std::fs::create_dir_all(&out)
             .map_err(anyhow::Error::from)
-            .and_then(|_| write_path_csv(&run, &out.join(format!("demo_{config}_{fraction}_path.csv"))))
-            .and_then(|_| write_profile_csv(&run, &out.join(format!("demo_{config}_{fraction}_profile.csv"))))
+            .and_then(|_| {
+                write_path_csv(
+                    &run,
+                    &out.join(format!("demo_{config}_{fraction}_path.csv")),
+                )
+            })
+            .and_then(|_| {
+                write_profile_csv(
+                    &run,
+                    &out.join(format!("demo_{config}_{fraction}_profile.csv")),
+                )
+            })
         {
             eprintln!("error: writing results to {}: {e}", out.display());
             return ExitCode::from(2);
@@ -305,19 +355,25 @@ fn demo(out: PathBuf) -> ExitCode {
         results.push(r);
     }
     let json = out.join("demo_shell.jsonl");
-    let lines: Vec<String> = results.iter().map(|r| serde_json::to_string(r).expect("serialisable")).collect();
+    let lines: Vec<String> = results
+        .iter()
+        .map(|r| serde_json::to_string(r).expect("serialisable"))
+        .collect();
     if let Err(e) = std::fs::write(&json, lines.join("\n") + "\n") {
         eprintln!("error: writing {}: {e}", json.display());
         return ExitCode::from(2);
     }
-    println!("results: {} (JSON lines), *_path.csv and *_profile.csv", json.display());
+    println!(
+        "results: {} (JSON lines), *_path.csv and *_profile.csv",
+        json.display()
+    );
     ExitCode::SUCCESS
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Shell(a) => shell(a),
+        Command::Shell(a) => shell(*a),
         Command::Demo { out } => demo(out),
     }
 }

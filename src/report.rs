@@ -122,7 +122,15 @@ pub fn write_path_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Result<
     let mut w = csv::Writer::from_path(path)?;
     for q in &run.path.points {
         let o = m.observe(&q.u);
-        let e = m.assemble(&q.u, q.lambda, shell1d::Assembly { residual: None, tangent: None, residual_kappa: None });
+        let e = m.assemble(
+            &q.u,
+            q.lambda,
+            shell1d::Assembly {
+                residual: None,
+                tangent: None,
+                residual_kappa: None,
+            },
+        );
         w.serialize(PathRow {
             s: q.s,
             kappa: q.lambda,

@@ -4,7 +4,10 @@
 use std::process::Command;
 
 fn snapcap(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_snapcap")).args(args).output().expect("runs");
+    let out = Command::new(env!("CARGO_BIN_EXE_snapcap"))
+        .args(args)
+        .output()
+        .expect("runs");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -26,21 +29,40 @@ fn bad_flags_exit_2_naming_the_field_and_range() {
         (&["--R", "-3"], "cap.R", "R > 0"),
         (&["--theta", "0"], "cap.theta", "0 < theta < pi"),
         (&["--theta", "3.2"], "cap.theta", "0 < theta < pi"),
-        (&["--config", "edge", "--theta_a", "0.9"], "active.theta_a", "theta_a <= theta"),
-        (&["--config", "edge", "--theta_a", "0"], "active.theta_a", "0 < theta_a"),
-        (&["--config", "bulk", "--theta_a", "-0.1"], "active.theta_a", "0 < theta_a"),
+        (
+            &["--config", "edge", "--theta_a", "0.9"],
+            "active.theta_a",
+            "theta_a <= theta",
+        ),
+        (
+            &["--config", "edge", "--theta_a", "0"],
+            "active.theta_a",
+            "0 < theta_a",
+        ),
+        (
+            &["--config", "bulk", "--theta_a", "-0.1"],
+            "active.theta_a",
+            "0 < theta_a",
+        ),
         (&["--nu", "0.7"], "material.nu", "-1 < nu <= 0.5"),
         (&["--nu", "-1"], "material.nu", "-1 < nu <= 0.5"),
         (&["--E_active", "0"], "material.E_active", "> 0"),
         (&["--E_passive", "-1"], "material.E_passive", "> 0"),
-        (&["--config", "ring"], "active.config", "\"edge\", \"bulk\" or \"full\""),
+        (
+            &["--config", "ring"],
+            "active.config",
+            "\"edge\", \"bulk\" or \"full\"",
+        ),
     ];
     for (args, field, allowed) in cases {
         let mut a = vec!["shell"];
         a.extend_from_slice(args);
         let (code, _, err) = snapcap(&a);
         assert_eq!(code, 2, "{args:?}: {err}");
-        assert!(err.contains(field) && err.contains(allowed), "{args:?}: {err}");
+        assert!(
+            err.contains(field) && err.contains(allowed),
+            "{args:?}: {err}"
+        );
     }
     let (code, _, err) = snapcap(&["shell", "--h", "thick"]);
     assert_eq!(code, 2, "{err}");
@@ -54,12 +76,18 @@ fn bad_case_files_exit_2() {
     std::fs::write(&unknown, "[cap]\nR = 25.0\nthickness = 1.0\n").unwrap();
     let (code, _, err) = snapcap(&["shell", unknown.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("unknown field") && err.contains("thickness"), "{err}");
+    assert!(
+        err.contains("unknown field") && err.contains("thickness"),
+        "{err}"
+    );
     let malformed = d.join("malformed.toml");
     std::fs::write(&malformed, "[cap\nR = 25.0\n").unwrap();
     let (code, _, err) = snapcap(&["shell", malformed.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("malformed.toml") && err.contains("line 1"), "{err}");
+    assert!(
+        err.contains("malformed.toml") && err.contains("line 1"),
+        "{err}"
+    );
     let wrong_type = d.join("type.toml");
     std::fs::write(&wrong_type, "[cap]\nh = \"thin\"\n").unwrap();
     let (code, _, err) = snapcap(&["shell", wrong_type.to_str().unwrap()]);
@@ -96,26 +124,48 @@ fn json_contract_and_outputs() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).expect("one JSON object on stdout");
-    for key in ["model", "kappa_c", "fold", "kappa_c_R", "prefactor", "depth", "dbeta_out", "dbeta_in", "dofs", "seconds"] {
+    for key in [
+        "model",
+        "kappa_c",
+        "fold",
+        "kappa_c_R",
+        "prefactor",
+        "depth",
+        "dbeta_out",
+        "dbeta_in",
+        "dofs",
+        "seconds",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}: {v}");
     }
     assert_eq!(v["model"], "shell");
     assert_eq!(v["fold"], true);
     let kc = v["kappa_c"].as_f64().unwrap();
-    let lib = snapcap::shell::kappa_c(shell1d::ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5))
-        .unwrap()
-        .unwrap();
+    let lib = snapcap::shell::kappa_c(
+        shell1d::ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5),
+    )
+    .unwrap()
+    .unwrap();
     assert!((kc - lib).abs() < 1e-9 * lib);
     assert!((v["kappa_c_R"].as_f64().unwrap() - 25.0 * kc).abs() < 1e-12);
     assert!((v["depth"].as_f64().unwrap() - 4.0).abs() < 1e-12);
     assert!(v["kappa_c_over_full"].as_f64().unwrap() < 1.0);
     let csv = std::fs::read_to_string(&path).unwrap();
     let header = csv.lines().next().unwrap();
-    assert_eq!(header, "s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold");
+    assert_eq!(
+        header,
+        "s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold"
+    );
     assert!(csv.lines().count() > 10);
-    assert!(csv.lines().any(|l| l.ends_with(",true")), "the fold is marked in the path");
+    assert!(
+        csv.lines().any(|l| l.ends_with(",true")),
+        "the fold is marked in the path"
+    );
     let prof = std::fs::read_to_string(&profile).unwrap();
-    assert!(prof.lines().any(|l| l.starts_with("start,")) && prof.lines().any(|l| l.starts_with("fold,")));
+    assert!(
+        prof.lines().any(|l| l.starts_with("start,"))
+            && prof.lines().any(|l| l.starts_with("fold,"))
+    );
 }
 
 #[test]

@@ -23,14 +23,22 @@ fn fold(config: Config, fraction: f64, elements: usize, continuous: bool) -> (f6
     let run = run_shell(p, &s, &mut |_| {}).unwrap();
     let snap = run.snap.expect("the reference cap snaps");
     assert!(snap.located, "the fold must be located, not interpolated");
-    (snap.kappa_c, snap.observables.dbeta_in.unwrap_or(snap.observables.dbeta_out))
+    (
+        snap.kappa_c,
+        snap.observables
+            .dbeta_in
+            .unwrap_or(snap.observables.dbeta_out),
+    )
 }
 
 /// Observed orders log2(|e_N| / |e_2N|) against the finest mesh, and the values.
 fn study(config: Config, fraction: f64, continuous: bool) -> (Vec<f64>, Vec<f64>, Vec<(f64, f64)>) {
     let meshes = [8, 16, 32, 64, 128];
     let reference = fold(config, fraction, 256, continuous);
-    let vals: Vec<(f64, f64)> = meshes.iter().map(|&n| fold(config, fraction, n, continuous)).collect();
+    let vals: Vec<(f64, f64)> = meshes
+        .iter()
+        .map(|&n| fold(config, fraction, n, continuous))
+        .collect();
     let order = |f: fn(&(f64, f64)) -> f64| -> Vec<f64> {
         vals.windows(2)
             .map(|w| ((f(&w[0]) - f(&reference)).abs() / (f(&w[1]) - f(&reference)).abs()).log2())
@@ -38,7 +46,10 @@ fn study(config: Config, fraction: f64, continuous: bool) -> (Vec<f64>, Vec<f64>
     };
     let ok = order(|v| v.0);
     let ob = order(|v| v.1);
-    println!("{config:?} {fraction} continuous={continuous}: reference kappa_c = {:.12e}, angle = {:.10}", reference.0, reference.1);
+    println!(
+        "{config:?} {fraction} continuous={continuous}: reference kappa_c = {:.12e}, angle = {:.10}",
+        reference.0, reference.1
+    );
     for (k, (n, v)) in meshes.iter().zip(&vals).enumerate() {
         println!(
             "  N = {n:4}: kappa_c = {:.12e} (rel. err {:.2e}), angle = {:.10} (err {:.2e}){}",
@@ -46,7 +57,11 @@ fn study(config: Config, fraction: f64, continuous: bool) -> (Vec<f64>, Vec<f64>
             (v.0 - reference.0).abs() / reference.0,
             v.1,
             (v.1 - reference.1).abs(),
-            if k > 0 { format!(", orders {:.2} / {:.2}", ok[k - 1], ob[k - 1]) } else { String::new() }
+            if k > 0 {
+                format!(", orders {:.2} / {:.2}", ok[k - 1], ob[k - 1])
+            } else {
+                String::new()
+            }
         );
     }
     let mut all = vals.clone();
@@ -73,7 +88,11 @@ fn edge_and_bulk_keep_the_order_with_the_split_stretch() {
         let rel = (vals[2].0 - vals[5].0).abs() / vals[5].0;
         assert!(rel < 1e-5, "{config:?}: default-mesh error {rel:e}");
         // dbeta_in converges as fast; its errors fall below 1e-8 rad at N = 64.
-        assert!((vals[3].1 - vals[5].1).abs() < 1e-7, "{config:?}: dbeta_in at N=64 off by {:e}", (vals[3].1 - vals[5].1).abs());
+        assert!(
+            (vals[3].1 - vals[5].1).abs() < 1e-7,
+            "{config:?}: dbeta_in at N=64 off by {:e}",
+            (vals[3].1 - vals[5].1).abs()
+        );
     }
 }
 
@@ -90,7 +109,10 @@ fn a_continuous_interface_stretch_converges_at_first_order_only() {
     let shown: Vec<String> = errs.iter().map(|e| format!("{e:.3e}")).collect();
     println!("continuous stretch, dbeta_in errors {shown:?}, orders {orders:.3?}");
     for o in &orders {
-        assert!(*o > 0.8 && *o < 1.2, "dbeta_in orders {orders:?} should be 1");
+        assert!(
+            *o > 0.8 && *o < 1.2,
+            "dbeta_in orders {orders:?} should be 1"
+        );
     }
     // With the split, N = 32 is already better than the continuous stretch at N = 256.
     let split32 = (fold(Config::Edge, 0.5, 32, false).1 - truth.1).abs();

@@ -24,7 +24,15 @@ fn responses(h: f64) -> ((f64, f64), f64) {
     let n = m.ndof();
     let mut k = vec![0.0; m.tangent_pattern().len()];
     let mut rk = vec![0.0; n];
-    m.assemble(&u0, 0.0, Assembly { residual: None, tangent: Some(&mut k), residual_kappa: Some(&mut rk) });
+    m.assemble(
+        &u0,
+        0.0,
+        Assembly {
+            residual: None,
+            tangent: Some(&mut k),
+            residual_kappa: Some(&mut rk),
+        },
+    );
     let mut ldlt = SkylineLdlt::from_pattern(n, m.tangent_pattern());
     ldlt.load(&k);
     ldlt.factor().unwrap();
@@ -41,9 +49,22 @@ fn responses(h: f64) -> ((f64, f64), f64) {
         m.observe(&u).dbeta_out / eps
     };
     let sc = m.unknown_scales();
-    let norm = |v: &[f64]| v.iter().zip(sc).map(|(x, c)| (x / c).powi(2)).sum::<f64>().sqrt();
-    let diff: Vec<f64> = du_kappa.iter().zip(&du_moment).map(|(a, b)| a - b).collect();
-    ((rot(&du_kappa), rot(&du_moment)), norm(&diff) / norm(&du_kappa))
+    let norm = |v: &[f64]| {
+        v.iter()
+            .zip(sc)
+            .map(|(x, c)| (x / c).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let diff: Vec<f64> = du_kappa
+        .iter()
+        .zip(&du_moment)
+        .map(|(a, b)| a - b)
+        .collect();
+    (
+        (rot(&du_kappa), rot(&du_moment)),
+        norm(&diff) / norm(&du_kappa),
+    )
 }
 
 #[test]
@@ -52,7 +73,10 @@ fn full_stimulus_approaches_the_edge_moment_as_the_cap_thins() {
     for h in [1.0, 0.25, 0.0625] {
         let ((rk, rm), field) = responses(h);
         let rot_rel = (rk - rm).abs() / rk.abs();
-        println!("h/R = {:.4}: d(dbeta_out)/dkappa = {rk:.6e} (stimulus) vs {rm:.6e} (edge moment): rel. diff {rot_rel:.3e}; field diff {field:.3e}", h / 25.0);
+        println!(
+            "h/R = {:.4}: d(dbeta_out)/dkappa = {rk:.6e} (stimulus) vs {rm:.6e} (edge moment): rel. diff {rot_rel:.3e}; field diff {field:.3e}",
+            h / 25.0
+        );
         // Both curl the edge up (same sign).
         assert!(rk > 0.0 && rm > 0.0);
         // Geckeler's boundary layer: an edge moment M on a deep shell rotates the edge by
@@ -65,7 +89,10 @@ fn full_stimulus_approaches_the_edge_moment_as_the_cap_thins() {
         rel.push((rot_rel, field, gerr));
     }
     for w in rel.windows(2) {
-        assert!(w[1].2 < 0.6 * w[0].2, "Geckeler must be approached: {rel:?}");
+        assert!(
+            w[1].2 < 0.6 * w[0].2,
+            "Geckeler must be approached: {rel:?}"
+        );
     }
     assert!(rel[0].2 < 0.02 && rel[2].2 < 2e-3, "{rel:?}");
     for w in rel.windows(2) {

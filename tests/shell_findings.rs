@@ -34,17 +34,29 @@ fn active_bulk_raises_kappa_c_roughly_as_theta_over_theta_a() {
         let ratio = kappa_c(base.clone().with_active(Config::Bulk, f)).unwrap() / full;
         // The passive rim is thinner than half a boundary layer here (theta_p/sqrt(h/R)
         // = 0.2, 0.4), where the paper finds kappa_c^bulk/kappa_c^full ~ theta/theta_a.
-        println!("bulk {f}: kappa_c/kappa_c^full = {ratio:.5}, theta/theta_a = {:.5}", 1.0 / f);
+        println!(
+            "bulk {f}: kappa_c/kappa_c^full = {ratio:.5}, theta/theta_a = {:.5}",
+            1.0 / f
+        );
         assert!(ratio > 1.02, "bulk {f}: ratio {ratio}");
-        assert!(ratio < 1.0 / f + 0.01, "bulk {f}: ratio {ratio} above theta/theta_a");
-        assert!(ratio - 1.0 > 0.5 * (1.0 / f - 1.0), "bulk {f}: ratio {ratio} far below theta/theta_a");
+        assert!(
+            ratio < 1.0 / f + 0.01,
+            "bulk {f}: ratio {ratio} above theta/theta_a"
+        );
+        assert!(
+            ratio - 1.0 > 0.5 * (1.0 / f - 1.0),
+            "bulk {f}: ratio {ratio} far below theta/theta_a"
+        );
     }
 }
 
 /// kappa_c / kappa_c^full over theta_a/theta for the edge configuration.
 fn edge_curve(base: &ShellParams, fractions: &[f64]) -> Vec<Option<f64>> {
     let full = kappa_c(base.clone()).unwrap();
-    fractions.iter().map(|&f| kappa_c(base.clone().with_active(Config::Edge, f)).map(|k| k / full)).collect()
+    fractions
+        .iter()
+        .map(|&f| kappa_c(base.clone().with_active(Config::Edge, f)).map(|k| k / full))
+        .collect()
 }
 
 #[test]
@@ -53,7 +65,11 @@ fn active_edge_minimum_below_one_near_theta_a_2_5_sqrt_h_over_r() {
     for (radius, h, theta) in [(25.0, 1.0, 0.8), (25.0, 0.5, 0.85)] {
         let base = cap(radius, h, theta, 0.5);
         let sq = (h / radius).sqrt();
-        let fr: Vec<f64> = if theta / sq > 5.0 { fractions.iter().map(|f| f - 0.2).collect() } else { fractions.clone() };
+        let fr: Vec<f64> = if theta / sq > 5.0 {
+            fractions.iter().map(|f| f - 0.2).collect()
+        } else {
+            fractions.clone()
+        };
         let curve = edge_curve(&base, &fr);
         let (imin, min) = curve
             .iter()
@@ -61,11 +77,21 @@ fn active_edge_minimum_below_one_near_theta_a_2_5_sqrt_h_over_r() {
             .map(|(i, v)| (i, v.expect("these edge caps snap")))
             .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
         let ta_star = fr[imin] * theta / sq;
-        println!("depth {:.2}: min kappa_c/kappa_c^full = {min:.4} at theta_a/theta = {:.2}, theta_a*/sqrt(h/R) = {ta_star:.2}", theta / sq, fr[imin]);
-        assert!(min < 0.97, "the active edge must beat the full cap: min ratio {min}");
+        println!(
+            "depth {:.2}: min kappa_c/kappa_c^full = {min:.4} at theta_a/theta = {:.2}, theta_a*/sqrt(h/R) = {ta_star:.2}",
+            theta / sq,
+            fr[imin]
+        );
+        assert!(
+            min < 0.97,
+            "the active edge must beat the full cap: min ratio {min}"
+        );
         assert!(min > 0.85, "only slightly below 1 (paper: 0.95): {min}");
         assert!(imin > 0 && imin < fr.len() - 1, "an interior minimum");
-        assert!((ta_star - 2.5).abs() < 0.5, "theta_a* / sqrt(h/R) = {ta_star}, paper: 2.5");
+        assert!(
+            (ta_star - 2.5).abs() < 0.5,
+            "theta_a* / sqrt(h/R) = {ta_star}, paper: 2.5"
+        );
     }
 }
 
@@ -87,14 +113,24 @@ fn no_fold_for_small_active_edges() {
     for f in [0.35, 0.3, 0.25, 0.2] {
         let p = ShellParams::reference_cap().with_active(Config::Edge, f);
         let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
-        assert!(run.snap.is_none(), "fraction {f}: unexpected fold at {:?}", run.snap.map(|s| s.kappa_c));
         assert!(
-            matches!(run.path.termination, snapcap::continuation::Termination::Finished(_)),
+            run.snap.is_none(),
+            "fraction {f}: unexpected fold at {:?}",
+            run.snap.map(|s| s.kappa_c)
+        );
+        assert!(
+            matches!(
+                run.path.termination,
+                snapcap::continuation::Termination::Finished(_)
+            ),
             "fraction {f}: {:?}",
             run.path.termination
         );
         assert!(run.outcome().starts_with("no fold"));
-        assert!(run.path.points.iter().all(|q| q.negative_pivots == 0), "smooth eversion stays stable");
+        assert!(
+            run.path.points.iter().all(|q| q.negative_pivots == 0),
+            "smooth eversion stays stable"
+        );
     }
 }
 
@@ -117,9 +153,14 @@ fn prefactor_follows_the_pezzulla_scaling() {
         kr.push(k);
         c.push(pref);
     }
-    let spread = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max) / v.iter().cloned().fold(f64::MAX, f64::min);
+    let spread = |v: &[f64]| {
+        v.iter().cloned().fold(f64::MIN, f64::max) / v.iter().cloned().fold(f64::MAX, f64::min)
+    };
     assert!(spread(&kr) > 3.0, "the caps span a wide range of kappa_c R");
-    assert!(spread(&c) < 1.4, "C = kappa_c R (1+nu) sqrt(h/R)/theta must vary little: {c:?}");
+    assert!(
+        spread(&c) < 1.4,
+        "C = kappa_c R (1+nu) sqrt(h/R)/theta must vary little: {c:?}"
+    );
     assert!(c.iter().all(|&v| v > 0.75 && v < 1.25), "{c:?}");
 }
 
@@ -158,21 +199,41 @@ fn mirrored_cap_is_stress_free_at_kappa_two_over_r() {
         let kappa = 2.0 / p.radius;
         let mut r = vec![0.0; m.ndof()];
         let mut rk = vec![0.0; m.ndof()];
-        m.assemble(&um, kappa, Assembly { residual: Some(&mut r), tangent: None, residual_kappa: Some(&mut rk) });
-        let scaled = |v: &[f64]| v.iter().zip(m.unknown_scales()).map(|(x, c)| (x * c).abs()).fold(0.0, f64::max);
+        m.assemble(
+            &um,
+            kappa,
+            Assembly {
+                residual: Some(&mut r),
+                tangent: None,
+                residual_kappa: Some(&mut rk),
+            },
+        );
+        let scaled = |v: &[f64]| {
+            v.iter()
+                .zip(m.unknown_scales())
+                .map(|(x, c)| (x * c).abs())
+                .fold(0.0, f64::max)
+        };
         let rel = scaled(&r) / (scaled(&rk) / p.radius);
         let energy = m.energy(&um, kappa) / m.energy(&m.reference_state(), 1.0 / p.radius);
-        println!("N = {n}: mirror at kappa = 2/R: |R| / |R_kappa / R| = {rel:.3e}, E / E(bent) = {energy:.3e}");
+        println!(
+            "N = {n}: mirror at kappa = 2/R: |R| / |R_kappa / R| = {rel:.3e}, E / E(bent) = {energy:.3e}"
+        );
         assert!(rel < 1e-3 && energy.abs() < 1e-6);
         // It is not stress free at other kappa.
-        assert!(m.energy(&um, 1.5 / p.radius) > 0.1 * m.energy(&m.reference_state(), 1.0 / p.radius));
+        assert!(
+            m.energy(&um, 1.5 / p.radius) > 0.1 * m.energy(&m.reference_state(), 1.0 / p.radius)
+        );
         residuals.push((rel, energy));
     }
     // The reference curvature's interpolation error is O(le^2), so the residual falls at
     // second order and the energy (its square, integrated) at fourth.
     for w in residuals.windows(2) {
         let (rorder, eorder) = ((w[0].0 / w[1].0).log2(), (w[0].1 / w[1].1).log2());
-        assert!(rorder > 1.5 && eorder > 3.5, "mirror residual must vanish under refinement: {residuals:?}");
+        assert!(
+            rorder > 1.5 && eorder > 3.5,
+            "mirror residual must vanish under refinement: {residuals:?}"
+        );
     }
 }
 
@@ -184,11 +245,19 @@ fn fully_active_path_is_symmetric_about_kappa_one_over_r() {
     let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
     let folds: Vec<f64> = run.path.folds.iter().map(|f| f.lambda * p.radius).collect();
     println!("folds (kappa R): {folds:?}");
-    assert!(folds.len() >= 2 && folds.len() % 2 == 0, "{folds:?}");
+    assert!(
+        folds.len() >= 2 && folds.len().is_multiple_of(2),
+        "{folds:?}"
+    );
     let n = folds.len();
     for i in 0..n / 2 {
         let sum = folds[i] + folds[n - 1 - i];
-        assert!((sum - 2.0).abs() < 1e-6, "fold pair {i}: {} + {} = {sum}", folds[i], folds[n - 1 - i]);
+        assert!(
+            (sum - 2.0).abs() < 1e-6,
+            "fold pair {i}: {} + {} = {sum}",
+            folds[i],
+            folds[n - 1 - i]
+        );
     }
 }
 

@@ -45,19 +45,18 @@ pub struct ElementData {
 }
 
 impl ElementData {
-    /// Builds the Gauss-point data of an element on [s_a, s_a + le] of the sphere of
-    /// radius `radius`, from the reference Hermite dofs `a_ref`; `factor(psi)` gives the
-    /// stimulus shape (zero where passive).
+    /// Builds the Gauss-point data of the element `span` = [s_a, s_a + le] of the sphere
+    /// of radius `radius`, from the reference Hermite dofs `a_ref`; `region` gives its
+    /// section and whether it is active, `factor(psi)` the stimulus shape there.
     pub fn new(
-        s_a: f64,
-        le: f64,
+        span: (f64, f64),
         radius: f64,
         a_ref: &Vec8,
-        section: Section,
-        active: bool,
+        region: (Section, bool),
         factor: &dyn Fn(f64) -> f64,
         n_gauss: usize,
     ) -> Self {
+        let ((s_a, le), (section, active)) = (span, region);
         let points = gauss_legendre(n_gauss)
             .into_iter()
             .map(|(xi, w)| {

@@ -24,6 +24,9 @@
 //! Gauss rule), [`strains`] (strains and energy density), [`element`] (element kernel),
 //! [`mesh`] (graded nodes), [`model`] (dof map and assembly), [`observe`] (observables).
 
+// Index loops mirror the index notation of the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub mod element;
 pub mod hermite;
 pub mod jet;
@@ -35,4 +38,6 @@ pub mod strains;
 
 pub use model::{Assembly, Energies, NodeDofs, ShellModel};
 pub use observe::{MeridianPoint, Observables};
-pub use params::{Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams, default_elements};
+pub use params::{
+    Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams, default_elements,
+};

@@ -90,7 +90,7 @@ mod tests {
     fn interface_is_a_node_and_grading_refines_the_edge() {
         let nodes = graded_nodes(20.0, 5.0, 4.0, Some(8.0), 40);
         assert_eq!(nodes.len(), 41);
-        assert!(nodes.iter().any(|&s| s == 8.0));
+        assert!(nodes.contains(&8.0));
         assert_eq!(nodes[0], 0.0);
         assert_eq!(*nodes.last().unwrap(), 20.0);
         assert!(nodes.windows(2).all(|w| w[1] > w[0]));

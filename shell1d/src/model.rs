@@ -144,12 +144,10 @@ impl ShellModel {
             let active = params.is_active(0.5 * (s_a + s_b) / rad);
             let a_ref = reference_element_dofs(rad, s_a, s_b);
             let data = ElementData::new(
-                s_a,
-                s_b - s_a,
+                (s_a, s_b - s_a),
                 rad,
                 &a_ref,
-                if active { sec_a } else { sec_p },
-                active,
+                (if active { sec_a } else { sec_p }, active),
                 &|psi| params.profile_factor(psi),
                 params.gauss_points,
             );
@@ -241,8 +239,8 @@ impl ShellModel {
     }
 
     /// Local Hermite dofs of element `e`, the Jacobian T = d a / d slots, and the second
-    /// derivatives of the nonlinear interface map, as (local dof, slot_phi, slot_lam, [d2/dphi2, d2/dphidlam]).
-    fn gather(&self, e: usize, u: &[f64]) -> (Vec8, Mat8, Vec<(usize, usize, usize, f64, f64)>) {
+    /// derivatives of the nonlinear interface map.
+    fn gather(&self, e: usize, u: &[f64]) -> (Vec8, Mat8, Vec<InterfaceCurvature>) {
         let el = &self.elements[e];
         let mut a = Vec8::zeros();
         let mut t = Mat8::zeros();
@@ -290,8 +288,20 @@ impl ShellModel {
                     t[(base + 2, sz)] = 1.0;
                     t[(base + 3, sp)] = -lam * c;
                     t[(base + 3, sl)] = -s;
-                    second.push((base + 1, sp, sl, -lam * c, -s));
-                    second.push((base + 3, sp, sl, lam * s, -c));
+                    second.push(InterfaceCurvature {
+                        local: base + 1,
+                        slot_phi: sp,
+                        slot_lam: sl,
+                        d_pp: -lam * c,
+                        d_pl: -s,
+                    });
+                    second.push(InterfaceCurvature {
+                        local: base + 3,
+                        slot_phi: sp,
+                        slot_lam: sl,
+                        d_pp: lam * s,
+                        d_pl: -c,
+                    });
                     slot += 4;
                 }
             }
@@ -326,7 +336,11 @@ impl ShellModel {
             // Elements between two ordinary nodes map their dofs one to one: skip T.
             let identity = m == 8 && second.is_empty();
             if let Some(r) = out.residual.as_deref_mut() {
-                let rg = if identity { ko.residual } else { t.transpose() * ko.residual };
+                let rg = if identity {
+                    ko.residual
+                } else {
+                    t.transpose() * ko.residual
+                };
                 for (alpha, &g) in el.slots.iter().enumerate() {
                     r[g] += rg[alpha];
                 }
@@ -342,8 +356,19 @@ impl ShellModel {
                 }
             }
             if let Some(k) = out.tangent.as_deref_mut() {
-                let mut kg = if identity { ko.tangent } else { t.transpose() * ko.tangent * t };
-                for &(local, sp, sl, d_pp, d_pl) in &second {
+                let mut kg = if identity {
+                    ko.tangent
+                } else {
+                    t.transpose() * ko.tangent * t
+                };
+                for &InterfaceCurvature {
+                    local,
+                    slot_phi: sp,
+                    slot_lam: sl,
+                    d_pp,
+                    d_pl,
+                } in &second
+                {
                     let ri = ko.residual[local];
                     kg[(sp, sp)] += ri * d_pp;
                     kg[(sp, sl)] += ri * d_pl;
@@ -475,6 +500,17 @@ impl ShellModel {
     pub fn element_active(&self, e: usize) -> bool {
         self.elements[e].data.active
     }
+}
+
+/// Second derivatives of one local dof a_local = lambda (cos phi | -sin phi) of the
+/// interface map with respect to (phi, phi) and (phi, lambda) slots.
+#[derive(Clone, Copy, Debug)]
+struct InterfaceCurvature {
+    local: usize,
+    slot_phi: usize,
+    slot_lam: usize,
+    d_pp: f64,
+    d_pl: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -185,8 +185,11 @@ impl ShellParams {
             if p.is_empty() {
                 return Err(ParamError::Profile("the table is empty".into()));
             }
+            if p.iter().any(|&(x, y)| !x.is_finite() || !y.is_finite()) {
+                return Err(ParamError::Profile("non-finite entry".into()));
+            }
             for w in p.windows(2) {
-                if !(w[1].0 > w[0].0) {
+                if w[1].0 <= w[0].0 {
                     return Err(ParamError::Profile(format!(
                         "psi must increase strictly (found {} after {})",
                         w[1].0, w[0].0

@@ -208,8 +208,7 @@ pub fn strain_derivatives(q: &[f64; 5], p: &RefPoint) -> StrainDerivatives {
     for i in 0..5 {
         d.g[2][i] = (ng[i] * m + n * mg[i]) * inv_j2;
         for j in 0..5 {
-            d.h[2][i][j] =
-                (nh[i][j] * m + ng[i] * mg[j] + ng[j] * mg[i] + n * mh[i][j]) * inv_j2;
+            d.h[2][i][j] = (nh[i][j] * m + ng[i] * mg[j] + ng[j] * mg[i] + n * mh[i][j]) * inv_j2;
         }
     }
     // p_t = -Q / r0^2 - bt0 with Q = r z_xi m
@@ -244,7 +243,12 @@ mod derivative_tests {
 
     #[test]
     fn hand_derivatives_match_the_jet_reference() {
-        let p = RefPoint { r0: 7.3, j0: 1.2, bs0: 0.041, bt0: 0.038 };
+        let p = RefPoint {
+            r0: 7.3,
+            j0: 1.2,
+            bs0: 0.041,
+            bt0: 0.038,
+        };
         let q = [7.9, 1.05, -0.07, -0.52, -0.03];
         let d = strain_derivatives(&q, &p);
         let qj: [Jet; 5] = std::array::from_fn(|i| Jet::variable(q[i], i));
@@ -254,7 +258,10 @@ mod derivative_tests {
             for i in 0..5 {
                 assert!((d.g[k][i] - ej[k].g[i]).abs() < 1e-14, "grad {k} {i}");
                 for j in 0..5 {
-                    assert!((d.h[k][i][j] - ej[k].h[i][j]).abs() < 1e-13, "hess {k} {i} {j}");
+                    assert!(
+                        (d.h[k][i][j] - ej[k].h[i][j]).abs() < 1e-13,
+                        "hess {k} {i} {j}"
+                    );
                 }
             }
         }

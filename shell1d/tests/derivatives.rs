@@ -204,12 +204,10 @@ fn rigid_translation_along_z_costs_no_energy() {
         -pb.sin(),
     ]);
     let el = ElementData::new(
-        s_a,
-        le,
+        (s_a, le),
         rad,
         &a_ref,
-        Section::new(1.0, 1.0, 0.4),
-        true,
+        (Section::new(1.0, 1.0, 0.4), true),
         &|_| 1.0,
         4,
     );

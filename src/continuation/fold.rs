@@ -76,7 +76,13 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
             // K exactly singular in floating point: we stand on the fold if the previous
             // Newton step was already small (quadratic convergence makes the next tiny).
             if res <= settings.residual_tolerance && last_step < 1e-3 {
-                return Some(Augmented { u, lambda, null_vector: null, iterations: it, residual: res });
+                return Some(Augmented {
+                    u,
+                    lambda,
+                    null_vector: null,
+                    iterations: it,
+                    residual: res,
+                });
             }
             return None;
         }
@@ -91,7 +97,13 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
         null.clone_from(&vh);
         if res <= settings.residual_tolerance && last_step < FOLD_STEP_TOLERANCE {
-            return Some(Augmented { u, lambda, null_vector: null, iterations: it, residual: res });
+            return Some(Augmented {
+                u,
+                lambda,
+                null_vector: null,
+                iterations: it,
+                residual: res,
+            });
         }
         // (7) and (8) by central differences along the unit null direction.
         let up: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
@@ -100,8 +112,14 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         p.evaluate(&um, lambda, None, Some(&mut km), Some(&mut rlm));
         stream_matvec(pattern, &kp, &vh, &mut mv_p);
         stream_matvec(pattern, &km, &vh, &mut mv_m);
-        let g_u: Vec<f64> = (0..n).map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps)).collect();
-        let g_l: f64 = -nv * nv * (0..n).map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps)).sum::<f64>();
+        let g_u: Vec<f64> = (0..n)
+            .map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps))
+            .collect();
+        let g_l: f64 = -nv
+            * nv
+            * (0..n)
+                .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
+                .sum::<f64>();
         let rhs: Vec<f64> = ws.r.iter().map(|x| -x).collect();
         let rl = ws.rl.clone();
         let (du, dl) = ws.ldlt.solve_bordered(&rl, &g_u, g_l, &rhs, -g);
@@ -124,11 +142,19 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
 /// Confirms a located fold by the tangent passing through singularity: the inertia of K
 /// on either side of the fold along its null vector differs by exactly one (the
 /// nondegeneracy condition v^T (dK/du)[v] v != 0 of a fold). Returns the two counts.
-pub(crate) fn confirm<P: Equilibrium>(p: &P, ws: &mut Workspace, f: &Augmented) -> Option<(usize, usize)> {
+pub(crate) fn confirm<P: Equilibrium>(
+    p: &P,
+    ws: &mut Workspace,
+    f: &Augmented,
+) -> Option<(usize, usize)> {
     let delta = 1e-4;
     let mut counts = [0usize; 2];
     for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
-        let u: Vec<f64> = f.u.iter().zip(&f.null_vector).map(|(x, v)| x + sign * delta * v).collect();
+        let u: Vec<f64> =
+            f.u.iter()
+                .zip(&f.null_vector)
+                .map(|(x, v)| x + sign * delta * v)
+                .collect();
         ws.linearise(p, &u, f.lambda).ok()?;
         counts[k] = ws.ldlt.negative_pivots();
     }
@@ -146,19 +172,23 @@ pub(crate) fn locate<P: Equilibrium>(
     tb: (&[f64], f64),
     settings: &Settings,
 ) -> Fold {
-    let (start, t_start) = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() { (a, ta) } else { (b, tb) };
-    if let Some(f) = solve_augmented(p, ws, &start.u, start.lambda, t_start.0, settings) {
-        if inside_bracket(f.lambda, a, b) {
-            return Fold {
-                lambda: f.lambda,
-                u: f.u,
-                null_vector: f.null_vector,
-                after: 0,
-                located: true,
-                iterations: f.iterations,
-                residual: f.residual,
-            };
-        }
+    let (start, t_start) = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
+        (a, ta)
+    } else {
+        (b, tb)
+    };
+    if let Some(f) = solve_augmented(p, ws, &start.u, start.lambda, t_start.0, settings)
+        && inside_bracket(f.lambda, a, b)
+    {
+        return Fold {
+            lambda: f.lambda,
+            u: f.u,
+            null_vector: f.null_vector,
+            after: 0,
+            located: true,
+            iterations: f.iterations,
+            residual: f.residual,
+        };
     }
     // Fallback: the extremum of the cubic Hermite interpolant of lambda(s) between a and b.
     let (s0, s1) = (a.s, b.s);

@@ -341,7 +341,7 @@ pub fn follow<P: Equilibrium>(
         .map(|(r, c)| (r * c).abs())
         .fold(0.0, f64::max)
         * p.lambda_scale();
-    if !(ws.force_scale > 0.0) {
+    if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
         return finish(
             path,
             ws,
@@ -523,7 +523,8 @@ pub fn follow<P: Equilibrium>(
                     .and_then(|f| {
                         let du: Vec<f64> = f.u.iter().zip(&here.u).map(|(a, b)| a - b).collect();
                         let dist = ws.norm(&du, f.lambda - here.lambda);
-                        let ahead_ok = (f.lambda - here.lambda) * tl >= 0.0 && dist < 3.0 * ahead.max(ds);
+                        let ahead_ok =
+                            (f.lambda - here.lambda) * tl >= 0.0 && dist < 3.0 * ahead.max(ds);
                         (ahead_ok && fold::confirm(p, &mut ws, &f).is_some()).then_some((f, dist))
                     });
                 ws.timings.fold_location += t0.elapsed().as_secs_f64();
