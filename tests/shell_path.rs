@@ -1,0 +1,81 @@
+//! GOAL: kappa_c is exact to the discretisation, not to the step size (relative 1e-8 for
+//! a fixed mesh), every fold is confirmed by the tangent's inertia, and the path goes on
+//! past the fold onto the inverted branch.
+//! PARAMETERS: the reference cap, edge 0.6 and full; default mesh.
+
+use shell1d::{Config, ShellParams};
+use snapcap::continuation::Termination;
+use snapcap::shell::{default_settings, run_shell};
+
+#[test]
+fn kappa_c_does_not_depend_on_the_steps() {
+    for p in [
+        ShellParams::reference_cap(),
+        ShellParams::reference_cap().with_active(Config::Edge, 0.6),
+    ] {
+        let mut values = Vec::new();
+        for (ds0, dsmax) in [(0.05, 0.4), (0.01, 0.05), (0.2, 1.0), (0.003, 0.02)] {
+            let mut s = default_settings(&p);
+            s.ds_initial = ds0;
+            s.ds_max = dsmax;
+            s.stop_at_first_fold = true;
+            let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
+            let snap = run.snap.unwrap();
+            assert!(snap.located);
+            values.push((snap.kappa_c, run.path.points.len()));
+        }
+        println!("{:?}: kappa_c with various steps {values:?}", p.config);
+        let k0 = values[0].0;
+        for (k, _) in &values {
+            assert!((k - k0).abs() < 1e-9 * k0, "{values:?}");
+        }
+        // The step sizes differed (different numbers of points).
+        assert!(values.iter().any(|v| v.1 != values[0].1));
+    }
+}
+
+#[test]
+fn folds_are_confirmed_by_inertia_and_the_path_continues_past_them() {
+    let p = ShellParams::reference_cap().with_active(Config::Edge, 0.6);
+    let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
+    assert!(
+        matches!(run.path.termination, Termination::Finished(_)),
+        "{:?}",
+        run.path.termination
+    );
+    let pts = &run.path.points;
+    let first = run.path.first_fold().unwrap();
+    // Stable up to the first fold, one negative eigenvalue right after it.
+    assert!(pts[..first.after].iter().all(|q| q.negative_pivots == 0));
+    let next = pts[first.after..].iter().find(|q| !q.is_fold).unwrap();
+    assert_eq!(next.negative_pivots, 1);
+    // kappa_c is the largest kappa of the stable pre-fold branch.
+    let kmax = pts[..first.after]
+        .iter()
+        .map(|q| q.lambda)
+        .fold(f64::MIN, f64::max);
+    assert!(first.lambda >= kmax);
+    // The path ends everted and stable on the inverted branch, beyond the mirrored shape.
+    let last = pts.last().unwrap();
+    assert_eq!(last.negative_pivots, 0);
+    let o = run.problem.model.observe(&last.u);
+    assert!(o.dbeta_out > 2.0 * p.theta);
+    // Along a path the folds alternate between maxima and minima of kappa.
+    let kinds: Vec<f64> = run
+        .path
+        .folds
+        .iter()
+        .map(|f| pts[f.after - 1].dlambda_ds.signum())
+        .collect();
+    assert_eq!(kinds[0], 1.0, "the first fold is a maximum");
+    for w in kinds.windows(2) {
+        assert_eq!(w[0], -w[1], "{kinds:?}");
+    }
+    for (f, k) in run.path.folds.iter().zip(&kinds) {
+        let before = pts[f.after - 1].lambda;
+        assert!(
+            (f.lambda - before) * k >= 0.0,
+            "a maximum lies above its neighbours, a minimum below"
+        );
+    }
+}
