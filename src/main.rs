@@ -73,6 +73,12 @@ struct CaseArgs {
     /// [shell] grading: mesh grading strength, 0 = uniform.
     #[arg(long)]
     grading: Option<f64>,
+    /// [shell] gauss_points: Gauss points per element, 1..=5.
+    #[arg(long = "gauss_points")]
+    gauss_points: Option<usize>,
+    /// [path] max_steps: largest number of continuation steps.
+    #[arg(long = "max_steps")]
+    max_steps: Option<usize>,
     /// [path] kappa_max_R: largest |kappa R| followed.
     #[arg(long = "kappa_max_R")]
     kappa_max_r: Option<f64>,
@@ -143,6 +149,12 @@ impl CaseArgs {
         }
         if let Some(v) = self.grading {
             case.shell.grading = v;
+        }
+        if let Some(v) = self.gauss_points {
+            case.shell.gauss_points = v;
+        }
+        if let Some(v) = self.max_steps {
+            case.path.max_steps = v;
         }
         if let Some(v) = self.kappa_max_r {
             case.path.kappa_max_r = v;
@@ -255,7 +267,13 @@ fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
         r.seconds * 1e3
     );
     println!("{}", r.outcome);
-    println!("  kappa_c              {} 1/mm", fmt(r.kappa_c, 8));
+    println!(
+        "  kappa_c              {} 1/mm{}",
+        fmt(r.kappa_c, 8),
+        r.kappa_c_error
+            .map(|e| format!("  (discretisation error ~ {e:.1e}, from N/2)"))
+            .unwrap_or_default()
+    );
     println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
     println!(
         "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",

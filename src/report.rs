@@ -44,6 +44,8 @@ pub struct ShellResult {
     pub config: &'static str,
     /// kappa_c (1/mm), null when there is no fold.
     pub kappa_c: Option<f64>,
+    /// Estimated discretisation error of kappa_c (1/mm), from a refinement pair.
+    pub kappa_c_error: Option<f64>,
     pub fold: bool,
     #[serde(rename = "kappa_c_R")]
     pub kappa_c_r: Option<f64>,
@@ -77,6 +79,7 @@ impl ShellResult {
             model: "shell",
             config: p.config.name(),
             kappa_c,
+            kappa_c_error: kappa_c.and_then(|k| crate::shell::kappa_c_error(p, k)),
             fold: kappa_c.is_some(),
             kappa_c_r: d.kappa_c_r,
             prefactor: d.prefactor,

@@ -184,3 +184,16 @@ pub fn fully_active(params: &ShellParams) -> ShellParams {
         ..params.clone()
     }
 }
+
+/// Richardson estimate of the discretisation error of `kappa_c` (1/mm): the same cap on
+/// half the elements, |kappa_c(N) - kappa_c(N/2)| / (2^4 - 1), for the fourth-order
+/// convergence the mesh studies show (tests/shell_convergence.rs). None when the coarse
+/// mesh finds no fold.
+pub fn kappa_c_error(params: &ShellParams, kappa_c: f64) -> Option<f64> {
+    let coarse = ShellParams {
+        elements: (params.elements / 2).max(4),
+        ..params.clone()
+    };
+    let k_half = self::kappa_c(coarse).ok()??;
+    Some((kappa_c - k_half).abs() / 15.0)
+}
