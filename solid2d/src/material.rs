@@ -1,0 +1,194 @@
+//! Neo-Hookean material with multiplicative isotropic growth, in mixed (displacement /
+//! pressure) form (MODEL.md section 4).
+//!
+//! With F = Fe Fg, Fg = g I, the stored energy per reference volume is J_g W(Fe),
+//! J_g = g^3, W = mu/2 (I1 - 3 - 2 ln J) + lambda_L/2 (ln J)^2. The volumetric part is
+//! replaced by its mixed (perturbed Lagrangian) form with an independent pressure-like
+//! field p,
+//!
+//! ```text
+//! Pi(F, p; g) = g^3 [ mu/2 (I1e - 3) - mu ln Je + p ln Je - p^2 / (2 lambda_L) ]     (1)
+//! ```
+//!
+//! whose stationarity in p gives ln Je = p / lambda_L, recovering the compressible model,
+//! while 1/lambda_L = 0 (nu = 1/2) enforces Je = 1 exactly: no locking, no special case.
+//! Axisymmetric kinematics: q = (F_rR, F_rZ, F_zR, F_zZ, F_tt) with F_tt = r / R_ref, so
+//! I1e = |q|^2 / g^2 and ln Je = ln(F_rR F_zZ - F_rZ F_zR) + ln F_tt - 3 ln g.
+//! p is the Kirchhoff pressure of the elastic part (MPa): the Cauchy pressure is p / Je.
+
+/// Lame parameters of one region (MPa); `inv_lambda` = 1/lambda_L (0 when incompressible).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NeoHookean {
+    pub mu: f64,
+    pub inv_lambda: f64,
+}
+
+impl NeoHookean {
+    /// From Young's modulus E (MPa) and Poisson's ratio nu in (-1, 1/2].
+    pub fn from_young(e: f64, nu: f64) -> Self {
+        let mu = e / (2.0 * (1.0 + nu));
+        // lambda_L = E nu / ((1 + nu)(1 - 2 nu)), so 1/lambda_L = (1 + nu)(1 - 2 nu)/(E nu).
+        let inv_lambda = if nu == 0.0 {
+            f64::INFINITY
+        } else {
+            (1.0 + nu) * (1.0 - 2.0 * nu) / (e * nu)
+        };
+        NeoHookean { mu, inv_lambda }
+    }
+}
+
+/// Value and derivatives of (1) with respect to q (5), p and g.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MixedDensity {
+    pub w: f64,
+    pub w_q: [f64; 5],
+    pub w_p: f64,
+    pub w_qq: [[f64; 5]; 5],
+    pub w_qp: [f64; 5],
+    pub w_pp: f64,
+    /// d/dg of w_q and w_p (for d residual / d stimulus).
+    pub w_qg: [f64; 5],
+    pub w_pg: f64,
+}
+
+/// Evaluates (1) and its derivatives at kinematics q, pressure p and growth g > 0.
+/// Returns None where the deformation is not orientation preserving (det <= 0).
+pub fn mixed_density(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> Option<MixedDensity> {
+    let [a, b, c, d, t] = *q;
+    let det2 = a * d - b * c;
+    if det2 <= 0.0 || t <= 0.0 {
+        return None;
+    }
+    // L = ln det2 + ln t; its gradient and Hessian in q.
+    let l = det2.ln() + t.ln();
+    let cof = [d, -c, -b, a];
+    let mut l_q = [0.0; 5];
+    for i in 0..4 {
+        l_q[i] = cof[i] / det2;
+    }
+    l_q[4] = 1.0 / t;
+    let mut l_qq = [[0.0; 5]; 5];
+    for i in 0..4 {
+        for j in 0..4 {
+            l_qq[i][j] = -cof[i] * cof[j] / (det2 * det2);
+        }
+    }
+    // Second derivatives of det2: d2/(dF_rR dF_zZ) = 1, d2/(dF_rZ dF_zR) = -1.
+    l_qq[0][3] += 1.0 / det2;
+    l_qq[3][0] += 1.0 / det2;
+    l_qq[1][2] -= 1.0 / det2;
+    l_qq[2][1] -= 1.0 / det2;
+    l_qq[4][4] = -1.0 / (t * t);
+    let s: f64 = q.iter().map(|v| v * v).sum();
+    let (g2, g3) = (g * g, g * g * g);
+    let ln_je = l - 3.0 * g.ln();
+    let mu = m.mu;
+    let il = m.inv_lambda;
+    let pm = p - mu;
+    let mut out = MixedDensity {
+        w: 0.5 * mu * (g * s - 3.0 * g3) + pm * g3 * ln_je - 0.5 * g3 * p * p * il,
+        w_p: g3 * ln_je - g3 * p * il,
+        w_pp: -g3 * il,
+        w_pg: 3.0 * g2 * ln_je - 3.0 * g2 - 3.0 * g2 * p * il,
+        ..Default::default()
+    };
+    for i in 0..5 {
+        out.w_q[i] = mu * g * q[i] + pm * g3 * l_q[i];
+        out.w_qp[i] = g3 * l_q[i];
+        out.w_qg[i] = mu * q[i] + 3.0 * pm * g2 * l_q[i];
+        for j in 0..5 {
+            out.w_qq[i][j] = pm * g3 * l_qq[i][j] + if i == j { mu * g } else { 0.0 };
+        }
+    }
+    Some(out)
+}
+
+/// Cauchy stress (MPa) in (rr, zz, rz, tt) of the compressible or mixed state: with
+/// Fe = F/g, sigma = (mu (Fe Fe^T - I) + p I) / Je, the Kirchhoff stress over Je.
+pub fn cauchy_stress(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> [f64; 4] {
+    let [a, b, c, d, t] = q.map(|v| v / g);
+    let je = (a * d - b * c) * t;
+    let brr = a * a + b * b;
+    let bzz = c * c + d * d;
+    let brz = a * c + b * d;
+    let btt = t * t;
+    [
+        (m.mu * (brr - 1.0) + p) / je,
+        (m.mu * (bzz - 1.0) + p) / je,
+        m.mu * brz / je,
+        (m.mu * (btt - 1.0) + p) / je,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn w(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> f64 {
+        mixed_density(m, q, p, g).unwrap().w
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        for nu in [0.3, 0.5] {
+            let m = NeoHookean::from_young(1.7, nu);
+            let q = [1.1, 0.2, -0.15, 0.93, 1.05];
+            let (p, g) = (0.37, 1.08);
+            let d = mixed_density(&m, &q, p, g).unwrap();
+            let e = 1e-6;
+            for i in 0..5 {
+                let mut qp = q;
+                let mut qm = q;
+                qp[i] += e;
+                qm[i] -= e;
+                let fd = (w(&m, &qp, p, g) - w(&m, &qm, p, g)) / (2.0 * e);
+                assert!((fd - d.w_q[i]).abs() < 1e-8, "w_q[{i}]");
+                let dp = mixed_density(&m, &qp, p, g).unwrap();
+                let dm = mixed_density(&m, &qm, p, g).unwrap();
+                for j in 0..5 {
+                    let fd = (dp.w_q[j] - dm.w_q[j]) / (2.0 * e);
+                    assert!((fd - d.w_qq[j][i]).abs() < 1e-7, "w_qq[{j}][{i}]");
+                }
+                assert!(((dp.w_p - dm.w_p) / (2.0 * e) - d.w_qp[i]).abs() < 1e-7);
+            }
+            let fd = (w(&m, &q, p + e, g) - w(&m, &q, p - e, g)) / (2.0 * e);
+            assert!((fd - d.w_p).abs() < 1e-8);
+            let (a, b) = (
+                mixed_density(&m, &q, p + e, g).unwrap(),
+                mixed_density(&m, &q, p - e, g).unwrap(),
+            );
+            assert!(((a.w_p - b.w_p) / (2.0 * e) - d.w_pp).abs() < 1e-7);
+            let (a, b) = (
+                mixed_density(&m, &q, p, g + e).unwrap(),
+                mixed_density(&m, &q, p, g - e).unwrap(),
+            );
+            assert!(((a.w_p - b.w_p) / (2.0 * e) - d.w_pg).abs() < 1e-7);
+            for i in 0..5 {
+                assert!(((a.w_q[i] - b.w_q[i]) / (2.0 * e) - d.w_qg[i]).abs() < 1e-7);
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_growth_is_stress_free_and_matches_the_compressible_energy() {
+        let m = NeoHookean::from_young(2.0, 0.3);
+        let g = 1.2;
+        let q = [g, 0.0, 0.0, g, g];
+        let d = mixed_density(&m, &q, 0.0, g).unwrap();
+        assert!(d.w.abs() < 1e-14);
+        assert!(d.w_q.iter().all(|v| v.abs() < 1e-14) && d.w_p.abs() < 1e-14);
+        assert!(
+            cauchy_stress(&m, &q, 0.0, g)
+                .iter()
+                .all(|v| v.abs() < 1e-14)
+        );
+        // At the stationary p = lambda ln Je the mixed density is the compressible one.
+        let q = [1.1, 0.1, 0.0, 0.95, 1.02];
+        let je = (q[0] * q[3] - q[1] * q[2]) * q[4];
+        let lam = 1.0 / m.inv_lambda;
+        let d = mixed_density(&m, &q, lam * je.ln(), 1.0).unwrap();
+        let i1: f64 = q.iter().map(|v| v * v).sum();
+        let w_c = 0.5 * m.mu * (i1 - 3.0 - 2.0 * je.ln()) + 0.5 * lam * je.ln().powi(2);
+        assert!((d.w - w_c).abs() < 1e-13 && d.w_p.abs() < 1e-13);
+    }
+}

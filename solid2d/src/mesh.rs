@@ -1,0 +1,212 @@
+//! Meshes of axisymmetric bodies (reference section in the (R, Z) half plane) and the
+//! built-in structured mesher of the cap section.
+//!
+//! Region convention (shared with the gmsh reader): every cell is `active` or `passive`,
+//! and `outer` (zeta > split) or `inner` for a bilayer; node sets `axis` (nodes on R = 0)
+//! and `apex` (the point whose z is held); named edge sets (3-node edges: two ends, then
+//! the middle) carry surface loads.
+
+use std::collections::BTreeMap;
+
+/// Where a cell lies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Region {
+    pub active: bool,
+    /// In the outer layer of a bilayer (zeta above the layer interface).
+    pub outer: bool,
+}
+
+/// A 9-node quadrilateral cell (gmsh / VTK node order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub nodes: [usize; 9],
+    pub region: Region,
+}
+
+/// A mesh of the reference section.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Reference positions (R, Z) (mm).
+    pub nodes: Vec<[f64; 2]>,
+    pub cells: Vec<Cell>,
+    pub node_sets: BTreeMap<String, Vec<usize>>,
+    pub edge_sets: BTreeMap<String, Vec<[usize; 3]>>,
+}
+
+/// The built-in structured mesh of the cap section R - h/2 <= rho <= R + h/2,
+/// 0 <= psi <= theta.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CapMeshSpec {
+    pub radius: f64,
+    pub h: f64,
+    pub theta: f64,
+    /// Colatitude of the active/passive interface (rad), put on an element boundary.
+    pub interface_psi: Option<f64>,
+    /// zeta of the layer interface (mm), put on an element boundary (bilayer).
+    pub layer_zeta: Option<f64>,
+    /// Elements through the thickness.
+    pub n_thick: usize,
+    /// Elements along the meridian.
+    pub n_merid: usize,
+    /// Grading towards the edge and the interface (0 = uniform).
+    pub grading: f64,
+}
+
+/// Element boundaries in psi: graded towards the edge and the interface by the density
+/// 1 + g [exp(-(theta - psi)/l) + exp(-|psi - psi_i|/l)], l = sqrt(h/R) (the bending
+/// boundary layer in angle), with the interface exactly on a boundary.
+fn meridian_breaks(spec: &CapMeshSpec) -> Vec<f64> {
+    let l = (spec.h / spec.radius).sqrt();
+    let g = spec.grading;
+    let density = |psi: f64| {
+        let mut v = 1.0 + g * (-(spec.theta - psi) / l).exp();
+        if let Some(pi) = spec.interface_psi {
+            v += g * (-(psi - pi).abs() / l).exp();
+        }
+        v
+    };
+    let segments: Vec<(f64, f64)> = match spec.interface_psi {
+        Some(pi) if pi > 0.0 && pi < spec.theta => vec![(0.0, pi), (pi, spec.theta)],
+        _ => vec![(0.0, spec.theta)],
+    };
+    const FINE: usize = 2000;
+    let cumulative = |(a, b): (f64, f64)| {
+        let xs: Vec<f64> = (0..=FINE)
+            .map(|k| a + (b - a) * k as f64 / FINE as f64)
+            .collect();
+        let mut c = vec![0.0; FINE + 1];
+        for k in 1..=FINE {
+            c[k] = c[k - 1] + 0.5 * (density(xs[k]) + density(xs[k - 1])) * (xs[k] - xs[k - 1]);
+        }
+        (xs, c)
+    };
+    let cums: Vec<_> = segments.iter().map(|&s| cumulative(s)).collect();
+    let total: f64 = cums.iter().map(|(_, c)| c[FINE]).sum();
+    let mut counts: Vec<usize> = cums
+        .iter()
+        .map(|(_, c)| ((spec.n_merid as f64 * c[FINE] / total).round() as usize).max(1))
+        .collect();
+    let sum: usize = counts.iter().sum();
+    if sum != spec.n_merid {
+        let last = counts.len() - 1;
+        counts[last] =
+            (counts[last] as isize + spec.n_merid as isize - sum as isize).max(1) as usize;
+    }
+    let mut breaks = vec![0.0];
+    for (((xs, c), &n), &(_, b)) in cums.iter().zip(&counts).zip(&segments) {
+        let mut k = 0;
+        for j in 1..n {
+            let target = c[FINE] * j as f64 / n as f64;
+            while c[k + 1] < target {
+                k += 1;
+            }
+            let t = (target - c[k]) / (c[k + 1] - c[k]);
+            breaks.push(xs[k] + t * (xs[k + 1] - xs[k]));
+        }
+        breaks.push(b);
+    }
+    breaks
+}
+
+/// Element boundaries in zeta, with the layer interface on a boundary.
+fn thickness_breaks(spec: &CapMeshSpec) -> Vec<f64> {
+    let (lo, hi) = (-0.5 * spec.h, 0.5 * spec.h);
+    match spec.layer_zeta {
+        Some(s) if s > lo && s < hi => {
+            let n_in = (((s - lo) / spec.h * spec.n_thick as f64).round() as usize)
+                .clamp(1, spec.n_thick.max(2) - 1);
+            let n_out = spec.n_thick.max(2) - n_in;
+            let mut v: Vec<f64> = (0..n_in)
+                .map(|k| lo + (s - lo) * k as f64 / n_in as f64)
+                .collect();
+            v.extend((0..=n_out).map(|k| s + (hi - s) * k as f64 / n_out as f64));
+            v
+        }
+        _ => (0..=spec.n_thick)
+            .map(|k| lo + spec.h * k as f64 / spec.n_thick as f64)
+            .collect(),
+    }
+}
+
+impl CapMeshSpec {
+    /// Builds the Qua9 mesh; `is_active(psi)` and the layer interface set the regions.
+    /// Every node, midside and centre nodes included, lies on the exact arcs and rays.
+    pub fn build(&self, is_active: &dyn Fn(f64) -> bool) -> Mesh {
+        let psis = meridian_breaks(self);
+        let zetas = thickness_breaks(self);
+        let (ne_t, ne_m) = (zetas.len() - 1, psis.len() - 1);
+        // Node grid: (2 ne_m + 1) columns in psi, (2 ne_t + 1) rows in zeta.
+        let refine = |v: &[f64]| {
+            let mut out = Vec::with_capacity(2 * v.len() - 1);
+            for w in v.windows(2) {
+                out.push(w[0]);
+                out.push(0.5 * (w[0] + w[1]));
+            }
+            out.push(*v.last().unwrap());
+            out
+        };
+        let (cols, rows) = (refine(&psis), refine(&zetas));
+        let nr = rows.len();
+        let id = |c: usize, r: usize| c * nr + r;
+        let mut mesh = Mesh::default();
+        for &psi in &cols {
+            for &zeta in &rows {
+                let rho = self.radius + zeta;
+                let (s, c) = psi.sin_cos();
+                // Exactly zero on the axis.
+                mesh.nodes
+                    .push([if psi == 0.0 { 0.0 } else { rho * s }, rho * c]);
+            }
+        }
+        let split = self.layer_zeta.unwrap_or(0.0);
+        for em in 0..ne_m {
+            for et in 0..ne_t {
+                let (c0, r0) = (2 * em, 2 * et);
+                // xi along psi, eta along rho: positive Jacobian in (R, Z).
+                let nodes = [
+                    id(c0, r0),
+                    id(c0 + 2, r0),
+                    id(c0 + 2, r0 + 2),
+                    id(c0, r0 + 2),
+                    id(c0 + 1, r0),
+                    id(c0 + 2, r0 + 1),
+                    id(c0 + 1, r0 + 2),
+                    id(c0, r0 + 1),
+                    id(c0 + 1, r0 + 1),
+                ];
+                let psi_mid = cols[c0 + 1];
+                let zeta_mid = rows[r0 + 1];
+                mesh.cells.push(Cell {
+                    nodes,
+                    region: Region {
+                        active: is_active(psi_mid),
+                        outer: zeta_mid > split,
+                    },
+                });
+            }
+        }
+        mesh.node_sets
+            .insert("axis".into(), (0..nr).map(|r| id(0, r)).collect());
+        mesh.node_sets.insert("apex".into(), vec![id(0, ne_t)]);
+        let last = cols.len() - 1;
+        let inner: Vec<[usize; 3]> = (0..ne_m)
+            .map(|em| [id(2 * em, 0), id(2 * em + 2, 0), id(2 * em + 1, 0)])
+            .collect();
+        let outer: Vec<[usize; 3]> = (0..ne_m)
+            .map(|em| {
+                [
+                    id(2 * em, nr - 1),
+                    id(2 * em + 2, nr - 1),
+                    id(2 * em + 1, nr - 1),
+                ]
+            })
+            .collect();
+        let edge: Vec<[usize; 3]> = (0..ne_t)
+            .map(|et| [id(last, 2 * et), id(last, 2 * et + 2), id(last, 2 * et + 1)])
+            .collect();
+        mesh.edge_sets.insert("inner".into(), inner);
+        mesh.edge_sets.insert("outer".into(), outer);
+        mesh.edge_sets.insert("edge".into(), edge);
+        mesh
+    }
+}
