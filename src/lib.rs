@@ -12,3 +12,4 @@ pub mod continuation;
 pub mod linalg;
 pub mod report;
 pub mod shell;
+pub mod solid;

@@ -24,6 +24,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod axisym;
+pub mod cap;
 pub mod element;
 pub mod material;
 pub mod mesh;

@@ -145,7 +145,12 @@ impl CapMeshSpec {
             out.push(*v.last().unwrap());
             out
         };
-        let (cols, rows) = (refine(&psis), refine(&zetas));
+        let (cols, mut rows) = (refine(&psis), refine(&zetas));
+        for z in rows.iter_mut() {
+            if z.abs() < 1e-9 * self.h {
+                *z = 0.0;
+            }
+        }
         let nr = rows.len();
         let id = |c: usize, r: usize| c * nr + r;
         let mut mesh = Mesh::default();
@@ -187,16 +192,31 @@ impl CapMeshSpec {
         }
         mesh.node_sets
             .insert("axis".into(), (0..nr).map(|r| id(0, r)).collect());
+        if (self.theta - std::f64::consts::PI).abs() < 1e-12 {
+            // A full meridian (a sphere): the last column lies on the axis too.
+            let last = cols.len() - 1;
+            for r in 0..nr {
+                mesh.nodes[id(last, r)][0] = 0.0;
+                mesh.node_sets.get_mut("axis").unwrap().push(id(last, r));
+            }
+        }
+        if let Some(mid) = rows.iter().position(|&z| z == 0.0) {
+            mesh.node_sets.insert(
+                "midsurface".into(),
+                (0..cols.len()).map(|c| id(c, mid)).collect(),
+            );
+        }
         mesh.node_sets.insert("apex".into(), vec![id(0, ne_t)]);
         let last = cols.len() - 1;
         let inner: Vec<[usize; 3]> = (0..ne_m)
             .map(|em| [id(2 * em, 0), id(2 * em + 2, 0), id(2 * em + 1, 0)])
             .collect();
+        // Stored with the body on their left: inner from the pole, outer towards it.
         let outer: Vec<[usize; 3]> = (0..ne_m)
             .map(|em| {
                 [
-                    id(2 * em, nr - 1),
                     id(2 * em + 2, nr - 1),
+                    id(2 * em, nr - 1),
                     id(2 * em + 1, nr - 1),
                 ]
             })

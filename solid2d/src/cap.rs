@@ -1,0 +1,294 @@
+//! The spherical cap as a solid (MODEL.md section 4): its section meshed by the built-in
+//! mesher, materials and growth by region, and the observables measured on the midsurface.
+//!
+//! Stimuli, with zeta = rho - R:
+//! - `Gradient`: g = 1 - kappa zeta in the active region (the path parameter is kappa);
+//!   in the thin limit exactly the shell's natural-curvature stimulus.
+//! - `Bilayer`: in the active region the outer layer (zeta > split) grows by g = 1 - eps,
+//!   the inner by g = 1 + eps, each with its own modulus (the path parameter is eps); its
+//!   kappa is that of the free bilayer plate (Timoshenko's bimetal formula, biaxial moduli).
+
+use crate::material::NeoHookean;
+use crate::mesh::{CapMeshSpec, Region};
+use crate::model::{BodySpec, LoadParameter, SolidError, SolidModel};
+
+/// Where the stimulus acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActiveRegion {
+    Edge,
+    Bulk,
+    Full,
+}
+
+/// How the growth realises the stimulus.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stimulus {
+    Gradient,
+    Bilayer {
+        /// Thickness fraction of the outer layer, in (0, 1).
+        outer_fraction: f64,
+        /// Moduli of the outer and inner layers (MPa).
+        e_outer: f64,
+        e_inner: f64,
+    },
+}
+
+/// A cap solved by the solid model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolidCapParams {
+    pub radius: f64,
+    pub h: f64,
+    pub theta: f64,
+    pub config: ActiveRegion,
+    pub theta_a: f64,
+    pub nu: f64,
+    pub e_active: f64,
+    pub e_passive: f64,
+    pub stimulus: Stimulus,
+    pub n_thick: usize,
+    pub n_merid: usize,
+    pub grading: f64,
+}
+
+impl SolidCapParams {
+    /// The reference cap (R = 25, h = 1, theta = 0.8, nu = 0.5), fully active, gradient.
+    pub fn reference_cap() -> Self {
+        SolidCapParams {
+            radius: 25.0,
+            h: 1.0,
+            theta: 0.8,
+            config: ActiveRegion::Full,
+            theta_a: 0.8,
+            nu: 0.5,
+            e_active: 1.0,
+            e_passive: 1.0,
+            stimulus: Stimulus::Gradient,
+            n_thick: 2,
+            n_merid: 40,
+            grading: 4.0,
+        }
+    }
+
+    /// Colatitude of the active/passive interface, if any.
+    pub fn interface_psi(&self) -> Option<f64> {
+        if self.config == ActiveRegion::Full || self.theta_a >= self.theta {
+            return None;
+        }
+        Some(match self.config {
+            ActiveRegion::Edge => self.theta - self.theta_a,
+            _ => self.theta_a,
+        })
+    }
+
+    fn is_active(&self, psi: f64) -> bool {
+        match self.config {
+            ActiveRegion::Full => true,
+            ActiveRegion::Edge => psi >= self.theta - self.theta_a,
+            ActiveRegion::Bulk => psi <= self.theta_a,
+        }
+    }
+
+    /// zeta of the bilayer's layer interface (mm).
+    pub fn layer_zeta(&self) -> Option<f64> {
+        match self.stimulus {
+            Stimulus::Bilayer { outer_fraction, .. } => {
+                Some(0.5 * self.h - outer_fraction * self.h)
+            }
+            Stimulus::Gradient => None,
+        }
+    }
+
+    /// Natural curvature per unit path parameter: 1 for the gradient (the parameter is
+    /// kappa); for the bilayer, kappa / eps of the free bilayer plate by Timoshenko's
+    /// formula with biaxial moduli E/(1 - nu): for layers of thickness h1 (inner, strain
+    /// +eps) and h2 (outer, -eps), mismatch 2 eps,
+    /// kappa = 6 (2 eps) (1 + m)^2 / (h (3 (1 + m)^2 + (1 + m n)(m^2 + 1/(m n)))),
+    /// m = h1/h2, n = E1/E2 (equal layers: kappa = 3 eps / h).
+    pub fn kappa_per_parameter(&self) -> f64 {
+        match self.stimulus {
+            Stimulus::Gradient => 1.0,
+            Stimulus::Bilayer {
+                outer_fraction,
+                e_outer,
+                e_inner,
+            } => {
+                let m = (1.0 - outer_fraction) / outer_fraction;
+                let n = e_inner / e_outer; // biaxial factors 1/(1 - nu) cancel for one nu
+                6.0 * 2.0 * (1.0 + m).powi(2)
+                    / (self.h * (3.0 * (1.0 + m).powi(2) + (1.0 + m * n) * (m * m + 1.0 / (m * n))))
+            }
+        }
+    }
+}
+
+/// The solid cap: the model and where its midsurface is.
+pub struct SolidCap {
+    pub params: SolidCapParams,
+    pub model: SolidModel,
+    /// Midsurface nodes from the pole to the edge.
+    pub midsurface: Vec<usize>,
+    /// Index in `midsurface` of the interface, if any.
+    pub interface: Option<usize>,
+}
+
+/// Observables on the midsurface (MODEL.md section 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolidObservables {
+    pub dbeta_out: f64,
+    pub dbeta_in: Option<f64>,
+    pub apex_deflection: f64,
+}
+
+impl SolidCap {
+    pub fn new(params: SolidCapParams) -> Result<Self, SolidError> {
+        let spec = CapMeshSpec {
+            radius: params.radius,
+            h: params.h,
+            theta: params.theta,
+            interface_psi: params.interface_psi(),
+            layer_zeta: params.layer_zeta(),
+            n_thick: params.n_thick,
+            n_merid: params.n_merid,
+            grading: params.grading,
+        };
+        let pc = params.clone();
+        let mesh = spec.build(&|psi| pc.is_active(psi));
+        let midsurface = mesh
+            .node_sets
+            .get("midsurface")
+            .cloned()
+            .unwrap_or_default();
+        let interface = params.interface_psi().and_then(|pi| {
+            midsurface.iter().position(|&n| {
+                let x = mesh.nodes[n];
+                (x[0].atan2(x[1]) - pi).abs() < 1e-12
+            })
+        });
+        let (nu, radius) = (params.nu, params.radius);
+        let p2 = params.clone();
+        let material = move |r: Region| {
+            let e = match (p2.stimulus, r.active) {
+                (
+                    Stimulus::Bilayer {
+                        e_outer, e_inner, ..
+                    },
+                    true,
+                ) => {
+                    if r.outer {
+                        e_outer
+                    } else {
+                        e_inner
+                    }
+                }
+                (_, true) => p2.e_active,
+                (_, false) => p2.e_passive,
+            };
+            NeoHookean::from_young(e, nu)
+        };
+        let stim = params.stimulus;
+        let growth = move |r: Region, x: [f64; 2]| {
+            if !r.active {
+                return 0.0;
+            }
+            match stim {
+                Stimulus::Gradient => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
+                Stimulus::Bilayer { .. } => {
+                    if r.outer {
+                        -1.0
+                    } else {
+                        1.0
+                    }
+                }
+            }
+        };
+        let emax = params.e_active.max(params.e_passive);
+        let model = SolidModel::new(
+            mesh,
+            &BodySpec {
+                material: &material,
+                growth: &growth,
+            },
+            LoadParameter::Growth,
+            radius,
+            emax,
+        )?;
+        Ok(SolidCap {
+            params,
+            model,
+            midsurface,
+            interface,
+        })
+    }
+
+    /// Tangent angle phi of the midsurface at position `k` of `midsurface` (an element
+    /// boundary), from the quadratic through the element's three midsurface nodes on its
+    /// left (at the pole: on its right).
+    fn tangent_angle(&self, u: &[f64], k: usize) -> f64 {
+        let x = |j: usize| self.model.position(u, self.midsurface[j]);
+        let (d_r, d_z) = if k >= 2 {
+            let (a, b, c) = (x(k - 2), x(k - 1), x(k));
+            (
+                0.5 * a[0] - 2.0 * b[0] + 1.5 * c[0],
+                0.5 * a[1] - 2.0 * b[1] + 1.5 * c[1],
+            )
+        } else {
+            let (a, b, c) = (x(k), x(k + 1), x(k + 2));
+            (
+                -1.5 * a[0] + 2.0 * b[0] - 0.5 * c[0],
+                -1.5 * a[1] + 2.0 * b[1] - 0.5 * c[1],
+            )
+        };
+        (-d_z).atan2(d_r)
+    }
+
+    /// Midsurface observables of state `u`: edge and interface rotations, apex deflection.
+    pub fn observe(&self, u: &[f64]) -> SolidObservables {
+        let last = self.midsurface.len() - 1;
+        // Unwrap the edge angle along the midsurface, so rotations beyond pi stay continuous.
+        let mut phi = 0.0;
+        for k in (2..=last).step_by(2) {
+            let raw = self.tangent_angle(u, k);
+            phi = raw + std::f64::consts::TAU * ((phi - raw) / std::f64::consts::TAU).round();
+        }
+        let p = &self.params;
+        let apex = self.model.position(u, self.midsurface[0]);
+        let edge = self.model.position(u, self.midsurface[last]);
+        let h0 = p.radius * (1.0 - p.theta.cos());
+        SolidObservables {
+            dbeta_out: p.theta - phi,
+            dbeta_in: self
+                .interface
+                .map(|k| p.interface_psi().unwrap() - self.tangent_angle(u, k)),
+            apex_deflection: h0 - (apex[1] - edge[1]),
+        }
+    }
+
+    /// Self-contact of the midsurface (axis reached or self-crossing), as for the shell.
+    pub fn self_contact(&self, u: &[f64]) -> Option<String> {
+        let pts: Vec<[f64; 2]> = self
+            .midsurface
+            .iter()
+            .map(|&n| self.model.position(u, n))
+            .collect();
+        let tol = 1e-9 * self.params.radius;
+        if let Some(k) = (1..pts.len()).find(|&k| pts[k][0] <= tol) {
+            return Some(format!(
+                "the midsurface reaches the axis at node {k} of the meridian"
+            ));
+        }
+        let cross = |a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]| {
+            let o = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+                (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+            };
+            o(b0, b1, a0) * o(b0, b1, a1) < 0.0 && o(a0, a1, b0) * o(a0, a1, b1) < 0.0
+        };
+        for i in 0..pts.len() - 1 {
+            for j in i + 2..pts.len() - 1 {
+                if cross(pts[i], pts[i + 1], pts[j], pts[j + 1]) {
+                    return Some("the midsurface crosses itself".into());
+                }
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,115 @@
+//! The solid model behind the path follower, and its snap-through driver.
+
+use solid2d::cap::{SolidCap, SolidCapParams, SolidObservables};
+use solid2d::model::SolidError;
+
+use crate::continuation::{self, Equilibrium, Path, PathPoint, Settings, Verdict};
+use crate::shell::{EVERSION_MARGIN, STIMULUS_SCALE};
+
+/// The solid cap as an [`Equilibrium`]; lambda is the growth parameter (kappa for the
+/// gradient stimulus, eps for the bilayer). The end-of-path criterion is the shell's:
+/// the midsurface edge rotated past the mirrored orientation by the same margin; a
+/// self-contacting midsurface is inadmissible.
+pub struct SolidProblem {
+    pub cap: SolidCap,
+}
+
+impl Equilibrium for SolidProblem {
+    fn dim(&self) -> usize {
+        self.cap.model.ndof()
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        self.cap.model.tangent_pattern()
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        self.cap.model.unknown_scales()
+    }
+    /// As for the shell: the stimulus that everts a cap, 10/R in kappa.
+    fn lambda_scale(&self) -> f64 {
+        STIMULUS_SCALE / self.cap.params.radius / self.cap.params.kappa_per_parameter()
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.cap.model.reference_state()
+    }
+    fn evaluate(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    ) {
+        self.cap
+            .model
+            .assemble(u, lambda, residual, tangent, residual_lambda);
+    }
+    fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
+        if let Some(why) = self.cap.self_contact(u) {
+            return Verdict::Inadmissible(why);
+        }
+        let theta = self.cap.params.theta;
+        let o = self.cap.observe(u);
+        if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
+            return Verdict::Finished(format!(
+                "everted: dbeta_out = {:.4} rad is past 2 theta = {:.4} rad",
+                o.dbeta_out,
+                2.0 * theta
+            ));
+        }
+        Verdict::Continue
+    }
+}
+
+/// The state at the first fold of the solid.
+#[derive(Clone, Debug)]
+pub struct SolidSnap {
+    /// kappa_c (1/mm): the natural curvature of the stimulus at the fold.
+    pub kappa_c: f64,
+    /// The path parameter at the fold (kappa, or eps for the bilayer).
+    pub parameter_c: f64,
+    pub observables: SolidObservables,
+    pub located: bool,
+}
+
+/// One solid computation.
+pub struct SolidRun {
+    pub problem: SolidProblem,
+    pub path: Path,
+    pub snap: Option<SolidSnap>,
+    pub seconds: f64,
+}
+
+/// Path-following settings for the solid cap (kappa R up to 40).
+pub fn default_settings(params: &SolidCapParams) -> Settings {
+    let lmax = 40.0 / params.radius / params.kappa_per_parameter();
+    Settings {
+        lambda_max: lmax,
+        lambda_min: -lmax,
+        ..Settings::default()
+    }
+}
+
+/// Follows the solid cap's path and extracts its first fold.
+pub fn run_solid(
+    params: SolidCapParams,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Result<SolidRun, SolidError> {
+    let t0 = std::time::Instant::now();
+    let cap = SolidCap::new(params)?;
+    let problem = SolidProblem { cap };
+    let path = continuation::follow(&problem, settings, progress);
+    let k = problem.cap.params.kappa_per_parameter();
+    let snap = path.first_fold().map(|f| SolidSnap {
+        kappa_c: f.lambda * k,
+        parameter_c: f.lambda,
+        observables: problem.cap.observe(&f.u),
+        located: f.located,
+    });
+    Ok(SolidRun {
+        problem,
+        path,
+        snap,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
