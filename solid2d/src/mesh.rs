@@ -108,24 +108,54 @@ fn meridian_breaks(spec: &CapMeshSpec) -> Vec<f64> {
     breaks
 }
 
-/// Element boundaries in zeta, with the layer interface on a boundary.
+/// Element boundaries in zeta: uniform, with the midsurface (zeta = 0) and the layer
+/// interface (if any) on boundaries, each section at least one element.
 fn thickness_breaks(spec: &CapMeshSpec) -> Vec<f64> {
     let (lo, hi) = (-0.5 * spec.h, 0.5 * spec.h);
-    match spec.layer_zeta {
-        Some(s) if s > lo && s < hi => {
-            let n_in = (((s - lo) / spec.h * spec.n_thick as f64).round() as usize)
-                .clamp(1, spec.n_thick.max(2) - 1);
-            let n_out = spec.n_thick.max(2) - n_in;
-            let mut v: Vec<f64> = (0..n_in)
-                .map(|k| lo + (s - lo) * k as f64 / n_in as f64)
-                .collect();
-            v.extend((0..=n_out).map(|k| s + (hi - s) * k as f64 / n_out as f64));
-            v
-        }
-        _ => (0..=spec.n_thick)
-            .map(|k| lo + spec.h * k as f64 / spec.n_thick as f64)
-            .collect(),
+    let mut cuts = vec![lo, hi];
+    if spec.n_thick >= 2 {
+        cuts.push(0.0);
     }
+    if let Some(s) = spec.layer_zeta
+        && s > lo
+        && s < hi
+        && s != 0.0
+    {
+        cuts.push(s);
+    }
+    cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let sections = cuts.len() - 1;
+    let n = spec.n_thick.max(sections);
+    // Share the elements in proportion to the section thicknesses, at least one each.
+    let mut counts: Vec<usize> = cuts
+        .windows(2)
+        .map(|w| (((w[1] - w[0]) / spec.h * n as f64).round() as usize).max(1))
+        .collect();
+    while counts.iter().sum::<usize>() > n {
+        let i = (0..sections).max_by_key(|&i| counts[i]).unwrap();
+        counts[i] -= 1;
+    }
+    while counts.iter().sum::<usize>() < n {
+        let i = (0..sections)
+            .max_by(|&a, &b| {
+                let ra = (cuts[a + 1] - cuts[a]) / counts[a] as f64;
+                let rb = (cuts[b + 1] - cuts[b]) / counts[b] as f64;
+                ra.partial_cmp(&rb).unwrap()
+            })
+            .unwrap();
+        counts[i] += 1;
+    }
+    let mut v = vec![lo];
+    for (w, &c) in cuts.windows(2).zip(&counts) {
+        for k in 1..=c {
+            v.push(if k == c {
+                w[1]
+            } else {
+                w[0] + (w[1] - w[0]) * k as f64 / c as f64
+            });
+        }
+    }
+    v
 }
 
 impl CapMeshSpec {

@@ -68,6 +68,7 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
     let zeros = vec![0.0; n];
     let mut last_step = f64::INFINITY;
     let mut null = vec![0.0; n];
+    let mut g_scale: Option<f64> = None;
     let eps = 1e-6;
     for it in 0..MAX_ITERATIONS {
         let singular = ws.linearise(p, &u, lambda).is_err();
@@ -126,17 +127,59 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         if !dl.is_finite() {
             return None;
         }
-        last_step = ws.norm(&du, dl);
-        for i in 0..n {
-            u[i] += du[i];
+        let g_scale = *g_scale.get_or_insert(g.abs().max(1e-300));
+        let full = ws.norm(&du, dl);
+        // Far from the fold the augmented Newton step can overshoot: backtrack on the
+        // merit |R|^2 + (g/g_0)^2 while the steps are large (quadratic regime left alone).
+        let mut alpha = 1.0;
+        if full > 1e-3 {
+            let merit0 = res * res + (g / g_scale).powi(2);
+            let new_border: Vec<f64> = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
+            for _ in 0..8 {
+                let ut: Vec<f64> = u.iter().zip(&du).map(|(a, d)| a + alpha * d).collect();
+                if let Some(mt) = merit(
+                    p,
+                    ws,
+                    &ut,
+                    lambda + alpha * dl,
+                    &new_border,
+                    g_scale,
+                    &zeros,
+                ) && mt < merit0
+                {
+                    break;
+                }
+                alpha *= 0.5;
+            }
         }
-        lambda += dl;
+        last_step = alpha * full;
+        for i in 0..n {
+            u[i] += alpha * du[i];
+        }
+        lambda += alpha * dl;
         border = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
         if last_step > 1.0 {
             return None;
         }
     }
     None
+}
+
+/// The merit |R|^2 + (g / g_scale)^2 of the augmented system (6) at (u, lambda).
+fn merit<P: Equilibrium>(
+    p: &P,
+    ws: &mut Workspace,
+    u: &[f64],
+    lambda: f64,
+    border: &[f64],
+    g_scale: f64,
+    zeros: &[f64],
+) -> Option<f64> {
+    ws.linearise(p, u, lambda).ok()?;
+    let res = ws.residual_norm(p);
+    let (_, g) = ws.ldlt.solve_bordered(border, border, 0.0, zeros, 1.0);
+    let m = res * res + (g / g_scale).powi(2);
+    m.is_finite().then_some(m)
 }
 
 /// Confirms a located fold by the tangent passing through singularity: the inertia of K
@@ -190,32 +233,108 @@ pub(crate) fn locate<P: Equilibrium>(
             residual: f.residual,
         };
     }
-    // Fallback: the extremum of the cubic Hermite interpolant of lambda(s) between a and b.
-    let (s0, s1) = (a.s, b.s);
-    let h = s1 - s0;
-    let cubic = |t: f64| {
-        let (t2, t3) = (t * t, t * t * t);
-        (2.0 * t3 - 3.0 * t2 + 1.0) * a.lambda
-            + (t3 - 2.0 * t2 + t) * h * a.dlambda_ds
-            + (-2.0 * t3 + 3.0 * t2) * b.lambda
-            + (t3 - t2) * h * b.dlambda_ds
+    // Fallback: narrow the bracket along the path itself, by the Illinois variant of
+    // regula falsi on h(sigma) = d lambda/ds of the point corrected at distance sigma from
+    // `a` along its tangent, then retry (6) from close by. Every evaluation is a regular
+    // corrector solve, so this converges where (6) started too far away.
+    let sigma_b = {
+        let du: Vec<f64> = b.u.iter().zip(&a.u).map(|(x, y)| x - y).collect();
+        ws.dot_u(ta.0, &du) + ta.1 * (b.lambda - a.lambda) * ws.wl
     };
-    let best = (0..=1000)
-        .map(|k| cubic(k as f64 / 1000.0))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let nearer = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
-        a
-    } else {
-        b
-    };
-    Fold {
-        lambda: best,
-        u: nearer.u.clone(),
-        null_vector: Vec::new(),
-        after: 0,
-        located: false,
-        iterations: MAX_ITERATIONS,
-        residual: f64::NAN,
+    let (mut lo, mut hi) = ((0.0, a.dlambda_ds), (sigma_b, b.dlambda_ds));
+    let mut side = 0;
+    let mut best: Option<(PathPoint, (Vec<f64>, f64))> = None;
+    for _ in 0..60 {
+        let sigma = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        let Some(c) = super::correct(p, ws, a, ta, sigma, settings) else {
+            break;
+        };
+        let (tu, tl) = ws.tangent(Some(ta));
+        let point = PathPoint {
+            s: a.s + sigma,
+            lambda: c.lambda,
+            u: c.u,
+            dlambda_ds: tl,
+            negative_pivots: ws.ldlt.negative_pivots(),
+            newton_iterations: c.iterations,
+            is_fold: false,
+        };
+        if tl * lo.1 > 0.0 {
+            lo = (sigma, tl);
+            if side == -1 {
+                hi.1 *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = (sigma, tl);
+            if side == 1 {
+                lo.1 *= 0.5;
+            }
+            side = 1;
+        }
+        let done = tl.abs() < 1e-10 || (hi.0 - lo.0).abs() < 1e-12;
+        best = Some((point, (tu, tl)));
+        if done {
+            break;
+        }
+        if tl.abs() < 1e-3 {
+            let (pt, t) = best.as_ref().unwrap();
+            if let Some(f) = solve_augmented(p, ws, &pt.u, pt.lambda, &t.0, settings)
+                && inside_bracket(f.lambda, a, b)
+            {
+                return Fold {
+                    lambda: f.lambda,
+                    u: f.u,
+                    null_vector: f.null_vector,
+                    after: 0,
+                    located: true,
+                    iterations: f.iterations,
+                    residual: f.residual,
+                };
+            }
+        }
+    }
+    match best {
+        // kappa is stationary at the fold, so a zero of d lambda/ds to 1e-10 gives lambda
+        // to the corrector's accuracy: the fold is located, by the path instead of (6).
+        Some((pt, t)) if t.1.abs() < 1e-8 => Fold {
+            lambda: pt.lambda,
+            u: pt.u,
+            null_vector: t.0,
+            after: 0,
+            located: true,
+            iterations: MAX_ITERATIONS,
+            residual: f64::NAN,
+        },
+        _ => {
+            // Last resort, flagged as not located: the extremum of the cubic Hermite
+            // interpolant of lambda(s) between a and b.
+            let h = b.s - a.s;
+            let cubic = |t: f64| {
+                let (t2, t3) = (t * t, t * t * t);
+                (2.0 * t3 - 3.0 * t2 + 1.0) * a.lambda
+                    + (t3 - 2.0 * t2 + t) * h * a.dlambda_ds
+                    + (-2.0 * t3 + 3.0 * t2) * b.lambda
+                    + (t3 - t2) * h * b.dlambda_ds
+            };
+            let extremum = (0..=1000)
+                .map(|k| cubic(k as f64 / 1000.0))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let nearer = if a.dlambda_ds.abs() <= b.dlambda_ds.abs() {
+                a
+            } else {
+                b
+            };
+            Fold {
+                lambda: extremum,
+                u: nearer.u.clone(),
+                null_vector: Vec::new(),
+                after: 0,
+                located: false,
+                iterations: MAX_ITERATIONS,
+                residual: f64::NAN,
+            }
+        }
     }
 }
 

@@ -306,7 +306,6 @@ pub fn follow<P: Equilibrium>(
     progress: &mut dyn FnMut(&PathPoint),
 ) -> Path {
     let start = std::time::Instant::now();
-    let n = p.dim();
     let mut ws = Workspace::new(p);
     let mut path = Path {
         points: Vec::new(),
@@ -375,44 +374,12 @@ pub fn follow<P: Equilibrium>(
     for _step in 0..settings.max_steps {
         let prev = path.points.last().unwrap().clone();
         // Predictor (2) and corrector (3).
-        let mut u: Vec<f64> = prev.u.iter().zip(&tu).map(|(a, t)| a + ds * t).collect();
-        let mut lambda = prev.lambda + ds * tl;
-        let (up, lp) = (u.clone(), lambda);
-        let mut converged = false;
-        let mut iterations = 0;
-        for it in 0..settings.max_newton {
-            if ws.linearise(p, &u, lambda).is_err() {
-                break;
-            }
-            let res = ws.residual_norm(p);
-            if !res.is_finite() {
-                break;
-            }
-            let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
-            let c = ws.dot_u(&tu, &du_pred) + tl * (lambda - lp) * ws.wl;
-            let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
-            ws.solve(&mut a);
-            let mut b = ws.rl.clone();
-            ws.solve(&mut b);
-            let dl = (-c - ws.dot_u(&tu, &a)) / (tl * ws.wl - ws.dot_u(&tu, &b));
-            let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
-            let step = ws.norm(&du, dl);
-            for i in 0..n {
-                u[i] += du[i];
-            }
-            lambda += dl;
-            if !step.is_finite() || step > 10.0 * ds.max(0.1) {
-                break;
-            }
-            // Quadratic convergence: after a correction of size `step` the error is of
-            // order step^2, so a small correction ends the iteration without another
-            // residual evaluation.
-            if step < settings.step_tolerance && res < settings.residual_tolerance {
-                converged = true;
-                iterations = it + 1;
-                break;
-            }
-        }
+        let corrected = correct(p, &mut ws, &prev, (&tu, tl), ds, settings);
+        let converged = corrected.is_some();
+        let (u, lambda, iterations, up, lp) = match corrected {
+            Some(c) => (c.u, c.lambda, c.iterations, c.u_pred, c.lambda_pred),
+            None => (Vec::new(), 0.0, 0, Vec::new(), 0.0),
+        };
         if !converged {
             if std::env::var("PATH_DEBUG").is_ok() {
                 eprintln!("ds {ds:.3e} no convergence");
@@ -562,6 +529,67 @@ pub fn follow<P: Equilibrium>(
         }
     }
     finish(path, ws, Termination::MaxSteps)
+}
+
+/// A corrected point (3) and its predictor (2).
+pub(crate) struct Corrected {
+    pub u: Vec<f64>,
+    pub lambda: f64,
+    pub iterations: usize,
+    pub u_pred: Vec<f64>,
+    pub lambda_pred: f64,
+}
+
+/// Predictor (2) from `from` along the unit tangent `(tu, tl)` by `ds`, then Newton on
+/// (3) with block elimination on K. On success `ws` holds the factorisation of the last
+/// Newton iterate (a correction below `step_tolerance` away from the point).
+pub(crate) fn correct<P: Equilibrium>(
+    p: &P,
+    ws: &mut Workspace,
+    from: &PathPoint,
+    (tu, tl): (&[f64], f64),
+    ds: f64,
+    settings: &Settings,
+) -> Option<Corrected> {
+    let n = p.dim();
+    let mut u: Vec<f64> = from.u.iter().zip(tu).map(|(a, t)| a + ds * t).collect();
+    let mut lambda = from.lambda + ds * tl;
+    let (up, lp) = (u.clone(), lambda);
+    for it in 0..settings.max_newton {
+        ws.linearise(p, &u, lambda).ok()?;
+        let res = ws.residual_norm(p);
+        if !res.is_finite() {
+            return None;
+        }
+        let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
+        let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
+        let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
+        ws.solve(&mut a);
+        let mut b = ws.rl.clone();
+        ws.solve(&mut b);
+        let dl = (-c - ws.dot_u(tu, &a)) / (tl * ws.wl - ws.dot_u(tu, &b));
+        let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
+        let step = ws.norm(&du, dl);
+        for i in 0..n {
+            u[i] += du[i];
+        }
+        lambda += dl;
+        if !step.is_finite() || step > 10.0 * ds.abs().max(0.1) {
+            return None;
+        }
+        // Quadratic convergence: after a correction of size `step` the error is of order
+        // step^2, so a small correction ends the iteration without another evaluation.
+        if step < settings.step_tolerance && res < settings.residual_tolerance {
+            return Some(Corrected {
+                u,
+                lambda,
+                iterations: it + 1,
+                u_pred: up,
+                lambda_pred: lp,
+            });
+        }
+    }
+    None
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -1,0 +1,235 @@
+//! GOAL: the solid cap's kappa_c: mesh convergence with the observed order, no locking at
+//! nu = 1/2, inertia confirmation of the fold in the mixed system, the thin limit against
+//! the shell, and the bilayer's natural curvature against Timoshenko's formula.
+//!
+//! MESH: the built-in structured Qua9 mesh, n_thick x n_merid, graded towards the edge.
+//! BOUNDARY CONDITIONS: u_r = 0 on the axis, u_z = 0 at the midsurface apex, free edge.
+//! PARAMETERS: the reference cap R = 25 mm, h = 1 mm, theta = 0.8 rad, nu = 0.5, E = 1 MPa,
+//! gradient stimulus g = 1 - kappa zeta, fully active.
+//! REFERENCES: conforming Q2 displacement (energy errors O(le^4)); the shell model of
+//! this project (independent discretisation, independent theory) for the thin limit;
+//! Timoshenko (1925), J. Opt. Soc. Am. 11, 233, for the bilayer.
+
+use snapcap::solid::{default_settings, run_solid};
+use solid2d::cap::{SolidCap, SolidCapParams, Stimulus};
+
+fn kappa_c(p: SolidCapParams) -> f64 {
+    let mut s = default_settings(&p);
+    s.stop_at_first_fold = true;
+    let run = run_solid(p, &s, &mut |_| {}).unwrap();
+    let snap = run.snap.expect("the cap snaps");
+    assert!(snap.located);
+    snap.kappa_c
+}
+
+fn mesh(nt: usize, nm: usize) -> SolidCapParams {
+    SolidCapParams {
+        n_thick: nt,
+        n_merid: nm,
+        ..SolidCapParams::reference_cap()
+    }
+}
+
+#[test]
+fn kappa_c_converges_and_the_default_mesh_is_accurate() {
+    let reference = kappa_c(mesh(4, 160));
+    let along: Vec<f64> = [10, 20, 40, 80]
+        .iter()
+        .map(|&nm| kappa_c(mesh(4, nm)))
+        .collect();
+    let errs: Vec<f64> = along
+        .iter()
+        .map(|k| (k - reference).abs() / reference)
+        .collect();
+    let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("reference (4 x 160) kappa_c = {reference:.10e}");
+    for (nm, (k, e)) in [10, 20, 40, 80].iter().zip(along.iter().zip(&errs)) {
+        println!("  4 x {nm:3}: kappa_c = {k:.10e}, rel. err {e:.2e}");
+    }
+    println!("  orders along the meridian {orders:.2?}");
+    assert!(orders[0] > 3.0 && orders[1] > 3.0, "{orders:?}");
+    // Through the thickness, at 40 elements along the meridian, against 8 x 40.
+    let k8 = kappa_c(mesh(8, 40));
+    let thick: Vec<f64> = [1, 2, 4]
+        .iter()
+        .map(|&nt| (kappa_c(mesh(nt, 40)) - k8).abs() / k8)
+        .collect();
+    let thick_shown: Vec<String> = thick.iter().map(|e| format!("{e:.2e}")).collect();
+    let torders: Vec<f64> = thick.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!(
+        "  through the thickness (x 40, against 8 x 40): errors {thick_shown:?}, orders {torders:.2?}"
+    );
+    // One quadratic element through the thickness misses part of the bending; from two on
+    // the thickness direction is converged below the meridional error (6e-6 at 40).
+    assert!(
+        thick[0] > 10.0 * thick[1] && thick[1] < 2e-6 && thick[2] < 2e-6,
+        "{thick:?} {torders:?}"
+    );
+    let default = kappa_c(SolidCapParams::reference_cap());
+    let err = (default - reference).abs() / reference;
+    println!("default mesh (2 x 40): kappa_c = {default:.10e}, rel. error {err:.2e}");
+    assert!(err < 5e-5, "target 5e-4; measured {err:e}");
+}
+
+#[test]
+fn no_volumetric_locking() {
+    let k5 = kappa_c(SolidCapParams::reference_cap());
+    let k4999 = kappa_c(SolidCapParams {
+        nu: 0.4999,
+        ..SolidCapParams::reference_cap()
+    });
+    println!(
+        "nu = 0.5: {k5:.8e}; nu = 0.4999: {k4999:.8e}; rel. diff {:.2e}",
+        (k5 - k4999).abs() / k5
+    );
+    assert!((k5 - k4999).abs() < 1e-3 * k5);
+    // A thin cap (h/R = 0.015) with two and with three elements through the thickness.
+    let thin = |nt| {
+        let (radius, h) = (25.0, 0.375);
+        let theta = 4.0 * (h / radius as f64).sqrt();
+        kappa_c(SolidCapParams {
+            radius,
+            h,
+            theta,
+            theta_a: theta,
+            n_thick: nt,
+            n_merid: 40,
+            ..SolidCapParams::reference_cap()
+        })
+    };
+    let (k2, k3) = (thin(2), thin(3));
+    println!(
+        "h/R = 0.015: 2 through the thickness {k2:.8e}, 3: {k3:.8e}, rel. diff {:.2e}",
+        (k2 - k3).abs() / k3
+    );
+    assert!((k2 - k3).abs() < 1e-4 * k3);
+}
+
+#[test]
+fn fold_is_confirmed_by_one_eigenvalue_beyond_the_pressure_constraints() {
+    let p = SolidCapParams::reference_cap();
+    let s = default_settings(&p);
+    let run = run_solid(p, &s, &mut |_| {}).unwrap();
+    let np = run.problem.cap.model.n_pressure();
+    let f = run.path.first_fold().unwrap();
+    assert!(
+        run.path.points[..f.after]
+            .iter()
+            .all(|q| q.negative_pivots == np)
+    );
+    let next = run.path.points[f.after..]
+        .iter()
+        .find(|q| !q.is_fold)
+        .unwrap();
+    assert_eq!(next.negative_pivots, np + 1);
+}
+
+#[test]
+fn thin_limit_approaches_the_shell() {
+    // Fixed depth theta / sqrt(h/R) = 4, R = 25 mm.
+    let mut ratios = Vec::new();
+    for h_over_r in [0.135, 0.04, 0.015] {
+        let radius = 25.0;
+        let h = h_over_r * radius;
+        let theta = 4.0 * f64::sqrt(h_over_r);
+        let solid = kappa_c(SolidCapParams {
+            radius,
+            h,
+            theta,
+            theta_a: theta,
+            ..SolidCapParams::reference_cap()
+        });
+        let mut sp = shell1d::ShellParams::reference_cap();
+        sp.radius = radius;
+        sp.h = h;
+        sp.theta = theta;
+        sp.theta_a = theta;
+        let shell = snapcap::shell::kappa_c(sp).unwrap().unwrap();
+        println!(
+            "h/R = {h_over_r}: kappa_c R solid {:.5}, shell {:.5}, ratio {:.5}",
+            solid * radius,
+            shell * radius,
+            solid / shell
+        );
+        ratios.push(solid / shell);
+    }
+    let dev: Vec<f64> = ratios.iter().map(|r| (r - 1.0).abs()).collect();
+    assert!(
+        dev[0] > dev[1] && dev[1] > dev[2],
+        "the ratio must approach 1: {ratios:?}"
+    );
+    assert!(dev[2] < 0.01, "{ratios:?}");
+}
+
+/// Natural curvature of a thin, very shallow free cap under a small stimulus, from the
+/// circle through three midsurface points (apex, middle, edge).
+fn measured_curvature_change(p: SolidCapParams, parameter: f64) -> f64 {
+    let cap = SolidCap::new(p.clone()).unwrap();
+    let m = &cap.model;
+    let n = m.ndof();
+    let u0 = m.reference_state();
+    let mut k = vec![0.0; m.tangent_pattern().len()];
+    let mut rl = vec![0.0; n];
+    m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rl));
+    let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
+    ldlt.load(&k);
+    ldlt.factor().unwrap();
+    let mut du: Vec<f64> = rl.iter().map(|v| -parameter * v).collect();
+    ldlt.solve_in_place(&mut du);
+    let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + b).collect();
+    let mid = &cap.midsurface;
+    let curvature = |x: &[f64]| {
+        let pt = |k: usize| m.position(x, mid[k]);
+        let (a, b, c) = (pt(0), pt(mid.len() / 2), pt(mid.len() - 1));
+        let d = 2.0 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]));
+        let ux = ((a[0] * a[0] + a[1] * a[1]) * (b[1] - c[1])
+            + (b[0] * b[0] + b[1] * b[1]) * (c[1] - a[1])
+            + (c[0] * c[0] + c[1] * c[1]) * (a[1] - b[1]))
+            / d;
+        let uy = ((a[0] * a[0] + a[1] * a[1]) * (c[0] - b[0])
+            + (b[0] * b[0] + b[1] * b[1]) * (a[0] - c[0])
+            + (c[0] * c[0] + c[1] * c[1]) * (b[0] - a[0]))
+            / d;
+        1.0 / ((a[0] - ux).powi(2) + (a[1] - uy).powi(2)).sqrt()
+    };
+    curvature(&u0) - curvature(&u)
+}
+
+#[test]
+fn free_bilayer_curves_as_timoshenko_says() {
+    // A nearly flat disc: R = 1e4 mm, h = 1 mm, radius R theta = 20 mm (depth 0.2).
+    let base = SolidCapParams {
+        radius: 1.0e4,
+        h: 1.0,
+        theta: 0.002,
+        theta_a: 0.002,
+        n_thick: 4,
+        n_merid: 20,
+        grading: 0.0,
+        ..SolidCapParams::reference_cap()
+    };
+    // The gradient stimulus: a free plate takes exactly the curvature kappa.
+    let kappa = 1e-6;
+    let measured = measured_curvature_change(base.clone(), kappa);
+    println!("gradient: measured {measured:.6e}, expected {kappa:.6e}");
+    assert!((measured - kappa).abs() < 2e-3 * kappa);
+    for (outer_fraction, e_outer, e_inner) in [(0.5, 1.0, 1.0), (0.3, 0.23, 0.96), (0.5, 4.0, 1.0)]
+    {
+        let p = SolidCapParams {
+            stimulus: Stimulus::Bilayer {
+                outer_fraction,
+                e_outer,
+                e_inner,
+            },
+            ..base.clone()
+        };
+        let eps = 1e-6;
+        let expected = p.kappa_per_parameter() * eps;
+        let measured = measured_curvature_change(p, eps);
+        println!(
+            "bilayer f = {outer_fraction}, E_o = {e_outer}, E_i = {e_inner}: measured {measured:.6e}, Timoshenko {expected:.6e}, rel. diff {:.2e}",
+            (measured - expected).abs() / expected
+        );
+        assert!((measured - expected).abs() < 5e-3 * expected);
+    }
+}

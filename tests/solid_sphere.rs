@@ -1,0 +1,154 @@
+//! GOAL: the solid against closed-form solutions of a thick sphere under internal
+//! follower pressure: incompressible neo-Hookean over large stretches (exact
+//! pressure-stretch relation), and Lame's small-strain solution for nu = 0.3.
+//!
+//! MESH: the built-in mesher on a full meridional half annulus A <= rho <= B,
+//! 0 <= psi <= pi (uniform), Qua9 with P1-disc pressure.
+//! BOUNDARY CONDITIONS: u_r = 0 on the axis (both poles), u_z = 0 at one point, follower
+//! pressure on the inner surface.
+//! PARAMETERS: A = 1, B = 2 mm, E = 3 MPa (mu = 1 at nu = 1/2).
+//! REFERENCES: incompressible: P = 2 mu [f(l_b) - f(l_a)], f(l) = 1/l + 1/(4 l^4), with
+//! l_a = a/A, l_b = b/B, b^3 - B^3 = a^3 - A^3 (e.g. Ogden, Non-linear elastic
+//! deformations, 5.3); Lame: u(A) = P A^3/((B^3 - A^3) E) ((1 - 2 nu) A + (1 + nu) B^3/(2 A^2)).
+
+use snapcap::continuation::{Settings, Verdict, follow};
+use snapcap::solid::BodyProblem;
+use solid2d::material::NeoHookean;
+use solid2d::mesh::{CapMeshSpec, Region};
+use solid2d::model::{BodySpec, LoadParameter, SolidModel};
+
+const A: f64 = 1.0;
+const B: f64 = 2.0;
+
+fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize, usize) {
+    let spec = CapMeshSpec {
+        radius: 0.5 * (A + B),
+        h: B - A,
+        theta: std::f64::consts::PI,
+        interface_psi: None,
+        layer_zeta: None,
+        n_thick,
+        n_merid,
+        grading: 0.0,
+    };
+    let mesh = spec.build(&|_| false);
+    // The equator nodes on the inner and outer surfaces.
+    let find = |rho: f64| {
+        (0..mesh.nodes.len())
+            .find(|&n| (mesh.nodes[n][1]).abs() < 1e-12 && (mesh.nodes[n][0] - rho).abs() < 1e-12)
+            .expect("an equator node")
+    };
+    let (ia, ib) = (find(A), find(B));
+    let mat = move |_: Region| NeoHookean::from_young(e, nu);
+    let growth = |_: Region, _: [f64; 2]| 0.0;
+    let m = SolidModel::new(
+        mesh,
+        &BodySpec {
+            material: &mat,
+            growth: &growth,
+        },
+        LoadParameter::Pressure("inner".into()),
+        B,
+        e,
+    )
+    .unwrap();
+    (m, ia, ib)
+}
+
+fn exact_pressure(mu: f64, a: f64) -> f64 {
+    let b = (B.powi(3) + a.powi(3) - A.powi(3)).cbrt();
+    let f = |l: f64| 1.0 / l + 0.25 / l.powi(4);
+    2.0 * mu * (f(b / B) - f(a / A))
+}
+
+/// Largest relative pressure error along the path up to an inner stretch `stretch_max`,
+/// and the largest incompressibility defect |a^3 - A^3 - b^3 + B^3| / A^3.
+fn incompressible_error(n_thick: usize, n_merid: usize, stretch_max: f64) -> (f64, f64, f64) {
+    let (model, ia, ib) = sphere(0.5, 3.0, n_thick, n_merid);
+    let problem = BodyProblem {
+        model,
+        lambda_scale: 1.0,
+        stop: Box::new(move |m, u, _| {
+            if m.position(u, ia)[0] > stretch_max * A {
+                Verdict::Finished("stretched".into())
+            } else {
+                Verdict::Continue
+            }
+        }),
+    };
+    let path = follow(
+        &problem,
+        &Settings {
+            ds_max: 0.1,
+            ..Settings::default()
+        },
+        &mut |_| {},
+    );
+    assert!(
+        matches!(
+            path.termination,
+            snapcap::continuation::Termination::Finished(_)
+        ),
+        "{:?}",
+        path.termination
+    );
+    let (mut worst, mut defect, mut reached) = (0.0f64, 0.0f64, 0.0f64);
+    for q in &path.points[1..] {
+        let a = problem.model.position(&q.u, ia)[0];
+        let b = problem.model.position(&q.u, ib)[0];
+        let p_exact = exact_pressure(1.0, a);
+        worst = worst.max((q.lambda - p_exact).abs() / p_exact.abs());
+        defect = defect.max((a.powi(3) - A.powi(3) - b.powi(3) + B.powi(3)).abs() / A.powi(3));
+        reached = reached.max(a / A);
+    }
+    (worst, defect, reached)
+}
+
+#[test]
+fn incompressible_thick_sphere_matches_the_exact_pressure_stretch_law() {
+    let mut errs = Vec::new();
+    for (nt, nm) in [(2, 8), (4, 16), (8, 32)] {
+        let (e, d, reached) = incompressible_error(nt, nm, 2.0);
+        println!(
+            "mesh {nt} x {nm}: max rel. pressure error {e:.3e}, volume defect {d:.3e}, inner stretch reached {reached:.3}"
+        );
+        assert!(reached > 2.0);
+        errs.push(e);
+    }
+    let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("observed orders {orders:.2?}");
+    assert!(errs[2] < 1e-3, "{errs:?}");
+    assert!(
+        orders.iter().all(|&o| o > 1.8),
+        "pressure error must fall at least at second order: {orders:?}"
+    );
+}
+
+#[test]
+fn compressible_small_strain_limit_is_lame() {
+    let (e, nu) = (3.0, 0.3);
+    let p = 1e-6 * e;
+    let exact = p * A.powi(3) / ((B.powi(3) - A.powi(3)) * e)
+        * ((1.0 - 2.0 * nu) * A + (1.0 + nu) * B.powi(3) / (2.0 * A * A));
+    let mut errs = Vec::new();
+    for (nt, nm) in [(2, 8), (4, 16), (8, 32)] {
+        let (m, ia, _) = sphere(nu, e, nt, nm);
+        // One linear solve at P is enough in the linear limit: K du = -P dR/dP.
+        let n = m.ndof();
+        let u0 = m.reference_state();
+        let mut k = vec![0.0; m.tangent_pattern().len()];
+        let mut rp = vec![0.0; n];
+        m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rp));
+        let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
+        ldlt.load(&k);
+        ldlt.factor().unwrap();
+        let mut du: Vec<f64> = rp.iter().map(|v| -p * v).collect();
+        ldlt.solve_in_place(&mut du);
+        let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + b).collect();
+        let ua = m.position(&u, ia)[0] - A;
+        let err = (ua - exact).abs() / exact;
+        println!("mesh {nt} x {nm}: u(A) = {ua:.6e}, Lame {exact:.6e}, rel. error {err:.3e}");
+        errs.push(err);
+    }
+    assert!(errs[2] < 1e-4 && errs[2] < errs[0], "{errs:?}");
+}
