@@ -85,8 +85,8 @@ fn no_volumetric_locking() {
     assert!((k5 - k4999).abs() < 1e-3 * k5);
     // A thin cap (h/R = 0.015) with two and with three elements through the thickness.
     let thin = |nt| {
-        let (radius, h) = (25.0, 0.375);
-        let theta = 4.0 * (h / radius as f64).sqrt();
+        let (radius, h): (f64, f64) = (25.0, 0.375);
+        let theta = 4.0 * (h / radius).sqrt();
         kappa_c(SolidCapParams {
             radius,
             h,
