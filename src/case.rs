@@ -163,8 +163,7 @@ impl Default for ShellSection {
     }
 }
 
-/// `[solid]`: discretisation of the solid model (read and validated; the solid model
-/// itself is not part of this build yet).
+/// `[solid]`: discretisation of the solid model.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolidSection {
@@ -173,6 +172,14 @@ pub struct SolidSection {
     /// A user's MSH 4.1 file; overrides `mesher`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh: Option<String>,
+    /// Elements through the thickness, 1..=64 (default 2; at least one per layer section).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_thick: Option<usize>,
+    /// Elements along the meridian, 2..=10000 (default 10 theta/sqrt(h/R), at least 24).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_merid: Option<usize>,
+    /// Grading towards the edge and the interface, 0 (uniform) ..= 100.
+    pub grading: f64,
 }
 
 impl Default for SolidSection {
@@ -180,6 +187,9 @@ impl Default for SolidSection {
         SolidSection {
             mesher: "builtin".into(),
             mesh: None,
+            n_thick: None,
+            n_merid: None,
+            grading: 4.0,
         }
     }
 }
@@ -377,6 +387,28 @@ impl Case {
                 ));
             }
         }
+        if let Some(n) = self.solid.n_thick
+            && !(1..=64).contains(&n)
+        {
+            return Err(invalid(
+                "solid.n_thick",
+                format!("{n} is out of range: allowed 1..=64"),
+            ));
+        }
+        if let Some(n) = self.solid.n_merid
+            && !(2..=10_000).contains(&n)
+        {
+            return Err(invalid(
+                "solid.n_merid",
+                format!("{n} is out of range: allowed 2..=10000"),
+            ));
+        }
+        if !(0.0..=100.0).contains(&self.solid.grading) {
+            return Err(invalid(
+                "solid.grading",
+                format!("{} is out of range: allowed 0..=100", self.solid.grading),
+            ));
+        }
         if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
             return Err(invalid(
                 "path.kappa_max_R",
@@ -394,6 +426,45 @@ impl Case {
             } => invalid(field, format!("{value} is out of range: allowed {allowed}")),
             shell1d::ParamError::Profile(m) => invalid("active.profile", m),
         })
+    }
+
+    /// The solid model's parameters (call after [`Case::validate`]). The bilayer's
+    /// defaults are the source paper's pair: outer (pink) E = 0.23 MPa, inner (green)
+    /// E = 0.96 MPa, equal halves.
+    pub fn solid_params(&self) -> solid2d::cap::SolidCapParams {
+        use solid2d::cap::{ActiveRegion, SolidCapParams, Stimulus};
+        let config = match self.config().unwrap_or(Config::Full) {
+            Config::Edge => ActiveRegion::Edge,
+            Config::Bulk => ActiveRegion::Bulk,
+            Config::Full => ActiveRegion::Full,
+        };
+        let stimulus = if self.stimulus.kind == "bilayer" {
+            Stimulus::Bilayer {
+                outer_fraction: self.stimulus.outer_fraction.unwrap_or(0.5),
+                e_outer: self.stimulus.e_outer.unwrap_or(0.23),
+                e_inner: self.stimulus.e_inner.unwrap_or(0.96),
+            }
+        } else {
+            Stimulus::Gradient
+        };
+        let depth = self.cap.theta / (self.cap.h / self.cap.radius).sqrt();
+        SolidCapParams {
+            radius: self.cap.radius,
+            h: self.cap.h,
+            theta: self.cap.theta,
+            config,
+            theta_a: self.theta_a().unwrap_or(self.cap.theta),
+            nu: self.material.nu,
+            e_active: self.material.e_active,
+            e_passive: self.material.e_passive,
+            stimulus,
+            n_thick: self.solid.n_thick.unwrap_or(2),
+            n_merid: self
+                .solid
+                .n_merid
+                .unwrap_or(((10.0 * depth).round() as usize).clamp(24, 2000)),
+            grading: self.solid.grading,
+        }
     }
 
     /// The shell model's parameters (call after [`Case::validate`]).

@@ -26,6 +26,9 @@ enum Command {
     /// Solve one cap with the 1D axisymmetric Koiter shell: kappa_c and the path.
     #[command(allow_negative_numbers = true)]
     Shell(Box<ShellArgs>),
+    /// Solve one cap with the 2D axisymmetric finite-strain solid: kappa_c and the path.
+    #[command(allow_negative_numbers = true)]
+    Solid(Box<SolidArgs>),
     /// The embedded default: the reference cap fully active, and its edge and bulk
     /// variants at theta_a/theta = 0.5 and 0.9, as a table (and results/ files).
     Demo {
@@ -97,6 +100,24 @@ struct ShellArgs {
     /// Write the meridian at the start and at the fold as CSV.
     #[arg(long)]
     profile: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct SolidArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// [solid] n_thick: elements through the thickness.
+    #[arg(long = "n_thick")]
+    n_thick: Option<usize>,
+    /// [solid] n_merid: elements along the meridian.
+    #[arg(long = "n_merid")]
+    n_merid: Option<usize>,
+    /// [stimulus] kind: gradient | bilayer.
+    #[arg(long)]
+    stimulus: Option<String>,
+    /// Print one JSON object on stdout (everything else goes to stderr).
+    #[arg(long)]
+    json: bool,
 }
 
 impl CaseArgs {
@@ -388,10 +409,109 @@ fn demo(out: PathBuf) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+fn solid(args: SolidArgs) -> ExitCode {
+    let mut case = match args.case.load() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(v) = args.n_thick {
+        case.solid.n_thick = Some(v);
+    }
+    if let Some(v) = args.n_merid {
+        case.solid.n_merid = Some(v);
+    }
+    if let Some(v) = &args.stimulus {
+        case.stimulus.kind = v.clone();
+    }
+    if let Err(e) = case.validate() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    let params = case.solid_params();
+    let settings = snapcap::solid::default_settings(&params);
+    let pb = spinner(true);
+    let radius = params.radius;
+    let k_per = params.kappa_per_parameter();
+    let run = match snapcap::solid::run_solid(params.clone(), &settings, &mut |q| {
+        pb.set_message(format!(
+            "solid: kappa R = {:.4}, s = {:.3}",
+            q.lambda * k_per * radius,
+            q.s
+        ));
+        pb.tick();
+    }) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    pb.finish_and_clear();
+    let kappa_full = if params.config == solid2d::cap::ActiveRegion::Full {
+        run.snap.as_ref().map(|s| s.kappa_c)
+    } else {
+        let full = solid2d::cap::SolidCapParams {
+            config: solid2d::cap::ActiveRegion::Full,
+            theta_a: params.theta,
+            ..params.clone()
+        };
+        snapcap::solid::kappa_c(full).ok().flatten()
+    };
+    let error = run
+        .snap
+        .as_ref()
+        .and_then(|s| snapcap::solid::kappa_c_error(&params, s.kappa_c));
+    let r = run.result(kappa_full, error);
+    if args.json {
+        println!("{}", serde_json::to_string(&r).expect("serialisable"));
+    } else {
+        println!(
+            "solid: R = {} mm, h = {} mm, theta = {} rad, {} (theta_a = {:.4} rad), nu = {}, stimulus {}",
+            params.radius, params.h, params.theta, r.config, params.theta_a, params.nu, r.stimulus
+        );
+        println!(
+            "       {} x {} Qua9/P1 elements, {} unknowns ({} pressure), {} path points, {:.0} ms",
+            params.n_thick,
+            params.n_merid,
+            r.dofs,
+            r.pressure_dofs,
+            r.path_points,
+            r.seconds * 1e3
+        );
+        println!("{}", r.outcome);
+        println!(
+            "  kappa_c              {} 1/mm{}",
+            fmt(r.kappa_c, 8),
+            r.kappa_c_error
+                .map(|e| format!("  (discretisation error ~ {e:.1e}, from N/2)"))
+                .unwrap_or_default()
+        );
+        if let Some(e) = r.eps_c {
+            println!("  eps_c                {e:.6e}   (bilayer mismatch at the fold)");
+        }
+        println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
+        println!("  prefactor C          {}", fmt(r.prefactor, 5));
+        println!("  depth                {:.4}", r.depth);
+        println!("  kappa_c/kappa_c^full {}", fmt(r.kappa_c_over_full, 5));
+        println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
+        println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
+        println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
+    }
+    if run.failed() {
+        eprintln!("error: {}", run.outcome());
+        return ExitCode::from(3);
+    }
+    ExitCode::SUCCESS
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Shell(a) => shell(*a),
+        Command::Solid(a) => solid(*a),
         Command::Demo { out } => demo(out),
     }
 }

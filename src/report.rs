@@ -23,12 +23,22 @@ pub struct Derived {
 
 impl Derived {
     pub fn new(p: &ShellParams, kappa_c: Option<f64>, kappa_c_full: Option<f64>) -> Self {
-        let s = (p.h / p.radius).sqrt();
+        Self::of_cap(
+            [p.radius, p.h, p.theta, p.theta_a_eff(), p.nu],
+            kappa_c,
+            kappa_c_full,
+        )
+    }
+
+    /// From the cap's `[R, h, theta, theta_a, nu]`.
+    pub fn of_cap(cap: [f64; 5], kappa_c: Option<f64>, kappa_c_full: Option<f64>) -> Self {
+        let [radius, h, theta, theta_a, nu] = cap;
+        let s = (h / radius).sqrt();
         Derived {
-            kappa_c_r: kappa_c.map(|k| k * p.radius),
-            prefactor: kappa_c.map(|k| k * p.radius * (1.0 + p.nu) * s / p.theta),
-            depth: p.theta / s,
-            theta_a_over_sqrt_h_r: p.theta_a_eff() / s,
+            kappa_c_r: kappa_c.map(|k| k * radius),
+            prefactor: kappa_c.map(|k| k * radius * (1.0 + nu) * s / theta),
+            depth: theta / s,
+            theta_a_over_sqrt_h_r: theta_a / s,
             kappa_c_over_full: match (kappa_c, kappa_c_full) {
                 (Some(k), Some(f)) => Some(k / f),
                 _ => None,
@@ -190,4 +200,39 @@ pub fn write_profile_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Resu
     }
     w.flush()?;
     Ok(())
+}
+
+/// The JSON object of `snapcap solid --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SolidResult {
+    pub model: &'static str,
+    pub config: &'static str,
+    /// "gradient" | "bilayer".
+    pub stimulus: &'static str,
+    /// kappa_c (1/mm): for the bilayer, the natural curvature of the free bilayer at eps_c.
+    pub kappa_c: Option<f64>,
+    /// Estimated discretisation error of kappa_c (1/mm), from the mesh with half the
+    /// meridional elements (fourth order).
+    pub kappa_c_error: Option<f64>,
+    /// Bilayer only: the layer mismatch strain at the fold.
+    pub eps_c: Option<f64>,
+    pub fold: bool,
+    #[serde(rename = "kappa_c_R")]
+    pub kappa_c_r: Option<f64>,
+    pub prefactor: Option<f64>,
+    pub depth: f64,
+    #[serde(rename = "theta_a_over_sqrt_h_R")]
+    pub theta_a_over_sqrt_h_r: f64,
+    pub kappa_c_full: Option<f64>,
+    pub kappa_c_over_full: Option<f64>,
+    pub dbeta_out: Option<f64>,
+    pub dbeta_in: Option<f64>,
+    pub apex_deflection: Option<f64>,
+    pub fold_located: Option<bool>,
+    pub outcome: String,
+    pub dofs: usize,
+    pub pressure_dofs: usize,
+    pub elements: usize,
+    pub path_points: usize,
+    pub seconds: f64,
 }

@@ -156,3 +156,106 @@ impl Equilibrium for BodyProblem {
         (self.stop)(&self.model, u, lambda)
     }
 }
+
+impl SolidRun {
+    /// A plain statement of the outcome.
+    pub fn outcome(&self) -> String {
+        use crate::continuation::Termination;
+        match (&self.snap, &self.path.termination) {
+            (Some(s), _) => format!("snap-through at kappa_c = {:.6e} 1/mm", s.kappa_c),
+            (None, Termination::Finished(why)) => {
+                format!("no fold: the cap everts smoothly ({why})")
+            }
+            (None, Termination::Inadmissible(why)) => {
+                format!("no physical fold: {why} before any fold")
+            }
+            (None, Termination::LambdaRange) => {
+                "no fold up to the largest stimulus followed (kappa R = 40)".into()
+            }
+            (None, Termination::MaxSteps) => "no fold within the step limit".into(),
+            (None, Termination::StoppedAtFold) => unreachable!(),
+            (None, Termination::Failed(why)) => format!("solve failed: {why}"),
+        }
+    }
+
+    pub fn failed(&self) -> bool {
+        matches!(
+            self.path.termination,
+            crate::continuation::Termination::Failed(_)
+        ) && self.snap.is_none()
+    }
+
+    /// The JSON record (DESIGN.md's contract).
+    pub fn result(
+        &self,
+        kappa_c_full: Option<f64>,
+        kappa_c_error: Option<f64>,
+    ) -> crate::report::SolidResult {
+        use solid2d::cap::{ActiveRegion, Stimulus};
+        let p = &self.problem.cap.params;
+        let kappa_c = self.snap.as_ref().map(|s| s.kappa_c);
+        let theta_a = if p.config == ActiveRegion::Full {
+            p.theta
+        } else {
+            p.theta_a
+        };
+        let d = crate::report::Derived::of_cap(
+            [p.radius, p.h, p.theta, theta_a, p.nu],
+            kappa_c,
+            kappa_c_full,
+        );
+        let bilayer = matches!(p.stimulus, Stimulus::Bilayer { .. });
+        crate::report::SolidResult {
+            model: "solid",
+            config: match p.config {
+                ActiveRegion::Edge => "edge",
+                ActiveRegion::Bulk => "bulk",
+                ActiveRegion::Full => "full",
+            },
+            stimulus: if bilayer { "bilayer" } else { "gradient" },
+            kappa_c,
+            kappa_c_error,
+            eps_c: self
+                .snap
+                .as_ref()
+                .filter(|_| bilayer)
+                .map(|s| s.parameter_c),
+            fold: kappa_c.is_some(),
+            kappa_c_r: d.kappa_c_r,
+            prefactor: d.prefactor,
+            depth: d.depth,
+            theta_a_over_sqrt_h_r: d.theta_a_over_sqrt_h_r,
+            kappa_c_full,
+            kappa_c_over_full: d.kappa_c_over_full,
+            dbeta_out: self.snap.as_ref().map(|s| s.observables.dbeta_out),
+            dbeta_in: self.snap.as_ref().and_then(|s| s.observables.dbeta_in),
+            apex_deflection: self.snap.as_ref().map(|s| s.observables.apex_deflection),
+            fold_located: self.snap.as_ref().map(|s| s.located),
+            outcome: self.outcome(),
+            dofs: self.problem.cap.model.ndof(),
+            pressure_dofs: self.problem.cap.model.n_pressure(),
+            elements: self.problem.cap.model.n_cells(),
+            path_points: self.path.points.len(),
+            seconds: self.seconds,
+        }
+    }
+}
+
+/// kappa_c of a solid cap (None without a fold), stopping at the fold.
+pub fn kappa_c(params: SolidCapParams) -> Result<Option<f64>, SolidError> {
+    let mut s = default_settings(&params);
+    s.stop_at_first_fold = true;
+    Ok(run_solid(params, &s, &mut |_| {})?.snap.map(|s| s.kappa_c))
+}
+
+/// Richardson estimate of kappa_c's discretisation error from the mesh with half the
+/// meridional elements: |kappa_c(N) - kappa_c(N/2)| / 15 (fourth order, measured in
+/// tests/solid_cap.rs; the thickness direction converges faster).
+pub fn kappa_c_error(params: &SolidCapParams, kappa_c: f64) -> Option<f64> {
+    let coarse = SolidCapParams {
+        n_merid: (params.n_merid / 2).max(4),
+        ..params.clone()
+    };
+    let k_half = self::kappa_c(coarse).ok()??;
+    Some((kappa_c - k_half).abs() / 15.0)
+}
