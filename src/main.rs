@@ -115,6 +115,10 @@ struct SolidArgs {
     /// [stimulus] kind: gradient | bilayer.
     #[arg(long)]
     stimulus: Option<String>,
+    /// Write VTU files of the reference state, the fold and every path point, with .pvd
+    /// series (kappa as time; arclength as time) into this directory.
+    #[arg(long)]
+    vtk: Option<PathBuf>,
     /// Print one JSON object on stdout (everything else goes to stderr).
     #[arg(long)]
     json: bool,
@@ -464,6 +468,12 @@ fn solid(args: SolidArgs) -> ExitCode {
         .snap
         .as_ref()
         .and_then(|s| snapcap::solid::kappa_c_error(&params, s.kappa_c));
+    if let Some(dir) = &args.vtk
+        && let Err(e) = snapcap::solid::write_vtk(&run, dir)
+    {
+        eprintln!("error: writing VTK files to {}: {e}", dir.display());
+        return ExitCode::from(2);
+    }
     let r = run.result(kappa_full, error);
     if args.json {
         println!("{}", serde_json::to_string(&r).expect("serialisable"));

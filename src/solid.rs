@@ -259,3 +259,27 @@ pub fn kappa_c_error(params: &SolidCapParams, kappa_c: f64) -> Option<f64> {
     let k_half = self::kappa_c(coarse).ok()??;
     Some((kappa_c - k_half).abs() / 15.0)
 }
+
+/// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and
+/// the series `path.pvd` (kappa as time: ParaView sorts by time, so it reads naturally up
+/// to the first fold) and `path_arclength.pvd` (arclength as time: the whole path in order).
+pub fn write_vtk(run: &SolidRun, dir: &std::path::Path) -> Result<(), String> {
+    use solid2d::vtk::{write_pvd, write_vtu};
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let m = &run.problem.cap.model;
+    let k = run.problem.cap.params.kappa_per_parameter();
+    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), 0.0)?;
+    if let Some(f) = run.path.first_fold() {
+        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda)?;
+    }
+    let mut by_kappa = Vec::new();
+    let mut by_s = Vec::new();
+    for (i, q) in run.path.points.iter().enumerate() {
+        let name = format!("path_{i:04}.vtu");
+        write_vtu(&dir.join(&name), m, &q.u, q.lambda)?;
+        by_kappa.push((q.lambda * k, name.clone()));
+        by_s.push((q.s, name));
+    }
+    write_pvd(&dir.join("path.pvd"), &by_kappa).map_err(|e| e.to_string())?;
+    write_pvd(&dir.join("path_arclength.pvd"), &by_s).map_err(|e| e.to_string())
+}

@@ -30,3 +30,4 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod reference;
+pub mod vtk;
