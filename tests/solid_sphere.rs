@@ -47,7 +47,7 @@ fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize
             material: &mat,
             growth: &growth,
         },
-        LoadParameter::Pressure("inner".into()),
+        LoadParameter::Pressure("inner_surface".into()),
         B,
         e,
     )

@@ -83,7 +83,7 @@ fn projected_hoop_stress_matches_lame() {
             material: &mat,
             growth: &|_, _| 0.0,
         },
-        LoadParameter::Pressure("inner".into()),
+        LoadParameter::Pressure("inner_surface".into()),
         b,
         e,
     )

@@ -1,10 +1,12 @@
 //! Meshes of axisymmetric bodies (reference section in the (R, Z) half plane) and the
 //! built-in structured mesher of the cap section.
 //!
-//! Region convention (shared with the gmsh reader): every cell is `active` or `passive`,
-//! and `outer` (zeta > split) or `inner` for a bilayer; node sets `axis` (nodes on R = 0)
-//! and `apex` (the point whose z is held); named edge sets (3-node edges: two ends, then
-//! the middle) carry surface loads.
+//! Naming convention (shared with the gmsh reader, `meshes/cap.geo`): cells are `active`
+//! or `passive` (physical surfaces), and `outer` or `inner` for a bilayer's layers; node
+//! sets `axis` (a physical curve: nodes on R = 0) and `apex` (a physical point: the point
+//! whose z is held); edge sets (physical curves; 3-node edges: two ends, then the middle,
+//! stored with the body on their left) `inner_surface`, `outer_surface` and `edge` carry
+//! surface loads.
 
 use std::collections::BTreeMap;
 
@@ -16,10 +18,20 @@ pub struct Region {
     pub outer: bool,
 }
 
-/// A 9-node quadrilateral cell (gmsh / VTK node order).
+/// The element types of the solid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CellKind {
+    /// 9-node quadrilateral (gmsh Qua9, VTK 28); Qua8 meshes are upgraded to it.
+    Quad9,
+    /// 6-node triangle plus a centroid bubble node (P2+, gmsh Tri6 plus one node).
+    Tri7,
+}
+
+/// A cell: its kind, nodes (gmsh / VTK order; the bubble node last) and region.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
-    pub nodes: [usize; 9],
+    pub kind: CellKind,
+    pub nodes: Vec<usize>,
     pub region: Region,
 }
 
@@ -212,7 +224,8 @@ impl CapMeshSpec {
                 let psi_mid = cols[c0 + 1];
                 let zeta_mid = rows[r0 + 1];
                 mesh.cells.push(Cell {
-                    nodes,
+                    kind: CellKind::Quad9,
+                    nodes: nodes.to_vec(),
                     region: Region {
                         active: is_active(psi_mid),
                         outer: zeta_mid > split,
@@ -254,8 +267,8 @@ impl CapMeshSpec {
         let edge: Vec<[usize; 3]> = (0..ne_t)
             .map(|et| [id(last, 2 * et), id(last, 2 * et + 2), id(last, 2 * et + 1)])
             .collect();
-        mesh.edge_sets.insert("inner".into(), inner);
-        mesh.edge_sets.insert("outer".into(), outer);
+        mesh.edge_sets.insert("inner_surface".into(), inner);
+        mesh.edge_sets.insert("outer_surface".into(), outer);
         mesh.edge_sets.insert("edge".into(), edge);
         mesh
     }

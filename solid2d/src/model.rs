@@ -13,8 +13,8 @@ use thiserror::Error;
 use crate::axisym::{GeometryError, axi_points};
 use crate::element::{MixedElement, MixedOutput, MixedPoint, NP, mixed_kernel};
 use crate::material::NeoHookean;
-use crate::mesh::{Mesh, Region};
-use crate::reference::{Quad9, edge3_basis, gauss_1d};
+use crate::mesh::{CellKind, Mesh, Region};
+use crate::reference::{Quad9, ReferenceElement, Tri7, edge3_basis, gauss_1d};
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SolidError {
@@ -86,17 +86,21 @@ impl SolidModel {
         if let Some((node, x)) = mesh.nodes.iter().enumerate().find(|(_, x)| x[0] < 0.0) {
             return Err(SolidError::NodeLeftOfAxis { node, r: x[0] });
         }
-        let q9 = Quad9;
         let mut elements = Vec::with_capacity(mesh.cells.len());
         for (ci, cell) in mesh.cells.iter().enumerate() {
             let xr: Vec<[f64; 2]> = cell.nodes.iter().map(|&n| mesh.nodes[n]).collect();
-            let pts = axi_points(&q9, &xr).map_err(|e| match e {
+            let reference: &dyn ReferenceElement = match cell.kind {
+                CellKind::Quad9 => &Quad9,
+                CellKind::Tri7 => &Tri7,
+            };
+            let pts = axi_points(reference, &xr).map_err(|e| match e {
                 GeometryError::NonPositiveJacobian { det, at } => {
                     SolidError::BadCell { cell: ci, det, at }
                 }
                 GeometryError::OnAxis { at } => SolidError::LeftOfAxis { cell: ci, at },
             })?;
-            let c = xr[8];
+            // The pressure basis is centred on the cell's centre node, scaled by its size.
+            let c = *xr.last().unwrap();
             let le = ((xr[0][0] - xr[2][0]).powi(2) + (xr[0][1] - xr[2][1]).powi(2)).sqrt();
             let points = pts
                 .into_iter()
@@ -208,7 +212,8 @@ impl SolidModel {
 
     /// Global index (or None) of each local dof of cell `ci`: 18 positions, then NP pressures.
     fn cell_slots(&self, ci: usize) -> Vec<Option<usize>> {
-        let mut s: Vec<Option<usize>> = Vec::with_capacity(18 + NP);
+        let mut s: Vec<Option<usize>> =
+            Vec::with_capacity(2 * self.mesh.cells[ci].nodes.len() + NP);
         for &n in &self.mesh.cells[ci].nodes {
             s.push(self.node_dofs[n][0]);
             s.push(self.node_dofs[n][1]);
@@ -279,6 +284,7 @@ impl SolidModel {
             0.0
         };
         let mut out = MixedOutput::new(18 + NP);
+        let mut out_tri = MixedOutput::new(14 + NP);
         let mut energy = 0.0;
         let want_tangent = tangent.is_some();
         for (ci, el) in self.elements.iter().enumerate() {
@@ -288,7 +294,12 @@ impl SolidModel {
                 .flat_map(|&n| self.position(u, n))
                 .collect();
             let p = self.cell_pressure(u, ci);
-            if mixed_kernel(el, &x, &p, s, want_tangent, &mut out).is_err() {
+            let out = if x.len() == 18 {
+                &mut out
+            } else {
+                &mut out_tri
+            };
+            if mixed_kernel(el, &x, &p, s, want_tangent, out).is_err() {
                 if let Some(r) = residual.as_deref_mut() {
                     r.fill(f64::NAN);
                 }

@@ -18,8 +18,9 @@ use vtkio::model::{
 };
 
 use crate::material::cauchy_stress;
+use crate::mesh::CellKind;
 use crate::model::SolidModel;
-use crate::reference::{Quad9, ReferenceElement};
+use crate::reference::{Quad9, ReferenceElement, Tri7};
 
 /// Nodal fields of one state.
 pub struct NodalFields {
@@ -33,20 +34,24 @@ pub struct NodalFields {
 /// Computes the nodal fields of state `u` under stimulus `s`.
 pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
     let nn = m.mesh.nodes.len();
-    let q9 = Quad9;
-    let gps = q9.quadrature();
-    let mut nmat = DMatrix::zeros(gps.len(), 9);
-    let mut n = [0.0; 9];
-    let mut dn = [[0.0; 2]; 9];
-    for (g, &(xi, eta, _)) in gps.iter().enumerate() {
-        q9.basis(xi, eta, &mut n, &mut dn);
-        for a in 0..9 {
-            nmat[(g, a)] = n[a];
+    // Gauss point -> node extrapolation of each element type: the (pseudo-)inverse of its
+    // basis evaluated at its quadrature points.
+    let extrapolation = |e: &dyn ReferenceElement| {
+        let gps = e.quadrature();
+        let k = e.nodes();
+        let mut nmat = DMatrix::zeros(gps.len(), k);
+        let mut n = vec![0.0; k];
+        let mut dn = vec![[0.0; 2]; k];
+        for (g, &(xi, eta, _)) in gps.iter().enumerate() {
+            e.basis(xi, eta, &mut n, &mut dn);
+            for a in 0..k {
+                nmat[(g, a)] = n[a];
+            }
         }
-    }
-    let extrapolate = nmat
-        .try_inverse()
-        .expect("the Qua9 basis at the Gauss points is invertible");
+        nmat.pseudo_inverse(1e-12)
+            .expect("a full-rank basis at the quadrature points")
+    };
+    let (ext_q9, ext_t7) = (extrapolation(&Quad9), extrapolation(&Tri7));
     let mut sums = vec![[0.0f64; 7]; nn];
     let mut counts = vec![0usize; nn];
     for ci in 0..m.n_cells() {
@@ -55,7 +60,11 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
         let x: Vec<f64> = cell.nodes.iter().flat_map(|&k| m.position(u, k)).collect();
         let xv = nalgebra::DVector::from_column_slice(&x);
         let p = m.cell_pressure(u, ci);
-        let mut gp_vals = DMatrix::zeros(gps.len(), 7);
+        let extrapolate = match cell.kind {
+            CellKind::Quad9 => &ext_q9,
+            CellKind::Tri7 => &ext_t7,
+        };
+        let mut gp_vals = DMatrix::zeros(el.points.len(), 7);
         for (g, pt) in el.points.iter().enumerate() {
             let qv = &pt.axi.b * &xv;
             let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
@@ -74,7 +83,7 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
                 gp_vals[(g, c)] = *v;
             }
         }
-        let nodal = &extrapolate * gp_vals;
+        let nodal = extrapolate * gp_vals;
         for (a, &k) in cell.nodes.iter().enumerate() {
             for c in 0..7 {
                 sums[k][c] += nodal[(a, c)];
@@ -122,13 +131,34 @@ pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), S
         .flat_map(|x| [x[0], 0.0, x[1]])
         .collect();
     let nc = m.mesh.cells.len();
+    // Tri7 cells are written as VTK quadratic triangles (their bubble node is left out).
+    let vtk_nodes = |c: &crate::mesh::Cell| -> Vec<usize> {
+        match c.kind {
+            CellKind::Quad9 => c.nodes[..9].to_vec(),
+            CellKind::Tri7 => c.nodes[..6].to_vec(),
+        }
+    };
     let connectivity: Vec<u64> = m
         .mesh
         .cells
         .iter()
-        .flat_map(|c| c.nodes.iter().map(|&k| k as u64))
+        .flat_map(|c| vtk_nodes(c).into_iter().map(|k| k as u64))
         .collect();
-    let offsets: Vec<u64> = (1..=nc as u64).map(|k| 9 * k).collect();
+    let mut offsets = Vec::with_capacity(nc);
+    let mut end = 0u64;
+    for c in &m.mesh.cells {
+        end += vtk_nodes(c).len() as u64;
+        offsets.push(end);
+    }
+    let types: Vec<CellType> = m
+        .mesh
+        .cells
+        .iter()
+        .map(|c| match c.kind {
+            CellKind::Quad9 => CellType::BiquadraticQuad,
+            CellKind::Tri7 => CellType::QuadraticTriangle,
+        })
+        .collect();
     let region: Vec<f64> = m
         .mesh
         .cells
@@ -142,7 +172,7 @@ pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), S
                 connectivity,
                 offsets,
             },
-            types: vec![CellType::BiquadraticQuad; nc],
+            types,
         },
         data: Attributes {
             point: vec![
