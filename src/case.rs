@@ -178,8 +178,10 @@ pub struct SolidSection {
     /// Elements along the meridian, 2..=10000 (default 10 theta/sqrt(h/R), at least 24).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n_merid: Option<usize>,
-    /// Grading towards the edge and the interface, 0 (uniform) ..= 100.
+    /// Grading towards the edge and the interface, 0 (uniform) ..= 100 (built-in mesher).
     pub grading: f64,
+    /// gmsh mesher only: "quad9" | "quad8" | "tri6".
+    pub gmsh_elements: String,
 }
 
 impl Default for SolidSection {
@@ -190,6 +192,7 @@ impl Default for SolidSection {
             n_thick: None,
             n_merid: None,
             grading: 4.0,
+            gmsh_elements: "quad9".into(),
         }
     }
 }
@@ -384,6 +387,15 @@ impl Case {
                 return Err(invalid(
                     "solid.mesher",
                     format!("\"{other}\" is not allowed: use \"builtin\" or \"gmsh\""),
+                ));
+            }
+        }
+        match self.solid.gmsh_elements.as_str() {
+            "quad9" | "quad8" | "tri6" => {}
+            other => {
+                return Err(invalid(
+                    "solid.gmsh_elements",
+                    format!("\"{other}\" is not allowed: use \"quad9\", \"quad8\" or \"tri6\""),
                 ));
             }
         }

@@ -115,6 +115,12 @@ struct SolidArgs {
     /// [stimulus] kind: gradient | bilayer.
     #[arg(long)]
     stimulus: Option<String>,
+    /// [solid] mesher: builtin | gmsh.
+    #[arg(long)]
+    mesher: Option<String>,
+    /// [solid] mesh: a MSH 4.1 file of the cap section (overrides the mesher).
+    #[arg(long)]
+    mesh: Option<String>,
     /// Write VTU files of the reference state, the fold and every path point, with .pvd
     /// series (kappa as time; arclength as time) into this directory.
     #[arg(long)]
@@ -413,6 +419,31 @@ fn demo(out: PathBuf) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
+/// template, or the built-in mesher.
+fn build_solid_cap(
+    case: &Case,
+    params: &solid2d::cap::SolidCapParams,
+) -> Result<solid2d::cap::SolidCap, String> {
+    use solid2d::cap::{GmshElements, SolidCap};
+    let mesh = if let Some(file) = &case.solid.mesh {
+        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(|e| e.to_string())?)
+    } else if case.solid.mesher == "gmsh" {
+        let kind = match case.solid.gmsh_elements.as_str() {
+            "quad8" => GmshElements::Quad8,
+            "tri6" => GmshElements::Tri6,
+            _ => GmshElements::Quad9,
+        };
+        Some(params.gmsh_mesh(kind).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    match mesh {
+        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(|e| e.to_string()),
+        None => SolidCap::new(params.clone()).map_err(|e| e.to_string()),
+    }
+}
+
 fn solid(args: SolidArgs) -> ExitCode {
     let mut case = match args.case.load() {
         Ok(c) => c,
@@ -430,6 +461,12 @@ fn solid(args: SolidArgs) -> ExitCode {
     if let Some(v) = &args.stimulus {
         case.stimulus.kind = v.clone();
     }
+    if let Some(v) = &args.mesher {
+        case.solid.mesher = v.clone();
+    }
+    if let Some(v) = &args.mesh {
+        case.solid.mesh = Some(v.clone());
+    }
     if let Err(e) = case.validate() {
         eprintln!("error: {e}");
         return ExitCode::from(2);
@@ -439,20 +476,21 @@ fn solid(args: SolidArgs) -> ExitCode {
     let pb = spinner(true);
     let radius = params.radius;
     let k_per = params.kappa_per_parameter();
-    let run = match snapcap::solid::run_solid(params.clone(), &settings, &mut |q| {
+    let cap = match build_solid_cap(&case, &params) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let run = snapcap::solid::run_solid_cap(cap, &settings, &mut |q| {
         pb.set_message(format!(
             "solid: kappa R = {:.4}, s = {:.3}",
             q.lambda * k_per * radius,
             q.s
         ));
         pb.tick();
-    }) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    });
     pb.finish_and_clear();
     let kappa_full = if params.config == solid2d::cap::ActiveRegion::Full {
         run.snap.as_ref().map(|s| s.kappa_c)

@@ -97,6 +97,18 @@ pub fn run_solid(
 ) -> Result<SolidRun, SolidError> {
     let t0 = std::time::Instant::now();
     let cap = SolidCap::new(params)?;
+    let mut run = run_solid_cap(cap, settings, progress);
+    run.seconds = t0.elapsed().as_secs_f64();
+    Ok(run)
+}
+
+/// Follows the path of an already built cap (any mesh).
+pub fn run_solid_cap(
+    cap: SolidCap,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> SolidRun {
+    let t0 = std::time::Instant::now();
     let problem = SolidProblem { cap };
     let path = continuation::follow(&problem, settings, progress);
     let k = problem.cap.params.kappa_per_parameter();
@@ -106,12 +118,12 @@ pub fn run_solid(
         observables: problem.cap.observe(&f.u),
         located: f.located,
     });
-    Ok(SolidRun {
+    SolidRun {
         problem,
         path,
         snap,
         seconds: t0.elapsed().as_secs_f64(),
-    })
+    }
 }
 
 /// An end-of-path rule of a body: (model, state, lambda) -> verdict.
@@ -248,16 +260,22 @@ pub fn kappa_c(params: SolidCapParams) -> Result<Option<f64>, SolidError> {
     Ok(run_solid(params, &s, &mut |_| {})?.snap.map(|s| s.kappa_c))
 }
 
-/// Richardson estimate of kappa_c's discretisation error from the mesh with half the
-/// meridional elements: |kappa_c(N) - kappa_c(N/2)| / 15 (fourth order, measured in
-/// tests/solid_cap.rs; the thickness direction converges faster).
+/// Estimate of kappa_c's discretisation error (1/mm), from two refinement pairs: half
+/// the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus twice the
+/// elements through the thickness (|k(2 n) - k(n)|, no order assumed: the thickness error
+/// saturates early and dominates on fine meridians). Measured in tests/solid_cap.rs.
 pub fn kappa_c_error(params: &SolidCapParams, kappa_c: f64) -> Option<f64> {
     let coarse = SolidCapParams {
         n_merid: (params.n_merid / 2).max(4),
         ..params.clone()
     };
+    let thick = SolidCapParams {
+        n_thick: 2 * params.n_thick,
+        ..params.clone()
+    };
     let k_half = self::kappa_c(coarse).ok()??;
-    Some((kappa_c - k_half).abs() / 15.0)
+    let k_thick = self::kappa_c(thick).ok()??;
+    Some((kappa_c - k_half).abs() / 15.0 + (kappa_c - k_thick).abs())
 }
 
 /// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and

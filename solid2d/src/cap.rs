@@ -9,7 +9,7 @@
 //!   kappa is that of the free bilayer plate (Timoshenko's bimetal formula, biaxial moduli).
 
 use crate::material::NeoHookean;
-use crate::mesh::{CapMeshSpec, Region};
+use crate::mesh::{CapMeshSpec, Mesh, Region};
 use crate::model::{BodySpec, LoadParameter, SolidError, SolidModel};
 
 /// Where the stimulus acts.
@@ -139,7 +139,87 @@ pub struct SolidObservables {
     pub apex_deflection: f64,
 }
 
+/// How the cap section is meshed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GmshElements {
+    Quad9,
+    Quad8,
+    Tri6,
+}
+
+/// The gmsh template of the cap section (meshes/cap.geo), embedded.
+pub const CAP_GEO: &str = include_str!("../../meshes/cap.geo");
+
+impl SolidCapParams {
+    /// The `-setnumber` parameters of meshes/cap.geo for this cap.
+    pub fn gmsh_numbers(&self, elements: GmshElements) -> Vec<(&'static str, f64)> {
+        let config = match self.config {
+            ActiveRegion::Full => 0.0,
+            ActiveRegion::Edge => 1.0,
+            ActiveRegion::Bulk => 2.0,
+        };
+        vec![
+            ("R", self.radius),
+            ("h", self.h),
+            ("theta", self.theta),
+            ("config", config),
+            ("theta_a", self.theta_a),
+            ("zeta_s", self.layer_zeta().unwrap_or(0.0)),
+            (
+                "bilayer",
+                if self.layer_zeta().is_some() {
+                    1.0
+                } else {
+                    0.0
+                },
+            ),
+            ("n_thick", self.n_thick as f64),
+            ("n_merid", self.n_merid as f64),
+            (
+                "quads",
+                if elements == GmshElements::Tri6 {
+                    0.0
+                } else {
+                    1.0
+                },
+            ),
+            (
+                "incomplete",
+                if elements == GmshElements::Quad8 {
+                    1.0
+                } else {
+                    0.0
+                },
+            ),
+        ]
+    }
+
+    /// Meshes the cap with gmsh (the embedded template), in a temporary directory.
+    pub fn gmsh_mesh(&self, elements: GmshElements) -> Result<Mesh, crate::gmsh::MeshError> {
+        let dir = std::env::temp_dir().join(format!(
+            "snapcap-gmsh-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        std::fs::create_dir_all(&dir).map_err(|e| crate::gmsh::MeshError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let geo = dir.join("cap.geo");
+        let msh = dir.join("cap.msh");
+        std::fs::write(&geo, CAP_GEO).map_err(|e| crate::gmsh::MeshError::Io {
+            path: geo.display().to_string(),
+            message: e.to_string(),
+        })?;
+        crate::gmsh::run_gmsh(&geo, &self.gmsh_numbers(elements), &msh)?;
+        let mesh = crate::gmsh::read_msh(&msh);
+        let _ = std::fs::remove_dir_all(&dir);
+        mesh
+    }
+}
+
 impl SolidCap {
+    /// The cap on the built-in structured mesh.
     pub fn new(params: SolidCapParams) -> Result<Self, SolidError> {
         let spec = CapMeshSpec {
             radius: params.radius,
@@ -153,15 +233,29 @@ impl SolidCap {
         };
         let pc = params.clone();
         let mesh = spec.build(&|psi| pc.is_active(psi));
-        let midsurface = mesh
-            .node_sets
-            .get("midsurface")
-            .cloned()
-            .unwrap_or_default();
+        Self::with_mesh(params, mesh)
+    }
+
+    /// The cap on a given mesh of its section (e.g. from gmsh), following the naming
+    /// convention of [`crate::mesh`]; the midsurface is found as the nodes at rho = R.
+    pub fn with_mesh(params: SolidCapParams, mesh: Mesh) -> Result<Self, SolidError> {
+        let midsurface = match mesh.node_sets.get("midsurface") {
+            Some(m) => m.clone(),
+            None => {
+                let tol = 1e-9 * params.radius;
+                let rho = |n: usize| (mesh.nodes[n][0].powi(2) + mesh.nodes[n][1].powi(2)).sqrt();
+                let psi = |n: usize| mesh.nodes[n][0].atan2(mesh.nodes[n][1]);
+                let mut m: Vec<usize> = (0..mesh.nodes.len())
+                    .filter(|&n| (rho(n) - params.radius).abs() < tol)
+                    .collect();
+                m.sort_by(|&a, &b| psi(a).partial_cmp(&psi(b)).unwrap());
+                m
+            }
+        };
         let interface = params.interface_psi().and_then(|pi| {
             midsurface.iter().position(|&n| {
                 let x = mesh.nodes[n];
-                (x[0].atan2(x[1]) - pi).abs() < 1e-12
+                (x[0].atan2(x[1]) - pi).abs() < 1e-9
             })
         });
         let (nu, radius) = (params.nu, params.radius);
@@ -212,6 +306,10 @@ impl SolidCap {
             radius,
             emax,
         )?;
+        // Checked after the mesh itself, whose errors come first.
+        if midsurface.len() < 3 {
+            return Err(SolidError::NoMidsurface { radius });
+        }
         Ok(SolidCap {
             params,
             model,

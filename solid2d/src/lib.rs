@@ -26,6 +26,7 @@
 pub mod axisym;
 pub mod cap;
 pub mod element;
+pub mod gmsh;
 pub mod material;
 pub mod mesh;
 pub mod model;

@@ -26,6 +26,10 @@ pub enum SolidError {
     NodeLeftOfAxis { node: usize, r: f64 },
     #[error("the mesh has no node set `{0}` (the naming convention needs `axis` and `apex`)")]
     MissingSet(String),
+    #[error(
+        "the mesh has fewer than 3 nodes on the midsurface rho = R = {radius} mm: the cap's rotations are measured there (put the midsurface on element edges)"
+    )]
+    NoMidsurface { radius: f64 },
     #[error("the mesh has no edge set `{0}` to carry the pressure")]
     MissingEdges(String),
 }
