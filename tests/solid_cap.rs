@@ -233,3 +233,61 @@ fn free_bilayer_curves_as_timoshenko_says() {
         assert!((measured - expected).abs() < 5e-3 * expected);
     }
 }
+
+#[test]
+fn edge_and_bilayer_converge_like_the_full_cap() {
+    // The pressure is discontinuous across cells, so jumps of growth (edge interface) and
+    // of modulus and growth (bilayer interface) cost no order. Where such an interface
+    // meets a free surface the 3D solution is singular (the free-edge singularity of an
+    // eigenstrain jump), so the thickness must be refined with the meridian: at fixed
+    // n_thick = 2 the meridional study stalls at the thickness error (~1e-5). Proportional
+    // refinement, against the finest mesh of each family:
+    use solid2d::cap::ActiveRegion;
+    let edge = SolidCapParams {
+        config: ActiveRegion::Edge,
+        theta_a: 0.4,
+        ..SolidCapParams::reference_cap()
+    };
+    let bilayer = SolidCapParams {
+        stimulus: Stimulus::Bilayer {
+            outer_fraction: 0.5,
+            e_outer: 0.23,
+            e_inner: 0.96,
+        },
+        ..SolidCapParams::reference_cap()
+    };
+    let cases = [
+        (
+            "edge 0.5 gradient",
+            edge,
+            vec![(1, 10), (2, 20), (4, 40)],
+            (8, 80),
+        ),
+        (
+            "full bilayer 0.23/0.96",
+            bilayer,
+            vec![(2, 10), (4, 20)],
+            (8, 40),
+        ),
+    ];
+    for (name, base, meshes, finest) in cases {
+        let at = |(nt, nm): (usize, usize)| {
+            kappa_c(SolidCapParams {
+                n_thick: nt,
+                n_merid: nm,
+                ..base.clone()
+            })
+        };
+        let reference = at(finest);
+        let errs: Vec<f64> = meshes
+            .iter()
+            .map(|&m| (at(m) - reference).abs() / reference)
+            .collect();
+        let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+        let shown: Vec<String> = errs.iter().map(|e| format!("{e:.2e}")).collect();
+        println!(
+            "{name}: kappa_c{finest:?} = {reference:.10e}; errors at {meshes:?}: {shown:?}; orders {orders:.2?}"
+        );
+        assert!(orders.iter().all(|&o| o > 3.0), "{name}: {orders:?}");
+    }
+}

@@ -45,6 +45,45 @@ pub struct Mesh {
     pub edge_sets: BTreeMap<String, Vec<[usize; 3]>>,
 }
 
+impl Mesh {
+    /// Splits every Qua9 cell into two Tri7 cells along its diagonal 0-2 (the Qua9 centre
+    /// becomes the diagonal's midpoint; bubble nodes are added at the P2 centroids).
+    pub fn split_into_triangles(&self) -> Mesh {
+        let mut m = Mesh {
+            nodes: self.nodes.clone(),
+            cells: Vec::new(),
+            node_sets: self.node_sets.clone(),
+            edge_sets: self.edge_sets.clone(),
+        };
+        for c in &self.cells {
+            if c.kind != CellKind::Quad9 {
+                m.cells.push(c.clone());
+                continue;
+            }
+            let n = &c.nodes;
+            for tri in [
+                [n[0], n[1], n[2], n[4], n[5], n[8]],
+                [n[0], n[2], n[3], n[8], n[6], n[7]],
+            ] {
+                let x = |a: usize| m.nodes[tri[a]];
+                let centre = |k: usize| {
+                    -(x(0)[k] + x(1)[k] + x(2)[k]) / 9.0 + 4.0 * (x(3)[k] + x(4)[k] + x(5)[k]) / 9.0
+                };
+                let b = [centre(0), centre(1)];
+                m.nodes.push(b);
+                let mut nodes = tri.to_vec();
+                nodes.push(m.nodes.len() - 1);
+                m.cells.push(Cell {
+                    kind: CellKind::Tri7,
+                    nodes,
+                    region: c.region,
+                });
+            }
+        }
+        m
+    }
+}
+
 /// The built-in structured mesh of the cap section R - h/2 <= rho <= R + h/2,
 /// 0 <= psi <= theta.
 #[derive(Clone, Debug, PartialEq)]

@@ -261,6 +261,13 @@ impl SolidModel {
         }
     }
 
+    /// Sets the pressure dofs of cell `ci`.
+    pub fn set_cell_pressure(&self, u: &mut [f64], ci: usize, p: [f64; NP]) {
+        for k in 0..NP {
+            u[self.pressure_dofs[ci] + k] = p[k];
+        }
+    }
+
     /// Pressure dofs of cell `ci`.
     pub fn cell_pressure(&self, u: &[f64], ci: usize) -> [f64; NP] {
         std::array::from_fn(|k| u[self.pressure_dofs[ci] + k])

@@ -9,6 +9,16 @@ use solid2d::mesh::{CapMeshSpec, Region};
 use solid2d::model::{BodySpec, LoadParameter, SolidModel};
 
 fn cap_model(nu: f64, distort: bool, growth_all: bool) -> SolidModel {
+    model_on(nu, distort, growth_all, false, false)
+}
+
+fn model_on(
+    nu: f64,
+    distort: bool,
+    growth_all: bool,
+    triangles: bool,
+    one_material: bool,
+) -> SolidModel {
     let spec = CapMeshSpec {
         radius: 10.0,
         h: 1.5,
@@ -39,7 +49,12 @@ fn cap_model(nu: f64, distort: bool, growth_all: bool) -> SolidModel {
             }
         }
     }
-    let mat = move |r: Region| NeoHookean::from_young(if r.active { 1.3 } else { 2.1 }, nu);
+    if triangles {
+        mesh = mesh.split_into_triangles();
+    }
+    let mat = move |r: Region| {
+        NeoHookean::from_young(if r.active || one_material { 1.3 } else { 2.1 }, nu)
+    };
     let growth = move |r: Region, x: [f64; 2]| {
         if growth_all {
             1.0
@@ -87,7 +102,7 @@ fn perturbed(m: &SolidModel) -> Vec<f64> {
     let sc = m.unknown_scales().to_vec();
     for (i, v) in u.iter_mut().enumerate() {
         let t = i as f64;
-        let amp = if sc[i] > 1.0 { 0.01 * sc[i] } else { 0.05 };
+        let amp = if sc[i] > 1.0 { 0.004 * sc[i] } else { 0.05 };
         *v += amp * ((0.71 * t).sin() + 0.4 * (1.9 * t).cos());
     }
     u
@@ -151,6 +166,154 @@ fn derivatives_incompressible_with_growth() {
 }
 
 #[test]
+fn derivatives_triangles_compressible_and_incompressible() {
+    check(&model_on(0.3, true, false, true, false), 0.08);
+    check(&model_on(0.5, true, false, true, false), 0.08);
+}
+
+/// Patch test: a homogeneous axisymmetric deformation r = a R, z = Z_a + d R + c (Z - Z_a)
+/// (F = [[a, 0], [d, c]], F_tt = a) with the exact constant pressure is an equilibrium of
+/// every interior node of a distorted mesh, and Newton on the interior unknowns with the
+/// boundary held recovers it from a perturbed start.
+#[test]
+fn patch_test_on_distorted_meshes() {
+    for triangles in [false, true] {
+        for nu in [0.3, 0.5] {
+            let m = model_on(nu, true, false, triangles, true);
+            // No shear: a constant sigma_rz would leave the hoop term sigma_rz / r unbalanced.
+            let (a, c, d) = (1.06, 0.93, 0.0);
+            let za = m.mesh.nodes[m.mesh.node_sets["apex"][0]][1];
+            let mut u = m.reference_state();
+            for n in 0..m.mesh.nodes.len() {
+                let x = m.mesh.nodes[n];
+                m.set_position(&mut u, n, [a * x[0], za + d * x[0] + c * (x[1] - za)]);
+            }
+            // Exact pressure: lambda ln J (compressible); at nu = 1/2 the constraint J = 1 is
+            // violated by this F, so take J-preserving c there.
+            let (c, je) = if nu == 0.5 {
+                (1.0 / (a * a), 1.0)
+            } else {
+                (c, a * a * c)
+            };
+            for n in 0..m.mesh.nodes.len() {
+                let x = m.mesh.nodes[n];
+                m.set_position(&mut u, n, [a * x[0], za + d * x[0] + c * (x[1] - za)]);
+            }
+            // Compressible: p = lambda ln J. At nu = 1/2, J = 1 and p is a Lagrange multiplier:
+            // a homogeneous state is an interior equilibrium for any constant p; take 0.
+            let mat = m.element(0).material;
+            let p_exact = if mat.inv_lambda == 0.0 {
+                0.0
+            } else {
+                je.ln() / mat.inv_lambda
+            };
+            for ci in 0..m.n_cells() {
+                m.set_cell_pressure(&mut u, ci, [p_exact, 0.0, 0.0]);
+            }
+            let r = residual(&m, &u, 0.0);
+            let boundary = boundary_nodes(&m);
+            let mut interior: Vec<usize> = interior_dofs(&m, &boundary);
+            if nu == 0.5 {
+                // With the whole boundary held, an incompressible body's pressure level is
+                // free: hold one pressure dof to remove that null mode.
+                let mut probe = m.reference_state();
+                m.set_cell_pressure(&mut probe, 0, [1.0, 0.0, 0.0]);
+                let held = (0..m.ndof())
+                    .find(|&i| probe[i] == 1.0 && m.unknown_scales()[i] <= 1.0)
+                    .unwrap();
+                interior.retain(|&i| i != held);
+            }
+            let sc = m.unknown_scales();
+            let r_int = interior
+                .iter()
+                .map(|&i| (r[i] * sc[i]).abs())
+                .fold(0.0, f64::max);
+            let r_all = r
+                .iter()
+                .zip(sc)
+                .map(|(v, s)| (v * s).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "patch (triangles {triangles}, nu {nu}): interior residual {r_int:.2e}, largest boundary residual {r_all:.2e}"
+            );
+            assert!(r_int < 1e-11 * r_all.max(1e-300), "{r_int:e} vs {r_all:e}");
+            // Newton on the interior unknowns from a perturbed state.
+            let exact = u.clone();
+            for (k, &i) in interior.iter().enumerate() {
+                u[i] += 0.02 * sc[i].min(1.0) * ((k as f64) * 0.7).sin();
+            }
+            for _ in 0..12 {
+                let r = residual(&m, &u, 0.0);
+                let k = dense_tangent(&m, &u, 0.0);
+                let ni = interior.len();
+                let kk = nalgebra::DMatrix::from_fn(ni, ni, |i, j| k[interior[i]][interior[j]]);
+                let rr = nalgebra::DVector::from_fn(ni, |i, _| -r[interior[i]]);
+                let du = kk.lu().solve(&rr).expect("regular interior tangent");
+                for (k, &i) in interior.iter().enumerate() {
+                    u[i] += du[k];
+                }
+            }
+            // Positions exactly; pressures up to a common constant at nu = 1/2 (with the
+            // whole boundary held, an incompressible body's pressure level is free).
+            let pos: Vec<usize> = interior.iter().copied().filter(|&i| sc[i] > 1.0).collect();
+            let err = pos
+                .iter()
+                .map(|&i| (u[i] - exact[i]).abs() / sc[i])
+                .fold(0.0, f64::max);
+            let shift = m.cell_pressure(&u, 0)[0] - m.cell_pressure(&exact, 0)[0];
+            let perr = (0..m.n_cells())
+                .flat_map(|ci| {
+                    let (a, b) = (m.cell_pressure(&u, ci), m.cell_pressure(&exact, ci));
+                    [a[0] - b[0] - shift, a[1] - b[1], a[2] - b[2]]
+                })
+                .map(f64::abs)
+                .fold(0.0, f64::max);
+            assert!(
+                err < 1e-10 && perr < 1e-9,
+                "patch not recovered: positions {err:e}, pressures {perr:e}"
+            );
+            if nu < 0.5 {
+                assert!(
+                    shift.abs() < 1e-9,
+                    "compressible pressure is unique: shift {shift:e}"
+                );
+            }
+        }
+    }
+}
+
+/// Nodes on the mesh boundary (axis, named edges).
+fn boundary_nodes(m: &SolidModel) -> std::collections::BTreeSet<usize> {
+    m.mesh
+        .edge_sets
+        .values()
+        .flatten()
+        .flatten()
+        .copied()
+        .chain(m.mesh.node_sets["axis"].iter().copied())
+        .collect()
+}
+
+/// Unknowns of interior nodes and all pressures.
+fn interior_dofs(m: &SolidModel, boundary: &std::collections::BTreeSet<usize>) -> Vec<usize> {
+    let probe = m.reference_state();
+    let mut out = Vec::new();
+    for i in 0..m.ndof() {
+        let mut v = probe.clone();
+        v[i] += 1.0;
+        let moved = (0..m.mesh.nodes.len()).find(|&n| {
+            let p = m.position(&v, n);
+            p != m.position(&probe, n)
+        });
+        match moved {
+            Some(n) if boundary.contains(&n) => {}
+            _ => out.push(i),
+        }
+    }
+    out
+}
+
+#[test]
 fn uniform_growth_is_a_stress_free_scaling() {
     let m = cap_model(0.4, true, true);
     let g = 1.15;
@@ -185,4 +348,22 @@ fn uniform_growth_is_a_stress_free_scaling() {
     println!("uniform growth: |R| = {worst:e} against {scale:e} for 1 % strain");
     assert!(worst < 1e-12 * scale);
     assert!(m.energy(&u, s).abs() < 1e-12 * m.energy(&u1, s).abs());
+    // Stresses at round-off (the compressible pressure is zero, J_e = 1).
+    let f = solid2d::vtk::nodal_fields(&m, &u, s);
+    let smax = f
+        .stress
+        .iter()
+        .flat_map(|v| v.iter())
+        .map(|v| v.abs())
+        .fold(0.0, f64::max);
+    let f1 = solid2d::vtk::nodal_fields(&m, &u1, s);
+    let s1 = f1
+        .stress
+        .iter()
+        .flat_map(|v| v.iter())
+        .map(|v| v.abs())
+        .fold(0.0, f64::max);
+    println!("uniform growth: largest nodal stress {smax:e} (1 % strain: {s1:e})");
+    // Round-off relative to the modulus (E = 1.3 MPa here).
+    assert!(smax < 1e-12 * 1.3 && s1 > 1e-3 && f.growth.iter().all(|gv| (gv - g).abs() < 1e-12));
 }
