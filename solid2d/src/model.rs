@@ -34,6 +34,12 @@ pub enum SolidError {
     MissingEdges(String),
 }
 
+/// What one chunk of cells contributes: energy, residual, d residual / d lambda.
+type ChunkSums = (f64, Vec<f64>, Vec<f64>);
+
+/// Cells from which the assembly runs in parallel (below, threads cost more than they save).
+pub const PARALLEL_MIN_CELLS: usize = 400;
+
 /// What the path parameter lambda multiplies.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LoadParameter {
@@ -66,6 +72,8 @@ pub struct SolidModel {
     scales: Vec<f64>,
     pub parameter: LoadParameter,
     n_pressure: usize,
+    /// Assemble in parallel from this many cells on (default [`PARALLEL_MIN_CELLS`]).
+    pub parallel_min_cells: usize,
 }
 
 impl SolidModel {
@@ -173,6 +181,7 @@ impl SolidModel {
             scales,
             parameter: parameter.clone(),
             n_pressure: 0,
+            parallel_min_cells: PARALLEL_MIN_CELLS,
         };
         model.n_pressure = model.mesh.cells.len() * NP;
         for ci in 0..model.mesh.cells.len() {
@@ -294,44 +303,106 @@ impl SolidModel {
         } else {
             0.0
         };
-        let mut out = MixedOutput::new(18 + NP);
-        let mut out_tri = MixedOutput::new(14 + NP);
-        let mut energy = 0.0;
         let want_tangent = tangent.is_some();
-        for (ci, el) in self.elements.iter().enumerate() {
-            let x: Vec<f64> = self.mesh.cells[ci]
-                .nodes
-                .iter()
-                .flat_map(|&n| self.position(u, n))
-                .collect();
-            let p = self.cell_pressure(u, ci);
-            let out = if x.len() == 18 {
-                &mut out
+        let want_residual = residual.is_some();
+        let want_rl = residual_lambda.is_some() && self.parameter == LoadParameter::Growth;
+        // Cells are processed in contiguous chunks, in parallel when there are enough of
+        // them to pay: each chunk owns its slice of the tangent stream (cell blocks are laid
+        // out in cell order) and accumulates its own residuals, summed afterwards.
+        let nc = self.elements.len();
+        let chunks = if nc >= self.parallel_min_cells {
+            4 * rayon::current_num_threads().max(1)
+        } else {
+            1
+        };
+        let bounds: Vec<usize> = (0..=chunks).map(|c| c * nc / chunks).collect();
+        let stream_end = self.load_edges.first().map_or(self.pattern.len(), |e| e.1);
+        let mut slices: Vec<Option<&mut [f64]>> = Vec::with_capacity(chunks);
+        match tangent.as_deref_mut() {
+            Some(k) => {
+                let mut rest = &mut k[..stream_end];
+                let mut base = 0;
+                for c in 0..chunks {
+                    let end = if bounds[c + 1] < nc {
+                        self.cell_offsets[bounds[c + 1]]
+                    } else {
+                        stream_end
+                    };
+                    let (head, tail) = rest.split_at_mut(end - base);
+                    slices.push(Some(head));
+                    rest = tail;
+                    base = end;
+                }
+            }
+            None => slices.extend((0..chunks).map(|_| None)),
+        }
+        let n = self.ndof;
+        let work = |(c, kslice): (usize, Option<&mut [f64]>)| -> Option<ChunkSums> {
+            let mut out = MixedOutput::new(18 + NP);
+            let mut out_tri = MixedOutput::new(14 + NP);
+            let mut r = if want_residual {
+                vec![0.0; n]
             } else {
-                &mut out_tri
+                Vec::new()
             };
-            if mixed_kernel(el, &x, &p, s, want_tangent, out).is_err() {
+            let mut rl = if want_rl { vec![0.0; n] } else { Vec::new() };
+            let mut energy = 0.0;
+            let mut kslice = kslice;
+            let base = self.cell_offsets.get(bounds[c]).copied().unwrap_or(0);
+            for ci in bounds[c]..bounds[c + 1] {
+                let el = &self.elements[ci];
+                let x: Vec<f64> = self.mesh.cells[ci]
+                    .nodes
+                    .iter()
+                    .flat_map(|&k| self.position(u, k))
+                    .collect();
+                let p = self.cell_pressure(u, ci);
+                let out = if x.len() == 18 {
+                    &mut out
+                } else {
+                    &mut out_tri
+                };
+                mixed_kernel(el, &x, &p, s, want_tangent, out).ok()?;
+                energy += out.energy;
+                let slots = self.cell_slots(ci);
+                for (a, sa) in slots.iter().enumerate() {
+                    if let Some(i) = *sa {
+                        if want_residual {
+                            r[i] += out.residual[a];
+                        }
+                        if want_rl {
+                            rl[i] += out.residual_s[a];
+                        }
+                    }
+                }
+                if let Some(k) = kslice.as_deref_mut() {
+                    scatter_block(k, self.cell_offsets[ci] - base, &slots, |a, b| {
+                        out.tangent[(a, b)]
+                    });
+                }
+            }
+            Some((energy, r, rl))
+        };
+        let parts: Vec<Option<ChunkSums>> = if chunks > 1 {
+            use rayon::prelude::*;
+            slices.into_par_iter().enumerate().map(work).collect()
+        } else {
+            slices.into_iter().enumerate().map(work).collect()
+        };
+        let mut energy = 0.0;
+        for part in parts {
+            let Some((e, r, rl)) = part else {
                 if let Some(r) = residual.as_deref_mut() {
                     r.fill(f64::NAN);
                 }
                 return None;
+            };
+            energy += e;
+            if let Some(res) = residual.as_deref_mut() {
+                res.iter_mut().zip(&r).for_each(|(a, b)| *a += b);
             }
-            energy += out.energy;
-            let slots = self.cell_slots(ci);
-            for (a, sa) in slots.iter().enumerate() {
-                if let Some(i) = *sa {
-                    if let Some(r) = residual.as_deref_mut() {
-                        r[i] += out.residual[a];
-                    }
-                    if self.parameter == LoadParameter::Growth
-                        && let Some(r) = residual_lambda.as_deref_mut()
-                    {
-                        r[i] += out.residual_s[a];
-                    }
-                }
-            }
-            if let Some(k) = tangent.as_deref_mut() {
-                scatter_block(k, self.cell_offsets[ci], &slots, |a, b| out.tangent[(a, b)]);
+            if want_rl && let Some(res) = residual_lambda.as_deref_mut() {
+                res.iter_mut().zip(&rl).for_each(|(a, b)| *a += b);
             }
         }
         if let LoadParameter::Pressure(_) = self.parameter {

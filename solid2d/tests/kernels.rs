@@ -367,3 +367,31 @@ fn uniform_growth_is_a_stress_free_scaling() {
     // Round-off relative to the modulus (E = 1.3 MPa here).
     assert!(smax < 1e-12 * 1.3 && s1 > 1e-3 && f.growth.iter().all(|gv| (gv - g).abs() < 1e-12));
 }
+
+#[test]
+fn parallel_assembly_equals_sequential() {
+    let mut m = cap_model(0.4, true, false);
+    let u = perturbed(&m);
+    let n = m.ndof();
+    let run = |m: &SolidModel| {
+        let (mut r, mut rl, mut k) = (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; m.tangent_pattern().len()],
+        );
+        let e = m
+            .assemble(&u, 0.07, Some(&mut r), Some(&mut k), Some(&mut rl))
+            .unwrap();
+        (e, r, rl, k)
+    };
+    m.parallel_min_cells = usize::MAX;
+    let a = run(&m);
+    m.parallel_min_cells = 1;
+    let b = run(&m);
+    let close = |x: &[f64], y: &[f64]| {
+        let s = x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        x.iter().zip(y).all(|(p, q)| (p - q).abs() <= 1e-13 * s)
+    };
+    assert!((a.0 - b.0).abs() <= 1e-13 * a.0.abs());
+    assert!(close(&a.1, &b.1) && close(&a.2, &b.2) && a.3 == b.3);
+}
