@@ -196,3 +196,44 @@ fn demo_runs_and_writes_results() {
         assert_eq!(v["fold"], true);
     }
 }
+
+#[test]
+fn solid_json_and_bad_solid_input() {
+    let (code, out, err) = snapcap(&["solid", "--json", "--n_merid", "24"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for key in [
+        "model",
+        "kappa_c",
+        "fold",
+        "kappa_c_R",
+        "prefactor",
+        "depth",
+        "dbeta_out",
+        "dbeta_in",
+        "dofs",
+        "seconds",
+        "pressure_dofs",
+        "stimulus",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["model"], "solid");
+    assert_eq!(v["fold"], true);
+    let kr = v["kappa_c_R"].as_f64().unwrap();
+    assert!((kr - 2.5588).abs() < 2e-3, "{kr}");
+    for (args, field) in [
+        (vec!["solid", "--n_thick", "0"], "solid.n_thick"),
+        (vec!["solid", "--n_merid", "1"], "solid.n_merid"),
+        (vec!["solid", "--stimulus", "heat"], "stimulus.kind"),
+        (vec!["solid", "--mesher", "tetgen"], "solid.mesher"),
+        (vec!["solid", "--h", "-1"], "cap.h"),
+    ] {
+        let (code, _, err) = snapcap(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(field), "{args:?}: {err}");
+    }
+    let (code, _, err) = snapcap(&["solid", "--mesh", "/nonexistent/cap.msh"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/cap.msh"), "{err}");
+}
