@@ -9,7 +9,12 @@
 
 pub mod case;
 pub mod continuation;
+pub mod figures;
+pub mod harness;
 pub mod linalg;
+pub mod optimize;
 pub mod report;
 pub mod shell;
+pub mod shell_vtk;
 pub mod solid;
+pub mod sweep;

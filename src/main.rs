@@ -29,6 +29,73 @@ enum Command {
     /// Solve one cap with the 2D axisymmetric finite-strain solid: kappa_c and the path.
     #[command(allow_negative_numbers = true)]
     Solid(Box<SolidArgs>),
+    /// Solve one cap with both models: kappa_c of each with its discretisation error, and
+    /// the ratio solid/shell with its uncertainty (bilayer too when the case asks for it).
+    #[command(allow_negative_numbers = true)]
+    Compare {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a sweep file's grid of caps in parallel, one JSON line per finished case.
+    Sweep {
+        /// Sweep file: a case file plus a [sweep] table.
+        sweep: PathBuf,
+        /// Results file (JSON lines), appended to.
+        #[arg(long)]
+        out: PathBuf,
+        /// Skip cases already in the results file.
+        #[arg(long)]
+        resume: bool,
+        /// Run only shard i of n (1-based), e.g. --shard 2/8 (a Slurm array task).
+        #[arg(long)]
+        shard: Option<String>,
+        /// Parallel jobs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// Join the shards of a sweep into one results file, each case once.
+    Merge {
+        /// The sweep file the shards ran.
+        sweep: PathBuf,
+        /// Merged results file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Shard results files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+    },
+    /// Figures (PNG, SVG) and tables (CSV, Markdown) from a results file.
+    Report {
+        /// Results file (JSON lines) of a sweep.
+        results: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+    },
+    /// Active edge: theta_a* minimising kappa_c, and the smallest theta_a whose kappa_c
+    /// stays within a tolerance of kappa_c^full.
+    #[command(allow_negative_numbers = true)]
+    Optimize {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// The model: shell | solid.
+        #[arg(long, default_value = "shell")]
+        model: String,
+        /// kappa_c may exceed kappa_c^full by this fraction (0 = not at all).
+        #[arg(long, default_value_t = 0.0)]
+        tolerance: f64,
+        /// Precision of the brackets in theta_a / theta.
+        #[arg(long, default_value_t = 1e-3)]
+        precision: f64,
+        /// Smallest theta_a / theta searched.
+        #[arg(long, default_value_t = 0.2)]
+        min_fraction: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// The embedded default: the reference cap fully active, and its edge and bulk
     /// variants at theta_a/theta = 0.5 and 0.9, as a table (and results/ files).
     Demo {
@@ -100,6 +167,9 @@ struct ShellArgs {
     /// Write the meridian at the start and at the fold as CSV.
     #[arg(long)]
     profile: Option<PathBuf>,
+    /// Write VTU files (meridian polyline and revolved surface) and .pvd series here.
+    #[arg(long)]
+    vtk: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -251,6 +321,12 @@ fn shell(args: ShellArgs) -> ExitCode {
         && let Err(e) = write_path_csv(&run, p)
     {
         eprintln!("error: writing {}: {e}", p.display());
+        return ExitCode::from(2);
+    }
+    if let Some(d) = &args.vtk
+        && let Err(e) = snapcap::shell_vtk::write_shell_vtk(&run, d)
+    {
+        eprintln!("error: writing VTK files to {}: {e}", d.display());
         return ExitCode::from(2);
     }
     if let Some(p) = &args.profile
@@ -419,31 +495,6 @@ fn demo(out: PathBuf) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
-/// template, or the built-in mesher.
-fn build_solid_cap(
-    case: &Case,
-    params: &solid2d::cap::SolidCapParams,
-) -> Result<solid2d::cap::SolidCap, String> {
-    use solid2d::cap::{GmshElements, SolidCap};
-    let mesh = if let Some(file) = &case.solid.mesh {
-        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(|e| e.to_string())?)
-    } else if case.solid.mesher == "gmsh" {
-        let kind = match case.solid.gmsh_elements.as_str() {
-            "quad8" => GmshElements::Quad8,
-            "tri6" => GmshElements::Tri6,
-            _ => GmshElements::Quad9,
-        };
-        Some(params.gmsh_mesh(kind).map_err(|e| e.to_string())?)
-    } else {
-        None
-    };
-    match mesh {
-        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(|e| e.to_string()),
-        None => SolidCap::new(params.clone()).map_err(|e| e.to_string()),
-    }
-}
-
 fn solid(args: SolidArgs) -> ExitCode {
     let mut case = match args.case.load() {
         Ok(c) => c,
@@ -476,7 +527,7 @@ fn solid(args: SolidArgs) -> ExitCode {
     let pb = spinner(true);
     let radius = params.radius;
     let k_per = params.kappa_per_parameter();
-    let cap = match build_solid_cap(&case, &params) {
+    let cap = match snapcap::solid::build_cap(&case, &params) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
@@ -555,11 +606,372 @@ fn solid(args: SolidArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+fn compare(args: CaseArgs, json: bool) -> ExitCode {
+    let case = match args.load() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let pb = spinner(true);
+    pb.set_message("compare: shell and solid, with refinement pairs");
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    let opt = snapcap::harness::RunOptions {
+        error_estimates: true,
+        keep_path: false,
+    };
+    let r = snapcap::harness::compare(&case, opt);
+    pb.finish_and_clear();
+    if json {
+        println!("{}", serde_json::to_string(&r).expect("serialisable"));
+    } else {
+        let p = case.shell_params();
+        println!(
+            "compare: R = {} mm, h = {} mm (h/R = {:.4}), theta = {} rad, {} theta_a = {:.4} rad, nu = {}",
+            p.radius,
+            p.h,
+            p.h / p.radius,
+            p.theta,
+            case.active.config,
+            p.theta_a_eff(),
+            p.nu
+        );
+        println!(
+            "{:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
+            "model",
+            "kappa_c",
+            "+-",
+            "kappa_c R",
+            "C",
+            "kc/kc_full",
+            "dbeta_out",
+            "dofs",
+            "seconds"
+        );
+        let mut rows = vec![("shell", &r["shell"]), ("solid (gradient)", &r["solid"])];
+        if case.stimulus.kind == "bilayer" {
+            rows.push(("shell (bilayer E_eq)", &r["shell_bilayer_equivalent"]));
+            rows.push(("solid (bilayer)", &r["solid_bilayer"]));
+        }
+        for (name, v) in rows {
+            if let Some(e) = v["error"].as_str() {
+                println!("{name:<26} error: {e}");
+                continue;
+            }
+            let f = |k: &str, p: usize| {
+                v[k].as_f64()
+                    .map(|x| format!("{x:.p$}"))
+                    .unwrap_or_else(|| "-".into())
+            };
+            let e = v["kappa_c_error"]
+                .as_f64()
+                .map(|x| format!("{x:.1e}"))
+                .unwrap_or_else(|| "-".into());
+            println!(
+                "{name:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
+                f("kappa_c", 8),
+                e,
+                f("kappa_c_R", 5),
+                f("prefactor", 4),
+                f("kappa_c_over_full", 4),
+                f("dbeta_out", 4),
+                v["dofs"],
+                f("seconds", 3)
+            );
+        }
+        let show = |k: &str, u: &str| match (r[k].as_f64(), r[u].as_f64()) {
+            (Some(x), Some(e)) => format!("{x:.5} +- {e:.1e}"),
+            (Some(x), None) => format!("{x:.5}"),
+            _ => "-".into(),
+        };
+        println!(
+            "kappa_c(solid) / kappa_c(shell) = {}",
+            show("ratio_solid_shell", "ratio_uncertainty")
+        );
+        if case.stimulus.kind == "bilayer" {
+            println!(
+                "kappa_c(solid bilayer) / kappa_c(shell, E_eq) = {}",
+                show("ratio_bilayer_shell", "ratio_bilayer_uncertainty")
+            );
+        }
+    }
+    let failed = ["shell", "solid"]
+        .iter()
+        .any(|m| r[*m].get("error").is_some());
+    if failed {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn sweep_cmd(
+    sweep: &std::path::Path,
+    out: &std::path::Path,
+    resume: bool,
+    shard: Option<&str>,
+    jobs: Option<usize>,
+) -> ExitCode {
+    let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let shard = match shard.map(|s| {
+        let (i, n) = s.split_once('/').ok_or(())?;
+        let (i, n): (usize, usize) = (i.parse().map_err(|_| ())?, n.parse().map_err(|_| ())?);
+        if i >= 1 && i <= n {
+            Ok((i, n))
+        } else {
+            Err(())
+        }
+    }) {
+        None => None,
+        Some(Ok(s)) => Some(s),
+        Some(Err(())) => {
+            eprintln!("error: --shard takes i/n with 1 <= i <= n, e.g. --shard 2/8");
+            return ExitCode::from(2);
+        }
+    };
+    match snapcap::sweep::run_sweep(
+        &spec,
+        out,
+        resume,
+        shard,
+        jobs,
+        std::io::stderr().is_terminal(),
+    ) {
+        Ok(s) => {
+            eprintln!(
+                "sweep: {} cases, {} in this shard, {} already done, {} run ({} with a failed model) -> {}",
+                s.total,
+                s.in_shard,
+                s.skipped,
+                s.ran,
+                s.failed,
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e @ snapcap::sweep::SweepError::Io { .. }) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn merge_cmd(sweep: &std::path::Path, out: &std::path::Path, inputs: &[PathBuf]) -> ExitCode {
+    let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
+    match snapcap::sweep::merge(&spec, &paths, out) {
+        Ok(s) => {
+            for (f, l, e) in &s.bad_lines {
+                eprintln!("warning: {f} line {l} is not a valid record ({e}); skipped");
+            }
+            eprintln!(
+                "merge: {} of {} cases written to {}",
+                s.written,
+                s.cases,
+                out.display()
+            );
+            if !s.missing.is_empty() {
+                for (i, v) in &s.missing {
+                    eprintln!("missing case {i}: {v}");
+                }
+                eprintln!("error: {} cases are missing", s.missing.len());
+                return ExitCode::from(3);
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn report_cmd(results: &std::path::Path, out: &std::path::Path) -> ExitCode {
+    if !results.exists() {
+        eprintln!("error: results file {} does not exist", results.display());
+        return ExitCode::from(2);
+    }
+    let r = match snapcap::sweep::read_results(results) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    for (l, e) in &r.bad_lines {
+        eprintln!(
+            "warning: {} line {l} is not a valid record ({e}); the rest is used",
+            results.display()
+        );
+    }
+    match snapcap::figures::report(&r.records, out) {
+        Ok((written, skipped, _)) => {
+            for s in &skipped {
+                eprintln!("skipped {s}");
+            }
+            eprintln!(
+                "report: {} records -> {}: figures {} (PNG and SVG), cases.csv, cases.md, summary.json",
+                r.records.len(),
+                out.display(),
+                written.join(", ")
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+    }
+}
+
+fn optimize_cmd(
+    args: CaseArgs,
+    model: &str,
+    tolerance: f64,
+    precision: f64,
+    min_fraction: f64,
+    json: bool,
+) -> ExitCode {
+    let mut case = match args.load() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if model != "shell" && model != "solid" {
+        eprintln!("error: --model \"{model}\" is not allowed: use shell or solid");
+        return ExitCode::from(2);
+    }
+    if !(precision > 0.0 && precision < 0.05)
+        || !(min_fraction > 0.0 && min_fraction < 0.95)
+        || !(tolerance >= 0.0)
+    {
+        eprintln!(
+            "error: --precision must be in (0, 0.05), --min-fraction in (0, 0.95), --tolerance >= 0"
+        );
+        return ExitCode::from(2);
+    }
+    case.active.config = "edge".into();
+    case.active.theta_a = None;
+    let kc = |c: &Case| -> Option<f64> {
+        if model == "shell" {
+            snapcap::shell::kappa_c(c.shell_params()).ok().flatten()
+        } else {
+            snapcap::solid::kappa_c(c.solid_params()).ok().flatten()
+        }
+    };
+    let mut full = case.clone();
+    full.active.config = "full".into();
+    full.active.fraction = None;
+    let Some(k_full) = kc(&full) else {
+        eprintln!(
+            "error: the fully active cap has no fold: there is no kappa_c^full to compare with"
+        );
+        return ExitCode::from(3);
+    };
+    let pb = spinner(true);
+    let ratio = |f: f64| {
+        let mut c = case.clone();
+        c.active.fraction = Some(f);
+        pb.set_message(format!("optimize ({model}): theta_a/theta = {f:.4}"));
+        pb.tick();
+        kc(&c).map(|k| k / k_full)
+    };
+    let snapcap::optimize::Search {
+        scan,
+        star,
+        best,
+        ratio_min: rmin,
+        smallest,
+        evaluations: evals,
+    } = snapcap::optimize::optimize(&ratio, min_fraction, tolerance, precision);
+    pb.finish_and_clear();
+    let p = case.shell_params();
+    let sq = (p.h / p.radius).sqrt();
+    let o = snapcap::optimize::Optimum {
+        kappa_c_full: k_full,
+        fraction_star: star,
+        fraction_best: best,
+        theta_a_star: best * p.theta,
+        theta_a_star_over_sqrt_h_r: best * p.theta / sq,
+        ratio_min: rmin,
+        fraction_smallest: smallest,
+        tolerance,
+        precision,
+        evaluations: evals,
+        scan,
+    };
+    if json {
+        println!("{}", serde_json::to_string(&o).expect("serialisable"));
+    } else {
+        println!(
+            "optimize ({model}, active edge): R = {} mm, h = {} mm, theta = {} rad (depth {:.3}); kappa_c^full = {:.8} 1/mm",
+            p.radius,
+            p.h,
+            p.theta,
+            p.theta / sq,
+            k_full
+        );
+        println!(
+            "  theta_a* / theta in [{:.4}, {:.4}] (best {:.4}): theta_a* = {:.4} rad = {:.3} sqrt(h/R); kappa_c / kappa_c^full = {:.5}",
+            star[0], star[1], best, o.theta_a_star, o.theta_a_star_over_sqrt_h_r, rmin
+        );
+        match smallest {
+            Some([lo, hi]) => println!(
+                "  smallest theta_a / theta with kappa_c <= (1 + {tolerance}) kappa_c^full in [{lo:.4}, {hi:.4}] ({:.4} to {:.4} sqrt(h/R))",
+                lo * p.theta / sq,
+                hi * p.theta / sq
+            ),
+            None => println!(
+                "  kappa_c stays within (1 + {tolerance}) kappa_c^full down to theta_a / theta = {min_fraction}"
+            ),
+        }
+        println!("  {evals} evaluations");
+    }
+    ExitCode::SUCCESS
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Shell(a) => shell(*a),
         Command::Solid(a) => solid(*a),
         Command::Demo { out } => demo(out),
+        Command::Compare { case, json } => compare(case, json),
+        Command::Sweep {
+            sweep,
+            out,
+            resume,
+            shard,
+            jobs,
+        } => sweep_cmd(&sweep, &out, resume, shard.as_deref(), jobs),
+        Command::Merge { sweep, out, inputs } => merge_cmd(&sweep, &out, &inputs),
+        Command::Report { results, out } => report_cmd(&results, &out),
+        Command::Optimize {
+            case,
+            model,
+            tolerance,
+            precision,
+            min_fraction,
+            json,
+        } => optimize_cmd(case, &model, tolerance, precision, min_fraction, json),
     }
 }

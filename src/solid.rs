@@ -301,3 +301,28 @@ pub fn write_vtk(run: &SolidRun, dir: &std::path::Path) -> Result<(), String> {
     write_pvd(&dir.join("path.pvd"), &by_kappa).map_err(|e| e.to_string())?;
     write_pvd(&dir.join("path_arclength.pvd"), &by_s).map_err(|e| e.to_string())
 }
+
+/// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
+/// template, or the built-in mesher.
+pub fn build_cap(
+    case: &crate::case::Case,
+    params: &solid2d::cap::SolidCapParams,
+) -> Result<solid2d::cap::SolidCap, String> {
+    use solid2d::cap::{GmshElements, SolidCap};
+    let mesh = if let Some(file) = &case.solid.mesh {
+        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(|e| e.to_string())?)
+    } else if case.solid.mesher == "gmsh" {
+        let kind = match case.solid.gmsh_elements.as_str() {
+            "quad8" => GmshElements::Quad8,
+            "tri6" => GmshElements::Tri6,
+            _ => GmshElements::Quad9,
+        };
+        Some(params.gmsh_mesh(kind).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    match mesh {
+        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(|e| e.to_string()),
+        None => SolidCap::new(params.clone()).map_err(|e| e.to_string()),
+    }
+}

@@ -37,7 +37,7 @@ pub mod params;
 pub mod strains;
 
 pub use model::{Assembly, Energies, NodeDofs, ShellModel};
-pub use observe::{MeridianPoint, Observables};
+pub use observe::{FieldSample, MeridianPoint, Observables};
 pub use params::{
     Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams, default_elements,
 };

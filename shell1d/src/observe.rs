@@ -130,3 +130,105 @@ fn segments_cross(a0: (f64, f64), a1: (f64, f64), b0: (f64, f64), b1: (f64, f64)
     let d4 = orient(a0, a1, b1);
     d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
+
+/// Fields at one sampled meridian point, for output (MODEL.md names and units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldSample {
+    pub point: MeridianPoint,
+    /// Rotation phi - psi (rad).
+    pub rotation: f64,
+    /// Local stimulus kappa (1/mm).
+    pub kappa: f64,
+    /// Membrane strains g_s, g_t and bending strains p_s, p_t (1/mm).
+    pub strains: [f64; 4],
+    /// Stress resultants N_s, N_t (N/mm) and moments M_s, M_t (N mm/mm).
+    pub resultants: [f64; 4],
+}
+
+impl ShellModel {
+    /// Fields at `per_element` + 1 points per element (the pole itself is sampled just off
+    /// the axis, where the hoop strain's 0/0 is resolved).
+    pub fn field_samples(&self, u: &[f64], kappa: f64, per_element: usize) -> Vec<FieldSample> {
+        let per = per_element.max(1);
+        let mut out = Vec::new();
+        let merid = self.meridian(u, per);
+        let rad = self.params.radius;
+        let mut k_idx = 0;
+        for e in 0..self.n_elements() {
+            let a = self.element_dofs(e, u);
+            let le = self.element_length(e);
+            let s_a = self.nodes_s[e];
+            let (pa, pb) = (s_a / rad, (s_a + le) / rad);
+            let aref = [
+                rad * pa.sin(),
+                pa.cos(),
+                rad * pa.cos(),
+                -pa.sin(),
+                rad * pb.sin(),
+                pb.cos(),
+                rad * pb.cos(),
+                -pb.sin(),
+            ];
+            let sec = crate::strains::Section::new(
+                if self.element_active(e) {
+                    self.params.e_active
+                } else {
+                    self.params.e_passive
+                },
+                self.params.h,
+                self.params.nu,
+            );
+            let start = if e == 0 { 0 } else { 1 };
+            for k in start..=per {
+                let xi = if e == 0 && k == 0 {
+                    1e-6
+                } else {
+                    k as f64 / per as f64
+                };
+                let b = crate::hermite::hermite_basis(xi, le);
+                let q = |v: &[f64], d: &[f64; 4], off: usize| {
+                    d[0] * v[off] + d[1] * v[off + 1] + d[2] * v[off + 4] + d[3] * v[off + 5]
+                };
+                let av: Vec<f64> = a.iter().copied().collect();
+                let qd = [
+                    q(&av, &b.n, 0),
+                    q(&av, &b.d1, 0),
+                    q(&av, &b.d2, 0),
+                    q(&av, &b.d1, 2),
+                    q(&av, &b.d2, 2),
+                ];
+                let qr = [
+                    q(&aref, &b.n, 0),
+                    q(&aref, &b.d1, 0),
+                    q(&aref, &b.d2, 0),
+                    q(&aref, &b.d1, 2),
+                    q(&aref, &b.d2, 2),
+                ];
+                let refp = crate::strains::RefPoint::from_reference(qr);
+                let st = crate::strains::strains(&qd, &refp);
+                let psi = (s_a + xi * le) / rad;
+                let kl = if self.element_active(e) {
+                    kappa * self.params.profile_factor(psi)
+                } else {
+                    0.0
+                };
+                let (bs, bt) = (st[2] + kl, st[3] + kl);
+                let point = merid[k_idx];
+                k_idx += 1;
+                out.push(FieldSample {
+                    point,
+                    rotation: point.phi - psi,
+                    kappa: kl,
+                    strains: st,
+                    resultants: [
+                        sec.c * (st[0] + sec.nu * st[1]),
+                        sec.c * (st[1] + sec.nu * st[0]),
+                        sec.d * (bs + sec.nu * bt),
+                        sec.d * (bt + sec.nu * bs),
+                    ],
+                });
+            }
+        }
+        out
+    }
+}

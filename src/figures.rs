@@ -1,0 +1,513 @@
+//! `snapcap report`: the source paper's figures (PNG and SVG) and the tables (CSV and
+//! Markdown) from a results file of sweep records.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde_json::{Value, json};
+
+/// One data series of a figure.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    /// Draw a line through the points (else markers only).
+    pub line: bool,
+    /// Extra highlighted points (e.g. a minimum, a fold).
+    pub marks: Vec<(f64, f64)>,
+}
+
+/// A figure: title, axis labels with units, series.
+pub struct Figure {
+    pub file: &'static str,
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+}
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            include_bytes!("../assets/DejaVuSans.ttf"),
+        );
+    });
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let all: Vec<(f64, f64)> = fig
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().chain(&s.marks))
+        .copied()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = all
+        .iter()
+        .fold((f64::MAX, f64::MIN, f64::MAX, f64::MIN), |a, p| {
+            (a.0.min(p.0), a.1.max(p.0), a.2.min(p.1), a.3.max(p.1))
+        });
+    let pad = |a: &mut f64, b: &mut f64| {
+        let w = (*b - *a).abs().max(1e-9 * a.abs().max(1.0));
+        *a -= 0.05 * w;
+        *b += 0.05 * w;
+    };
+    pad(&mut x0, &mut x1);
+    pad(&mut y0, &mut y1);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&fig.title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    for (i, s) in fig.series.iter().enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        if s.line && s.points.len() > 1 {
+            chart
+                .draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(&s.name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(err)?;
+        } else {
+            chart
+                .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                .map_err(err)?
+                .label(&s.name)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+        }
+        chart
+            .draw_series(
+                s.marks
+                    .iter()
+                    .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
+            )
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// Writes `fig` as DIR/file.png and DIR/file.svg.
+pub fn write_figure(dir: &Path, fig: &Figure) -> Result<(), String> {
+    register_font();
+    let png = dir.join(format!("{}.png", fig.file));
+    let svg = dir.join(format!("{}.svg", fig.file));
+    draw(
+        BitMapBackend::new(&png, (900, 640)).into_drawing_area(),
+        fig,
+    )?;
+    draw(SVGBackend::new(&svg, (900, 640)).into_drawing_area(), fig)?;
+    Ok(())
+}
+
+/// (theta_a/theta, theta_a/sqrt(h/R), kappa_c/kappa_c^full, dbeta_out at the fold).
+type CurvePoint = (f64, f64, f64, f64);
+
+/// Accessors on a record.
+fn case_f(r: &Value, path: &[&str]) -> Option<f64> {
+    let mut v = &r["case"];
+    for p in path {
+        v = &v[*p];
+    }
+    v.as_f64()
+}
+
+fn geometry(r: &Value) -> Option<(f64, f64, f64, f64, String)> {
+    let (radius, h, theta) = (
+        case_f(r, &["cap", "R"])?,
+        case_f(r, &["cap", "h"])?,
+        case_f(r, &["cap", "theta"])?,
+    );
+    let config = r["case"]["active"]["config"].as_str()?.to_string();
+    let ta = match (
+        case_f(r, &["active", "theta_a"]),
+        case_f(r, &["active", "fraction"]),
+    ) {
+        (Some(t), _) => t,
+        (None, Some(f)) => f * theta,
+        _ => theta,
+    };
+    Some((
+        radius,
+        h,
+        theta,
+        if config == "full" { theta } else { ta },
+        config,
+    ))
+}
+
+/// The depth label of a cap, rounded for grouping.
+fn depth_key(radius: f64, h: f64, theta: f64) -> String {
+    format!("{:.1}", theta / (h / radius).sqrt())
+}
+
+/// All figures and tables; returns the figures written, those skipped (with why), and a
+/// summary of the findings read off the data.
+pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>, Value), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    let mut skipped = Vec::new();
+    let shell = |r: &Value| -> Option<Value> {
+        r.get("shell").filter(|s| s.get("error").is_none()).cloned()
+    };
+    // (a) and (b), (c), (d) from the shell records.
+    let mut by_cfg_depth: BTreeMap<(String, String), Vec<CurvePoint>> = BTreeMap::new();
+    for r in records {
+        let (Some((radius, h, theta, ta, config)), Some(s)) = (geometry(r), shell(r)) else {
+            continue;
+        };
+        let Some(ratio) = s["kappa_c_over_full"].as_f64() else {
+            continue;
+        };
+        let sq = (h / radius).sqrt();
+        let db = s["dbeta_out"].as_f64().unwrap_or(f64::NAN);
+        let cfgs: Vec<String> = if config == "full" {
+            vec!["edge".into(), "bulk".into()]
+        } else {
+            vec![config]
+        };
+        for c in cfgs {
+            by_cfg_depth
+                .entry((c, depth_key(radius, h, theta)))
+                .or_default()
+                .push((ta / theta, ta / sq, ratio, db));
+        }
+    }
+    for v in by_cfg_depth.values_mut() {
+        v.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+        v.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+    }
+    let mut summary = json!({ "depths": {} });
+    let series_of = |cfg: &str, x: usize, y: usize, mark_min: bool| -> Vec<Series> {
+        by_cfg_depth
+            .iter()
+            .filter(|((c, _), v)| c == cfg && v.len() > 1)
+            .map(|((c, d), v)| {
+                let pts: Vec<(f64, f64)> = v
+                    .iter()
+                    .map(|p| ([p.0, p.1, p.2, p.3][x], [p.0, p.1, p.2, p.3][y]))
+                    .filter(|p| p.1.is_finite())
+                    .collect();
+                let marks = if mark_min {
+                    pts.iter()
+                        .copied()
+                        .fold(None, |m: Option<(f64, f64)>, p| {
+                            if m.is_none_or(|m| p.1 < m.1) {
+                                Some(p)
+                            } else {
+                                m
+                            }
+                        })
+                        .into_iter()
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Series {
+                    name: format!("{c}, depth {d}"),
+                    points: pts,
+                    line: true,
+                    marks,
+                }
+            })
+            .collect()
+    };
+    let figs = [
+        Figure {
+            file: "a_ratio_vs_fraction",
+            title: "(a) kappa_c / kappa_c^full against theta_a / theta".into(),
+            x_label: "theta_a / theta".into(),
+            y_label: "kappa_c / kappa_c^full".into(),
+            series: [
+                series_of("edge", 0, 2, false),
+                series_of("bulk", 0, 2, false),
+            ]
+            .concat(),
+        },
+        Figure {
+            file: "b_edge_ratio_vs_theta_a_over_sqrt",
+            title:
+                "(b) active edge: kappa_c / kappa_c^full against theta_a / sqrt(h/R) (x: theta_a*)"
+                    .into(),
+            x_label: "theta_a / sqrt(h/R)".into(),
+            y_label: "kappa_c / kappa_c^full".into(),
+            series: series_of("edge", 1, 2, true),
+        },
+        Figure {
+            file: "c_bulk_ratio_vs_theta_over_theta_a",
+            title: "(c) active bulk: kappa_c / kappa_c^full against theta / theta_a".into(),
+            x_label: "theta / theta_a".into(),
+            y_label: "kappa_c^bulk / kappa_c^full".into(),
+            series: {
+                let mut s: Vec<Series> = series_of("bulk", 0, 2, false)
+                    .into_iter()
+                    .map(|mut s| {
+                        s.points = s.points.into_iter().map(|(f, r)| (1.0 / f, r)).collect();
+                        s.points.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+                        s
+                    })
+                    .collect();
+                let xmax = s
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|p| p.0))
+                    .fold(1.0, f64::max);
+                if !s.is_empty() {
+                    s.push(Series {
+                        name: "theta / theta_a".into(),
+                        points: vec![(1.0, 1.0), (xmax, xmax)],
+                        line: true,
+                        marks: vec![],
+                    });
+                }
+                s
+            },
+        },
+        Figure {
+            file: "d_dbeta_out_at_fold",
+            title: "(d) active edge: edge rotation at the fold".into(),
+            x_label: "theta_a / sqrt(h/R)".into(),
+            y_label: "dbeta_out at the fold (rad)".into(),
+            series: series_of("edge", 1, 3, false),
+        },
+    ];
+    for ((cfg, d), v) in &by_cfg_depth {
+        if cfg == "edge" && v.len() > 2 {
+            let (f, sq, m, _) = v
+                .iter()
+                .copied()
+                .fold((0.0, 0.0, f64::INFINITY, 0.0), |a, p| {
+                    if p.2 < a.2 { p } else { a }
+                });
+            let below: Vec<f64> = v.iter().filter(|p| p.2 <= 1.0).map(|p| p.0).collect();
+            summary["depths"][d]["edge"] = json!({
+                "min_ratio": m, "fraction_at_min": f, "theta_a_star_over_sqrt_h_R": sq,
+                "smallest_fraction_below_full": below.iter().cloned().fold(f64::INFINITY, f64::min),
+            });
+        }
+        if cfg == "bulk" && v.len() > 1 {
+            summary["depths"][d]["bulk"] = json!(
+                v.iter()
+                    .filter(|p| p.0 < 1.0)
+                    .map(|p| json!({"fraction": p.0, "ratio": p.2}))
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
+    for fig in &figs {
+        if fig.series.iter().all(|s| s.points.is_empty()) {
+            skipped.push(format!(
+                "{}: no shell records with kappa_c/kappa_c^full for it",
+                fig.file
+            ));
+            continue;
+        }
+        write_figure(dir, fig)?;
+        written.push(fig.file.to_string());
+    }
+    // (e) the thin-shell map.
+    let mut map: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    for r in records {
+        let (Some((radius, h, theta, _, config)), Some(ratio)) =
+            (geometry(r), r["ratio_solid_shell"].as_f64())
+        else {
+            continue;
+        };
+        if config != "full" {
+            continue;
+        }
+        let kind = r["case"]["stimulus"]["kind"].as_str().unwrap_or("gradient");
+        map.entry(format!("{kind}, depth {}", depth_key(radius, h, theta)))
+            .or_default()
+            .push((h / radius, ratio));
+    }
+    let mut thin_rows = Vec::new();
+    let series: Vec<Series> = map
+        .into_iter()
+        .map(|(name, mut pts)| {
+            pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+            for p in &pts {
+                thin_rows.push(vec![
+                    name.clone(),
+                    format!("{:.4}", p.0),
+                    format!("{:.5}", p.1),
+                ]);
+            }
+            Series {
+                name,
+                points: pts,
+                line: true,
+                marks: vec![],
+            }
+        })
+        .collect();
+    summary["thin_shell_map"] = json!(thin_rows);
+    let fig_e = Figure {
+        file: "e_thin_shell_map",
+        title: "(e) thin-shell map: kappa_c(solid) / kappa_c(shell), fully active caps".into(),
+        x_label: "h / R".into(),
+        y_label: "kappa_c(solid) / kappa_c(shell)".into(),
+        series,
+    };
+    if fig_e.series.is_empty() {
+        skipped.push("e_thin_shell_map: no fully active records with both models".into());
+    } else {
+        write_figure(dir, &fig_e)?;
+        written.push(fig_e.file.into());
+    }
+    // (f) paths of records that kept them.
+    let mut paths = Vec::new();
+    for r in records {
+        let Some((radius, h, theta, ta, config)) = geometry(r) else {
+            continue;
+        };
+        for m in ["shell", "solid"] {
+            let p = &r[m]["path"];
+            let (Some(k), Some(d)) = (p["kappa"].as_array(), p["dbeta_out"].as_array()) else {
+                continue;
+            };
+            let pts: Vec<(f64, f64)> = d
+                .iter()
+                .zip(k)
+                .filter_map(|(d, k)| Some((d.as_f64()?, k.as_f64()? * radius)))
+                .collect();
+            let marks = match (r[m]["dbeta_out"].as_f64(), r[m]["kappa_c"].as_f64()) {
+                (Some(d), Some(k)) => vec![(d, k * radius)],
+                _ => vec![],
+            };
+            paths.push(Series {
+                name: format!(
+                    "{m}: R {radius}, h {h}, theta {theta}, {config} {:.2}",
+                    ta / theta
+                ),
+                points: pts,
+                line: true,
+                marks,
+            });
+        }
+    }
+    if paths.is_empty() {
+        skipped.push("f_paths: no record kept its path (sweep keep_path = true)".into());
+    } else {
+        let fig_f = Figure {
+            file: "f_paths",
+            title: "(f) equilibrium paths (x: first fold)".into(),
+            x_label: "dbeta_out (rad)".into(),
+            y_label: "kappa R".into(),
+            series: paths,
+        };
+        write_figure(dir, &fig_f)?;
+        written.push(fig_f.file.into());
+    }
+    write_tables(records, dir)?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary).unwrap(),
+    )
+    .map_err(|e| e.to_string())?;
+    Ok((written, skipped, summary))
+}
+
+/// The per-case table as CSV and Markdown.
+fn write_tables(records: &[Value], dir: &Path) -> Result<(), String> {
+    let header = [
+        "case_id",
+        "values",
+        "R",
+        "h",
+        "theta",
+        "config",
+        "theta_a",
+        "stimulus",
+        "kappa_c_shell",
+        "kappa_c_solid",
+        "ratio_solid_shell",
+        "ratio_uncertainty",
+        "kappa_c_over_full_shell",
+        "prefactor_shell",
+        "depth",
+        "dbeta_out_shell",
+        "dbeta_out_solid",
+        "error",
+    ];
+    let mut rows = Vec::new();
+    for r in records {
+        let g = geometry(r);
+        let f = |v: &Value| v.as_f64().map(|x| format!("{x:.8}")).unwrap_or_default();
+        let err: Vec<String> = ["shell", "solid"]
+            .iter()
+            .filter_map(|m| r[*m]["error"].as_str().map(|e| format!("{m}: {e}")))
+            .collect();
+        rows.push(vec![
+            r["case_id"].as_str().unwrap_or("").to_string(),
+            r["values"].as_str().unwrap_or("").to_string(),
+            g.as_ref().map(|g| g.0.to_string()).unwrap_or_default(),
+            g.as_ref().map(|g| g.1.to_string()).unwrap_or_default(),
+            g.as_ref().map(|g| g.2.to_string()).unwrap_or_default(),
+            g.as_ref().map(|g| g.4.clone()).unwrap_or_default(),
+            g.as_ref()
+                .map(|g| format!("{:.6}", g.3))
+                .unwrap_or_default(),
+            r["case"]["stimulus"]["kind"]
+                .as_str()
+                .unwrap_or("")
+                .to_string(),
+            f(&r["shell"]["kappa_c"]),
+            f(&r["solid"]["kappa_c"]),
+            f(&r["ratio_solid_shell"]),
+            f(&r["ratio_uncertainty"]),
+            f(&r["shell"]["kappa_c_over_full"]),
+            f(&r["shell"]["prefactor"]),
+            f(&r["shell"]["depth"]),
+            f(&r["shell"]["dbeta_out"]),
+            f(&r["solid"]["dbeta_out"]),
+            err.join("; "),
+        ]);
+    }
+    let mut w = csv::Writer::from_path(dir.join("cases.csv")).map_err(|e| e.to_string())?;
+    w.write_record(header).map_err(|e| e.to_string())?;
+    for row in &rows {
+        w.write_record(row).map_err(|e| e.to_string())?;
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    let mut md = format!(
+        "| {} |\n|{}\n",
+        header.join(" | "),
+        "---|".repeat(header.len())
+    );
+    for row in &rows {
+        md.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    std::fs::write(dir.join("cases.md"), md).map_err(|e| e.to_string())
+}

@@ -1,0 +1,115 @@
+//! `snapcap optimize`: for the active edge, theta_a* (the minimiser of kappa_c over
+//! theta_a) and the smallest theta_a whose kappa_c stays within a tolerance of
+//! kappa_c^full, each bracketed to a stated precision in theta_a / theta.
+
+use serde::Serialize;
+
+/// What the search found (fractions are theta_a / theta).
+#[derive(Clone, Debug, Serialize)]
+pub struct Optimum {
+    pub kappa_c_full: f64,
+    /// Bracket [lo, hi] of the minimiser, and the best point evaluated.
+    pub fraction_star: [f64; 2],
+    pub fraction_best: f64,
+    pub theta_a_star: f64,
+    #[serde(rename = "theta_a_star_over_sqrt_h_R")]
+    pub theta_a_star_over_sqrt_h_r: f64,
+    pub ratio_min: f64,
+    /// Bracket [lo, hi] of the smallest fraction with kappa_c <= (1 + tolerance) kappa_c^full
+    /// (lo fails or has no fold, hi passes); None when even the scan's smallest passes.
+    pub fraction_smallest: Option<[f64; 2]>,
+    pub tolerance: f64,
+    pub precision: f64,
+    pub evaluations: usize,
+    /// The coarse scan: (fraction, kappa_c / kappa_c^full or null without a fold).
+    pub scan: Vec<(f64, Option<f64>)>,
+}
+
+/// The search's result: the scan, the minimiser's bracket and best point, the smallest
+/// passing fraction's bracket, and the number of evaluations.
+pub struct Search {
+    pub scan: Vec<(f64, Option<f64>)>,
+    pub star: [f64; 2],
+    pub best: f64,
+    pub ratio_min: f64,
+    pub smallest: Option<[f64; 2]>,
+    pub evaluations: usize,
+}
+
+/// Searches with `ratio(fraction)` = kappa_c / kappa_c^full (None: no fold), over fractions
+/// in [f_min, 1]; a coarse scan (step 0.05) brackets, golden sections and bisection refine.
+pub fn optimize(
+    ratio: &dyn Fn(f64) -> Option<f64>,
+    f_min: f64,
+    tolerance: f64,
+    precision: f64,
+) -> Search {
+    let mut evals = 0;
+    let mut eval = |f: f64| {
+        evals += 1;
+        ratio(f)
+    };
+    let n = ((1.0 - f_min) / 0.05).round() as usize;
+    let grid: Vec<f64> = (0..=n)
+        .map(|k| f_min + (1.0 - f_min) * k as f64 / n as f64)
+        .collect();
+    let scan: Vec<(f64, Option<f64>)> = grid.iter().map(|&f| (f, eval(f))).collect();
+    let val = |v: Option<f64>| v.unwrap_or(f64::INFINITY);
+    let imin = (0..scan.len())
+        .min_by(|&a, &b| val(scan[a].1).partial_cmp(&val(scan[b].1)).unwrap())
+        .unwrap();
+    // Golden-section search on [f_{i-1}, f_{i+1}].
+    let (mut a, mut b) = (
+        grid[imin.saturating_sub(1)],
+        grid[(imin + 1).min(grid.len() - 1)],
+    );
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (val(eval(c)), val(eval(d)));
+    let (mut best, mut best_v) = (grid[imin], val(scan[imin].1));
+    while b - a > precision {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = val(eval(c));
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = val(eval(d));
+        }
+        for (x, v) in [(c, fc), (d, fd)] {
+            if v < best_v {
+                best = x;
+                best_v = v;
+            }
+        }
+    }
+    // Smallest passing fraction: the first failing grid point below the minimum, then
+    // bisection.
+    let pass = |v: Option<f64>| v.is_some_and(|r| r <= 1.0 + tolerance);
+    let mut smallest = None;
+    if let Some(j) = (0..imin).rev().find(|&j| !pass(scan[j].1)) {
+        let (mut lo, mut hi) = (grid[j], grid[j + 1]);
+        while hi - lo > precision {
+            let mid = 0.5 * (lo + hi);
+            if pass(eval(mid)) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        smallest = Some([lo, hi]);
+    }
+    Search {
+        scan,
+        star: [a, b],
+        best,
+        ratio_min: best_v,
+        smallest,
+        evaluations: evals,
+    }
+}

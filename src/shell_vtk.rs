@@ -1,0 +1,170 @@
+//! ParaView output of the shell, lined up with the solid's: the meridian as a polyline in
+//! the (x, z) plane (x = r, y = 0), and the revolved 3D surface, with point data thickness
+//! (mm), kappa (1/mm), rotation phi - psi (rad), stretch, strains g_s, g_t (-), p_s, p_t
+//! (1/mm), resultants N_s, N_t (N/mm), M_s, M_t (N mm/mm) and displacement (mm); .pvd series
+//! of the path with kappa as time.
+
+use std::path::Path;
+
+use shell1d::{FieldSample, ShellModel};
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, ElementType, IOBuffer,
+    UnstructuredGridPiece, Version, VertexNumbers, Vtk,
+};
+
+use crate::shell::ShellRun;
+
+/// Samples per element on the meridian, and segments around the axis.
+const PER_ELEMENT: usize = 8;
+const AZIMUTH: usize = 48;
+
+fn scalars(name: &str, data: Vec<f64>) -> Attribute {
+    Attribute::DataArray(DataArray {
+        name: name.into(),
+        elem: ElementType::Scalars {
+            num_comp: 1,
+            lookup_table: None,
+        },
+        data: IOBuffer::F64(data),
+    })
+}
+
+fn point_data(
+    f: &[FieldSample],
+    reference: &[FieldSample],
+    h: f64,
+    copies: usize,
+) -> Vec<Attribute> {
+    let rep = |v: Vec<f64>| -> Vec<f64> { (0..copies).flat_map(|_| v.iter().copied()).collect() };
+    let col = |g: &dyn Fn(&FieldSample) -> f64| rep(f.iter().map(g).collect());
+    let mut disp = Vec::new();
+    for j in 0..copies {
+        let t = std::f64::consts::TAU * j as f64 / copies.max(1) as f64;
+        for (s, r) in f.iter().zip(reference) {
+            let (dr, dz) = (s.point.r - r.point.r, s.point.z - r.point.z);
+            disp.extend([dr * t.cos(), dr * t.sin(), dz]);
+        }
+    }
+    vec![
+        Attribute::DataArray(DataArray {
+            name: "displacement".into(),
+            elem: ElementType::Vectors,
+            data: IOBuffer::F64(disp),
+        }),
+        scalars("thickness", rep(vec![h; f.len()])),
+        scalars("kappa", col(&|s| s.kappa)),
+        scalars("rotation", col(&|s| s.rotation)),
+        scalars("stretch", col(&|s| s.point.lambda)),
+        scalars("g_s", col(&|s| s.strains[0])),
+        scalars("g_t", col(&|s| s.strains[1])),
+        scalars("p_s", col(&|s| s.strains[2])),
+        scalars("p_t", col(&|s| s.strains[3])),
+        scalars("N_s", col(&|s| s.resultants[0])),
+        scalars("N_t", col(&|s| s.resultants[1])),
+        scalars("M_s", col(&|s| s.resultants[2])),
+        scalars("M_t", col(&|s| s.resultants[3])),
+    ]
+}
+
+fn write(path: &Path, piece: UnstructuredGridPiece) -> Result<(), String> {
+    let vtk = Vtk {
+        version: Version::new_xml(1, 0),
+        byte_order: ByteOrder::LittleEndian,
+        title: "snapcap shell".into(),
+        file_path: None,
+        data: DataSet::inline(piece),
+    };
+    let xml = vtk
+        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 6)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(path, xml.to_string()).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The meridian of state `u` under `kappa` as a VTU polyline.
+pub fn write_meridian(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Result<(), String> {
+    let f = m.field_samples(u, kappa, PER_ELEMENT);
+    let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
+    let n = f.len();
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(f.iter().flat_map(|s| [s.point.r, 0.0, s.point.z]).collect()),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: (0..n as u64).collect(),
+                offsets: vec![n as u64],
+            },
+            types: vec![CellType::PolyLine],
+        },
+        data: Attributes {
+            point: point_data(&f, &reference, m.params.h, 1),
+            cell: vec![],
+        },
+    };
+    write(path, piece)
+}
+
+/// The revolved surface of state `u` as a VTU of quadrilaterals.
+pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Result<(), String> {
+    let f = m.field_samples(u, kappa, PER_ELEMENT);
+    let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
+    let n = f.len();
+    let mut points = Vec::with_capacity(3 * n * AZIMUTH);
+    for j in 0..AZIMUTH {
+        let t = std::f64::consts::TAU * j as f64 / AZIMUTH as f64;
+        for s in &f {
+            points.extend([s.point.r * t.cos(), s.point.r * t.sin(), s.point.z]);
+        }
+    }
+    let id = |i: usize, j: usize| ((j % AZIMUTH) * n + i) as u64;
+    let mut conn = Vec::new();
+    for j in 0..AZIMUTH {
+        for i in 0..n - 1 {
+            conn.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let nc = AZIMUTH * (n - 1);
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(points),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: conn,
+                offsets: (1..=nc as u64).map(|k| 4 * k).collect(),
+            },
+            types: vec![CellType::Quad; nc],
+        },
+        data: Attributes {
+            point: point_data(&f, &reference, m.params.h, AZIMUTH),
+            cell: vec![],
+        },
+    };
+    write(path, piece)
+}
+
+/// Writes the shell's files of a run into `dir`: `shell_meridian_NNNN.vtu` for every path
+/// point, `shell_surface_NNNN.vtu` for at most 40 of them, the reference and fold states,
+/// and the series `shell_meridian.pvd`, `shell_surface.pvd` (kappa as time).
+pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let m = &run.problem.model;
+    let u0 = m.reference_state();
+    write_meridian(&dir.join("shell_meridian_reference.vtu"), m, &u0, 0.0)?;
+    write_surface(&dir.join("shell_surface_reference.vtu"), m, &u0, 0.0)?;
+    if let Some(s) = &run.snap {
+        write_meridian(&dir.join("shell_meridian_fold.vtu"), m, &s.u, s.kappa_c)?;
+        write_surface(&dir.join("shell_surface_fold.vtu"), m, &s.u, s.kappa_c)?;
+    }
+    let pts = &run.path.points;
+    let every = pts.len().div_ceil(40).max(1);
+    let (mut mer, mut sur) = (Vec::new(), Vec::new());
+    for (i, q) in pts.iter().enumerate() {
+        let name = format!("shell_meridian_{i:04}.vtu");
+        write_meridian(&dir.join(&name), m, &q.u, q.lambda)?;
+        mer.push((q.lambda, name));
+        if i % every == 0 || i + 1 == pts.len() {
+            let name = format!("shell_surface_{i:04}.vtu");
+            write_surface(&dir.join(&name), m, &q.u, q.lambda)?;
+            sur.push((q.lambda, name));
+        }
+    }
+    solid2d::vtk::write_pvd(&dir.join("shell_meridian.pvd"), &mer).map_err(|e| e.to_string())?;
+    solid2d::vtk::write_pvd(&dir.join("shell_surface.pvd"), &sur).map_err(|e| e.to_string())
+}

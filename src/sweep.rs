@@ -1,0 +1,440 @@
+//! Sweeps: a case file plus a `[sweep]` table of dotted case keys and value lists, run in
+//! parallel, one JSON line per finished case appended atomically (a crash or Ctrl-C never
+//! leaves a partial line or loses a finished case), resumable, shardable, mergeable.
+//!
+//! ```toml
+//! [sweep]
+//! "active.fraction" = [0.4, 0.6, 0.8, 1.0]
+//! "cap.h" = [0.5, 1.0]
+//! models = ["shell", "solid"]   # default ["shell"]
+//! zip = false                   # true: the lists are zipped into a list of cases
+//! error_estimates = false       # kappa_c error estimates (2-3 extra runs per model)
+//! keep_path = false             # a decimated path (kappa, dbeta_out) per model
+//! ```
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Write;
+use std::path::Path;
+use std::sync::Mutex;
+
+use serde_json::Value;
+use thiserror::Error;
+
+use crate::case::Case;
+use crate::harness::{Model, RunOptions, case_id, evaluate_case};
+
+#[derive(Debug, Error)]
+pub enum SweepError {
+    #[error("cannot read {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("sweep file {path}: {message}")]
+    Bad { path: String, message: String },
+    #[error("case {index} of the sweep ({values}): {message}")]
+    BadCase {
+        index: usize,
+        values: String,
+        message: String,
+    },
+    #[error("{0}")]
+    Merge(String),
+}
+
+/// A parsed sweep file.
+#[derive(Clone, Debug)]
+pub struct SweepSpec {
+    pub base: toml::Table,
+    pub axes: Vec<(String, Vec<toml::Value>)>,
+    pub models: Vec<Model>,
+    pub zip: bool,
+    pub options: RunOptions,
+}
+
+/// One case of a sweep, with its position in the grid.
+#[derive(Clone, Debug)]
+pub struct SweepCase {
+    pub index: usize,
+    pub case: Case,
+    pub id: String,
+    /// The swept values, as "key = value" text.
+    pub values: String,
+}
+
+impl SweepSpec {
+    pub fn from_file(path: &Path) -> Result<Self, SweepError> {
+        let p = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Io {
+            path: p.clone(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml(&text, &p)
+    }
+
+    pub fn from_toml(text: &str, p: &str) -> Result<Self, SweepError> {
+        let bad = |m: String| SweepError::Bad {
+            path: p.into(),
+            message: m,
+        };
+        let mut base: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+        let sweep = match base.remove("sweep") {
+            Some(toml::Value::Table(t)) => t,
+            Some(_) => return Err(bad("[sweep] must be a table".into())),
+            None => {
+                return Err(bad(
+                    "no [sweep] table: a sweep file is a case file plus [sweep]".into(),
+                ));
+            }
+        };
+        let mut axes = Vec::new();
+        let mut models = vec![Model::Shell];
+        let mut zip = false;
+        let mut options = RunOptions {
+            error_estimates: false,
+            keep_path: false,
+        };
+        for (k, v) in sweep {
+            match (k.as_str(), v) {
+                ("models", toml::Value::Array(a)) => {
+                    models = a
+                        .iter()
+                        .map(|m| m.as_str().and_then(Model::parse).ok_or_else(|| bad(format!("sweep.models: {m} is not allowed: use \"shell\" and/or \"solid\""))))
+                        .collect::<Result<_, _>>()?;
+                    if models.is_empty() {
+                        return Err(bad("sweep.models is empty".into()));
+                    }
+                }
+                ("zip", toml::Value::Boolean(b)) => zip = b,
+                ("error_estimates", toml::Value::Boolean(b)) => options.error_estimates = b,
+                ("keep_path", toml::Value::Boolean(b)) => options.keep_path = b,
+                ("models" | "zip" | "error_estimates" | "keep_path", other) => {
+                    return Err(bad(format!("sweep.{k}: unexpected value {other}")));
+                }
+                (key, toml::Value::Array(a)) => {
+                    if !key.contains('.') {
+                        return Err(bad(format!(
+                            "sweep key \"{key}\" must be a dotted case key such as \"cap.h\""
+                        )));
+                    }
+                    if a.is_empty() {
+                        return Err(bad(format!(
+                            "sweep key \"{key}\" has an empty list: the grid would be empty"
+                        )));
+                    }
+                    axes.push((key.to_string(), a));
+                }
+                (key, _) => {
+                    return Err(bad(format!(
+                        "sweep key \"{key}\" must have a list of values"
+                    )));
+                }
+            }
+        }
+        if axes.is_empty() {
+            return Err(bad(
+                "the [sweep] table names no case key: nothing to sweep".into()
+            ));
+        }
+        if zip && axes.iter().any(|(_, v)| v.len() != axes[0].1.len()) {
+            return Err(bad("zip = true needs lists of equal length".into()));
+        }
+        Ok(SweepSpec {
+            base,
+            axes,
+            models,
+            zip,
+            options,
+        })
+    }
+
+    /// All cases, validated; the first bad one is an error naming its values and field.
+    pub fn cases(&self) -> Result<Vec<SweepCase>, SweepError> {
+        let combos: Vec<Vec<usize>> = if self.zip {
+            (0..self.axes[0].1.len())
+                .map(|i| vec![i; self.axes.len()])
+                .collect()
+        } else {
+            let mut c = vec![vec![]];
+            for (_, vals) in &self.axes {
+                c = c
+                    .into_iter()
+                    .flat_map(|pre| (0..vals.len()).map(move |i| [pre.clone(), vec![i]].concat()))
+                    .collect();
+            }
+            c
+        };
+        let mut out = Vec::with_capacity(combos.len());
+        for (index, combo) in combos.into_iter().enumerate() {
+            let mut t = self.base.clone();
+            let mut shown = Vec::new();
+            for ((key, vals), &i) in self.axes.iter().zip(&combo) {
+                set_dotted(&mut t, key, vals[i].clone());
+                shown.push(format!("{key} = {}", vals[i]));
+            }
+            let values = shown.join(", ");
+            let case: Case = toml::Value::Table(t)
+                .try_into()
+                .map_err(|e: toml::de::Error| SweepError::BadCase {
+                    index,
+                    values: values.clone(),
+                    message: e.to_string().trim().to_string(),
+                })?;
+            case.validate().map_err(|e| SweepError::BadCase {
+                index,
+                values: values.clone(),
+                message: e.to_string(),
+            })?;
+            let id = case_id(&case, &self.models);
+            out.push(SweepCase {
+                index,
+                case,
+                id,
+                values,
+            });
+        }
+        Ok(out)
+    }
+}
+
+fn set_dotted(t: &mut toml::Table, key: &str, v: toml::Value) {
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop().unwrap();
+    let mut cur = t;
+    for p in parts {
+        let entry = cur
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        cur = entry.as_table_mut().unwrap();
+    }
+    // Setting one of theta_a / fraction replaces the other.
+    if last == "fraction" {
+        cur.remove("theta_a");
+    } else if last == "theta_a" {
+        cur.remove("fraction");
+    }
+    cur.insert(last.to_string(), v);
+}
+
+/// A results file read back: the records, and the lines that could not be used.
+pub struct Results {
+    pub records: Vec<Value>,
+    /// (line number, what is wrong).
+    pub bad_lines: Vec<(usize, String)>,
+}
+
+/// Reads a JSON-lines results file; corrupt lines are reported with their line numbers and
+/// the rest is used.
+pub fn read_results(path: &Path) -> Result<Results, SweepError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) => {
+            return Err(SweepError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            });
+        }
+    };
+    let mut records = Vec::new();
+    let mut bad_lines = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        match serde_json::from_str::<Value>(line) {
+            Ok(v) if v.get("case_id").and_then(Value::as_str).is_some() => records.push(v),
+            Ok(_) => bad_lines.push((i + 1, "no case_id".into())),
+            Err(e) => bad_lines.push((i + 1, e.to_string())),
+        }
+    }
+    Ok(Results { records, bad_lines })
+}
+
+/// Drops a trailing partial line (no final newline) left by a kill during a write.
+fn repair_tail(path: &Path) -> std::io::Result<()> {
+    let Ok(bytes) = std::fs::read(path) else {
+        return Ok(());
+    };
+    if bytes.is_empty() || bytes.ends_with(b"\n") {
+        return Ok(());
+    }
+    let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let f = std::fs::OpenOptions::new().write(true).open(path)?;
+    f.set_len(keep as u64)
+}
+
+/// What a sweep did.
+#[derive(Debug, Default)]
+pub struct SweepSummary {
+    pub total: usize,
+    pub in_shard: usize,
+    pub skipped: usize,
+    pub ran: usize,
+    pub failed: usize,
+}
+
+/// Runs the sweep's cases (those of `shard` = (i, n), 1-based, if given) into `out`.
+pub fn run_sweep(
+    spec: &SweepSpec,
+    out: &Path,
+    resume: bool,
+    shard: Option<(usize, usize)>,
+    jobs: Option<usize>,
+    show_progress: bool,
+) -> Result<SweepSummary, SweepError> {
+    use rayon::prelude::*;
+    let io = |e: std::io::Error| SweepError::Io {
+        path: out.display().to_string(),
+        message: e.to_string(),
+    };
+    let cases = spec.cases()?;
+    let mut summary = SweepSummary {
+        total: cases.len(),
+        ..Default::default()
+    };
+    let mine: Vec<SweepCase> = cases
+        .into_iter()
+        .filter(|c| shard.is_none_or(|(i, n)| c.index % n == i - 1))
+        .collect();
+    summary.in_shard = mine.len();
+    if out.exists() && !resume {
+        let existing = read_results(out)?;
+        if !existing.records.is_empty() {
+            return Err(SweepError::Io {
+                path: out.display().to_string(),
+                message: "exists and has results: use --resume to continue it, or another --out"
+                    .into(),
+            });
+        }
+    }
+    repair_tail(out).map_err(io)?;
+    let done: BTreeSet<String> = read_results(out)?
+        .records
+        .iter()
+        .filter_map(|r| r["case_id"].as_str().map(String::from))
+        .collect();
+    let todo: Vec<SweepCase> = mine.into_iter().filter(|c| !done.contains(&c.id)).collect();
+    summary.skipped = summary.in_shard - todo.len();
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(out)
+        .map_err(io)?;
+    let file = Mutex::new(file);
+    let pb = if show_progress {
+        indicatif::ProgressBar::new(todo.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} cases [{elapsed} < {eta}] {msg}",
+    ) {
+        pb.set_style(style);
+    }
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let run_one = |c: &SweepCase| -> Result<(), std::io::Error> {
+        let mut rec = evaluate_case(&c.case, &spec.models, spec.options);
+        rec["index"] = Value::from(c.index);
+        rec["values"] = Value::from(c.values.clone());
+        if spec.models.iter().any(|m| {
+            rec[match m {
+                Model::Shell => "shell",
+                Model::Solid => "solid",
+            }]
+            .get("error")
+            .is_some()
+        }) {
+            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        // One write of the whole line, under the lock, then synced: a line is either
+        // wholly in the file or not at all.
+        let line = serde_json::to_string(&rec).expect("serialisable") + "\n";
+        let mut f = file.lock().unwrap();
+        f.write_all(line.as_bytes())?;
+        f.sync_data()?;
+        pb.inc(1);
+        Ok(())
+    };
+    let result: Result<(), std::io::Error> = match jobs {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| SweepError::Io {
+                path: "thread pool".into(),
+                message: e.to_string(),
+            })?
+            .install(|| todo.par_iter().try_for_each(run_one)),
+        None => todo.par_iter().try_for_each(run_one),
+    };
+    result.map_err(io)?;
+    pb.finish_and_clear();
+    summary.ran = todo.len();
+    summary.failed = failed.into_inner();
+    Ok(summary)
+}
+
+/// What a merge found.
+#[derive(Debug, Default)]
+pub struct MergeSummary {
+    pub cases: usize,
+    pub written: usize,
+    pub duplicates: Vec<String>,
+    pub missing: Vec<(usize, String)>,
+    pub bad_lines: Vec<(String, usize, String)>,
+}
+
+/// Joins shard files into `out`: each case of the sweep exactly once. Duplicated cases are
+/// refused (nothing is written); missing ones are reported.
+pub fn merge(spec: &SweepSpec, inputs: &[&Path], out: &Path) -> Result<MergeSummary, SweepError> {
+    let cases = spec.cases()?;
+    let mut by_id: BTreeMap<String, Value> = BTreeMap::new();
+    let mut summary = MergeSummary {
+        cases: cases.len(),
+        ..Default::default()
+    };
+    for p in inputs {
+        let r = read_results(p)?;
+        for (l, e) in r.bad_lines {
+            summary.bad_lines.push((p.display().to_string(), l, e));
+        }
+        for rec in r.records {
+            let id = rec["case_id"].as_str().unwrap().to_string();
+            if let std::collections::btree_map::Entry::Vacant(e) = by_id.entry(id.clone()) {
+                e.insert(rec);
+            } else {
+                summary.duplicates.push(id);
+            }
+        }
+    }
+    if !summary.duplicates.is_empty() {
+        return Err(SweepError::Merge(format!(
+            "duplicated cases (in more than one line or shard): {}",
+            summary.duplicates.join(", ")
+        )));
+    }
+    let known: BTreeSet<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+    if let Some(stranger) = by_id.keys().find(|k| !known.contains(k.as_str())) {
+        return Err(SweepError::Merge(format!(
+            "case {stranger} is not a case of this sweep"
+        )));
+    }
+    let mut text = String::new();
+    for c in &cases {
+        match by_id.get(&c.id) {
+            Some(r) => {
+                text.push_str(&serde_json::to_string(r).expect("serialisable"));
+                text.push('\n');
+                summary.written += 1;
+            }
+            None => summary.missing.push((c.index, c.values.clone())),
+        }
+    }
+    std::fs::write(out, text).map_err(|e| SweepError::Io {
+        path: out.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(summary)
+}
