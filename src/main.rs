@@ -860,10 +860,8 @@ fn optimize_cmd(
         eprintln!("error: --model \"{model}\" is not allowed: use shell or solid");
         return ExitCode::from(2);
     }
-    if !(precision > 0.0 && precision < 0.05)
-        || !(min_fraction > 0.0 && min_fraction < 0.95)
-        || !(tolerance >= 0.0)
-    {
+    let in_range = precision > 0.0 && precision < 0.05 && min_fraction > 0.0 && min_fraction < 0.95;
+    if !in_range || tolerance.is_nan() || tolerance < 0.0 {
         eprintln!(
             "error: --precision must be in (0, 0.05), --min-fraction in (0, 0.95), --tolerance >= 0"
         );
