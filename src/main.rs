@@ -406,91 +406,148 @@ fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
 }
 
 fn demo(out: PathBuf) -> ExitCode {
-    let caps = [
-        ("full", 1.0),
-        ("edge", 0.9),
-        ("edge", 0.5),
-        ("bulk", 0.9),
-        ("bulk", 0.5),
+    use rayon::prelude::*;
+    use snapcap::harness::{Model, RunOptions, evaluate_case};
+    let t0 = std::time::Instant::now();
+    let cap = |radius: f64, h: f64, theta: f64, config: &str, fraction: Option<f64>| {
+        let mut c = Case::default();
+        c.cap.radius = radius;
+        c.cap.h = h;
+        c.cap.theta = theta;
+        c.active.config = config.into();
+        c.active.fraction = fraction;
+        c
+    };
+    // Both models on a handful of caps of the source paper's range.
+    let both = vec![
+        ("reference, full", cap(25.0, 1.0, 0.8, "full", None)),
+        (
+            "reference, edge 0.6",
+            cap(25.0, 1.0, 0.8, "edge", Some(0.6)),
+        ),
+        (
+            "reference, bulk 0.9",
+            cap(25.0, 1.0, 0.8, "bulk", Some(0.9)),
+        ),
+        (
+            "thin (h/R 0.015), full",
+            cap(45.25, 0.7, 0.52, "full", None),
+        ),
+        (
+            "thick (h/R 0.135), full",
+            cap(9.65, 1.3, 1.14, "full", None),
+        ),
     ];
-    println!(
-        "snapcap demo: the source paper's cap R = 25 mm, h = 1 mm, theta = 0.8 rad, nu = 0.5 (shell model)"
-    );
-    println!(
-        "{:<6} {:>9} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8}",
-        "config",
-        "theta_a/θ",
-        "kappa_c",
-        "kappa_c R",
-        "C",
-        "κc/κc^full",
-        "dbeta_out",
-        "dbeta_in",
-        "ms"
-    );
-    let mut results = Vec::new();
-    let mut kappa_full = None;
-    for (config, fraction) in caps {
-        let mut case = Case::default();
-        case.active.config = config.into();
-        case.active.fraction = (config != "full").then_some(fraction);
-        let params = case.shell_params();
-        let settings = default_settings(&params);
-        let run = match run_shell(params, &settings, &mut |_| {}) {
-            Ok(r) => r,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
+    // The shell alone over theta_a/theta for the source paper's curves.
+    let mut shell_only = Vec::new();
+    for config in ["edge", "bulk"] {
+        for k in 0..=12 {
+            let f = 0.4 + 0.05 * k as f64;
+            if f < 1.0 - 1e-9 {
+                shell_only.push(cap(25.0, 1.0, 0.8, config, Some(f)));
             }
-        };
-        if config == "full" {
-            kappa_full = run.snap.as_ref().map(|s| s.kappa_c);
         }
-        let r = ShellResult::new(&run, kappa_full);
-        println!(
-            "{:<6} {:>9.2} {:>12} {:>10} {:>9} {:>11} {:>10} {:>10} {:>8.2}",
-            config,
-            fraction,
-            fmt(r.kappa_c, 7),
-            fmt(r.kappa_c_r, 5),
-            fmt(r.prefactor, 4),
-            fmt(r.kappa_c_over_full, 4),
-            fmt(r.dbeta_out, 4),
-            fmt(r.dbeta_in, 4),
-            r.seconds * 1e3
-        );
-        if let Err(e) = std::fs::create_dir_all(&out)
-            .map_err(anyhow::Error::from)
-            .and_then(|_| {
-                write_path_csv(
-                    &run,
-                    &out.join(format!("demo_{config}_{fraction}_path.csv")),
-                )
-            })
-            .and_then(|_| {
-                write_profile_csv(
-                    &run,
-                    &out.join(format!("demo_{config}_{fraction}_profile.csv")),
-                )
-            })
-        {
-            eprintln!("error: writing results to {}: {e}", out.display());
-            return ExitCode::from(2);
-        }
-        results.push(r);
     }
-    let json = out.join("demo_shell.jsonl");
-    let lines: Vec<String> = results
-        .iter()
-        .map(|r| serde_json::to_string(r).expect("serialisable"))
+    eprintln!(
+        "snapcap demo: {} caps with shell and solid, {} with the shell alone ...",
+        both.len(),
+        shell_only.len()
+    );
+    let opt = RunOptions {
+        error_estimates: true,
+        keep_path: true,
+    };
+    let pb = spinner(true);
+    pb.set_message("demo: solving");
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    let mut records: Vec<serde_json::Value> = both
+        .par_iter()
+        .map(|(_, c)| evaluate_case(c, &[Model::Shell, Model::Solid], opt))
         .collect();
-    if let Err(e) = std::fs::write(&json, lines.join("\n") + "\n") {
-        eprintln!("error: writing {}: {e}", json.display());
+    let quick = RunOptions {
+        error_estimates: false,
+        keep_path: false,
+    };
+    records.extend(
+        shell_only
+            .par_iter()
+            .map(|c| evaluate_case(c, &[Model::Shell], quick))
+            .collect::<Vec<_>>(),
+    );
+    pb.finish_and_clear();
+    println!(
+        "snapcap demo: caps of the source paper solved by the shell and the solid (nu = 0.5, gradient stimulus)"
+    );
+    println!(
+        "{:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
+        "cap",
+        "kc R shell",
+        "+-",
+        "kc R solid",
+        "+-",
+        "solid/sh",
+        "C shell",
+        "kc/kc_full",
+        "dbeta_out"
+    );
+    for ((name, c), r) in both.iter().zip(&records) {
+        let rad = c.cap.radius;
+        let f = |v: &serde_json::Value, k: &str, p: usize, scale: f64| {
+            v[k].as_f64()
+                .map(|x| format!("{:.p$}", x * scale))
+                .unwrap_or_else(|| "-".into())
+        };
+        let e = |v: &serde_json::Value| {
+            v["kappa_c_error"]
+                .as_f64()
+                .map(|x| format!("{:.1e}", x * rad))
+                .unwrap_or_else(|| "-".into())
+        };
+        println!(
+            "{name:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            f(&r["shell"], "kappa_c", 5, rad),
+            e(&r["shell"]),
+            f(&r["solid"], "kappa_c", 5, rad),
+            e(&r["solid"]),
+            f(r, "ratio_solid_shell", 5, 1.0),
+            f(&r["shell"], "prefactor", 4, 1.0),
+            f(&r["shell"], "kappa_c_over_full", 4, 1.0),
+            f(&r["shell"], "dbeta_out", 4, 1.0)
+        );
+    }
+    let write = || -> Result<(), String> {
+        std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+        let lines: Vec<String> = records
+            .iter()
+            .map(|r| serde_json::to_string(r).expect("serialisable"))
+            .collect();
+        std::fs::write(out.join("demo.jsonl"), lines.join("\n") + "\n")
+            .map_err(|e| e.to_string())?;
+        snapcap::figures::report(&records, &out.join("figures"))?;
+        // ParaView: the reference cap by both models, one scene.
+        let params = both[0].1.shell_params();
+        let run = run_shell(params.clone(), &default_settings(&params), &mut |_| {})
+            .map_err(|e| e.to_string())?;
+        snapcap::shell_vtk::write_shell_vtk(&run, &out.join("vtk")).map_err(|e| e.to_string())?;
+        write_path_csv(&run, &out.join("reference_shell_path.csv")).map_err(|e| e.to_string())?;
+        let sp = both[0].1.solid_params();
+        let srun = snapcap::solid::run_solid(
+            sp.clone(),
+            &snapcap::solid::default_settings(&sp),
+            &mut |_| {},
+        )
+        .map_err(|e| e.to_string())?;
+        snapcap::solid::write_vtk(&srun, &out.join("vtk"))?;
+        Ok(())
+    };
+    if let Err(e) = write() {
+        eprintln!("error: writing results to {}: {e}", out.display());
         return ExitCode::from(2);
     }
     println!(
-        "results: {} (JSON lines), *_path.csv and *_profile.csv",
-        json.display()
+        "results in {}: demo.jsonl (JSON lines), figures/ (PNG, SVG, cases.csv, cases.md), vtk/ (ParaView: path.pvd, shell_surface.pvd), reference_shell_path.csv; {:.1} s",
+        out.display(),
+        t0.elapsed().as_secs_f64()
     );
     ExitCode::SUCCESS
 }
