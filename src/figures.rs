@@ -198,11 +198,13 @@ pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>
         } else {
             vec![config]
         };
+        // Rounded so that fractions read back as the values the sweep set.
+        let round = |x: f64| (x * 1e9).round() / 1e9;
         for c in cfgs {
             by_cfg_depth
                 .entry((c, depth_key(radius, h, theta)))
                 .or_default()
-                .push((ta / theta, ta / sq, ratio, db));
+                .push((round(ta / theta), round(ta / sq), ratio, db));
         }
     }
     for v in by_cfg_depth.values_mut() {

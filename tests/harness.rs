@@ -1,0 +1,428 @@
+//! The harness as a user meets it: sweeps that survive SIGKILL and resume, shards that
+//! merge into the unsharded sweep, reports with real figures, the source paper's findings
+//! out of a small sweep, the thin-shell map, optimize, ParaView files, and bad input.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_snapcap"))
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("snapcap-harness-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const SHELL_SWEEP: &str = r#"
+[cap]
+R = 25.0
+h = 1.0
+theta = 0.8
+[active]
+config = "edge"
+fraction = 0.5
+[sweep]
+"active.config" = ["edge", "bulk"]
+"active.fraction" = [0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
+"cap.h" = [1.0, 0.5]
+models = ["shell"]
+"#;
+
+fn lines(p: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("every line is valid JSON"))
+        .collect()
+}
+
+#[test]
+fn sweep_killed_at_random_moments_resumes_to_every_case_exactly_once() {
+    let d = dir("kill");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(&sweep, SHELL_SWEEP).unwrap();
+    let out = d.join("out.jsonl");
+    // Deterministic "random" kill times between 20 and 600 ms.
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut kills = 0;
+    for _ in 0..6 {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let ms = 20 + seed % 580;
+        let mut child = bin()
+            .args([
+                "sweep",
+                s(&sweep),
+                "--out",
+                s(&out),
+                "--resume",
+                "--jobs",
+                "2",
+            ])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap(); // SIGKILL
+            kills += 1;
+        }
+        let _ = child.wait();
+        // Between kills the file holds only whole, valid lines (a torn tail is allowed
+        // only as the last line, and is repaired on resume).
+        if let Ok(text) = std::fs::read_to_string(&out) {
+            let whole: Vec<&str> = text
+                .split_inclusive('\n')
+                .filter(|l| l.ends_with('\n'))
+                .collect();
+            for l in whole {
+                serde_json::from_str::<serde_json::Value>(l).expect("whole lines are valid JSON");
+            }
+        }
+    }
+    let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out), "--resume"]);
+    assert_eq!(code, 0, "{err}");
+    let recs = lines(&out);
+    let ids: BTreeSet<String> = recs
+        .iter()
+        .map(|r| r["case_id"].as_str().unwrap().to_string())
+        .collect();
+    println!(
+        "{kills} kills; {} lines, {} distinct cases",
+        recs.len(),
+        ids.len()
+    );
+    assert_eq!(recs.len(), 52, "every case exactly once");
+    assert_eq!(ids.len(), 52);
+    assert!(kills >= 1, "at least one run was killed mid-sweep");
+    assert!(
+        recs.iter()
+            .all(|r| r["shell"]["kappa_c"].is_number() || r["shell"]["fold"] == false)
+    );
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_sweep() {
+    let d = dir("shards");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        SHELL_SWEEP.replace("\"cap.h\" = [1.0, 0.5]", "\"cap.h\" = [1.0]"),
+    )
+    .unwrap();
+    let all = d.join("all.jsonl");
+    assert_eq!(run(&["sweep", s(&sweep), "--out", s(&all)]).0, 0);
+    let mut shard_files = Vec::new();
+    for i in 1..=3 {
+        let f = d.join(format!("shard_{i}.jsonl"));
+        let (code, _, err) = run(&[
+            "sweep",
+            s(&sweep),
+            "--out",
+            s(&f),
+            "--shard",
+            &format!("{i}/3"),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        shard_files.push(f);
+    }
+    let merged = d.join("merged.jsonl");
+    let mut args = vec!["merge", s(&sweep), "--out", s(&merged)];
+    args.extend(shard_files.iter().map(|p| s(p)));
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let key = |p: &Path| -> BTreeSet<(String, String)> {
+        lines(p)
+            .iter()
+            .map(|r| {
+                (
+                    r["case_id"].as_str().unwrap().into(),
+                    format!("{}", r["shell"]["kappa_c"]),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(key(&merged), key(&all));
+    // A missing shard is named; a duplicated one is refused.
+    let (code, _, err) = run(&[
+        "merge",
+        s(&sweep),
+        "--out",
+        s(&d.join("m2.jsonl")),
+        s(&shard_files[0]),
+        s(&shard_files[1]),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("missing case"), "{err}");
+    let (code, _, err) = run(&[
+        "merge",
+        s(&sweep),
+        "--out",
+        s(&d.join("m3.jsonl")),
+        s(&shard_files[0]),
+        s(&shard_files[0]),
+        s(&shard_files[1]),
+        s(&shard_files[2]),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("duplicated"), "{err}");
+}
+
+const MAP_SWEEP: &str = r#"
+[cap]
+R = 25.0
+[active]
+config = "full"
+[material]
+nu = 0.5
+[sweep]
+zip = true
+"cap.h" = [0.375, 1.0, 3.375]
+"cap.theta" = [0.4898979486, 0.8, 1.4696938457]
+models = ["shell", "solid"]
+keep_path = true
+"#;
+
+#[test]
+fn report_findings_thin_shell_map_and_optimize() {
+    let d = dir("report");
+    let (a, b) = (d.join("a.toml"), d.join("b.toml"));
+    std::fs::write(&a, SHELL_SWEEP).unwrap();
+    std::fs::write(&b, MAP_SWEEP).unwrap();
+    let (ra, rb) = (d.join("a.jsonl"), d.join("b.jsonl"));
+    assert_eq!(run(&["sweep", s(&a), "--out", s(&ra)]).0, 0);
+    let (code, _, err) = run(&["sweep", s(&b), "--out", s(&rb)]);
+    assert_eq!(code, 0, "{err}");
+    // One results file with both, and one corrupt line in the middle.
+    let all = d.join("all.jsonl");
+    let text = std::fs::read_to_string(&ra).unwrap()
+        + "{\"case_id\": \"torn...\n"
+        + &std::fs::read_to_string(&rb).unwrap();
+    std::fs::write(&all, text).unwrap();
+    let rep = d.join("report");
+    let (code, _, err) = run(&["report", s(&all), "--out", s(&rep)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("line 53"), "the corrupt line is named: {err}");
+    for f in [
+        "a_ratio_vs_fraction",
+        "b_edge_ratio_vs_theta_a_over_sqrt",
+        "c_bulk_ratio_vs_theta_over_theta_a",
+        "d_dbeta_out_at_fold",
+        "e_thin_shell_map",
+        "f_paths",
+    ] {
+        let png = std::fs::read(rep.join(format!("{f}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{f}.png");
+        assert!(png.len() > 10_000, "{f}.png has content");
+        let svg = std::fs::read_to_string(rep.join(format!("{f}.svg"))).unwrap();
+        let marks = svg.matches("<circle").count();
+        assert!(marks >= 3, "{f}.svg has data points ({marks})");
+        assert!(svg.contains("<text"), "{f}.svg has labels");
+    }
+    let csv = std::fs::read_to_string(rep.join("cases.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 52 + 3);
+    assert!(
+        std::fs::read_to_string(rep.join("cases.md"))
+            .unwrap()
+            .starts_with("| case_id")
+    );
+    // The findings, read off the summary.
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rep.join("summary.json")).unwrap()).unwrap();
+    let d4 = &sum["depths"]["4.0"]["edge"];
+    let d57 = &sum["depths"]["5.7"]["edge"];
+    println!("depth 4: {d4}\ndepth 5.7: {d57}");
+    for e in [d4, d57] {
+        let t = e["theta_a_star_over_sqrt_h_R"].as_f64().unwrap();
+        assert!(
+            (2.0..=3.0).contains(&t),
+            "theta_a* / sqrt(h/R) = {t} (paper: 2.5)"
+        );
+        assert!(e["min_ratio"].as_f64().unwrap() < 0.97);
+    }
+    // How far theta_a/theta can shrink below kappa_c^full depends on the depth.
+    assert!(d4["smallest_fraction_below_full"].as_f64().unwrap() >= 0.45);
+    assert!(d57["smallest_fraction_below_full"].as_f64().unwrap() <= 0.4);
+    for b in sum["depths"]["4.0"]["bulk"].as_array().unwrap() {
+        if b["fraction"].as_f64().unwrap() >= 0.9 {
+            assert!(
+                b["ratio"].as_f64().unwrap() > 1.0,
+                "the active bulk raises kappa_c"
+            );
+        }
+    }
+    // The thin-shell map at depth 4: the ratio tends to 1 as h/R decreases.
+    let rows = sum["thin_shell_map"].as_array().unwrap();
+    let dev: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r[1].as_str().unwrap().parse::<f64>().unwrap(),
+                (r[2].as_str().unwrap().parse::<f64>().unwrap() - 1.0).abs(),
+            )
+        })
+        .collect();
+    println!("thin-shell map (h/R, |ratio - 1|): {dev:?}");
+    assert_eq!(dev.len(), 3);
+    assert!(dev[0].1 < dev[1].1 && dev[1].1 < dev[2].1, "{dev:?}");
+    // optimize agrees with the sweep's minimum (grid step 0.05).
+    let (code, out, err) = run(&["optimize", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let o: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let f = o["fraction_best"].as_f64().unwrap();
+    let fs = d4["fraction_at_min"].as_f64().unwrap();
+    println!("optimize: fraction {f}, sweep {fs}");
+    assert!(
+        (f - fs).abs() <= 0.05
+            && o["fraction_star"][1].as_f64().unwrap() - o["fraction_star"][0].as_f64().unwrap()
+                <= 1e-3
+    );
+    assert!(o["ratio_min"].as_f64().unwrap() <= d4["min_ratio"].as_f64().unwrap() + 1e-12);
+}
+
+#[test]
+fn compare_json_has_both_models_and_the_ratio() {
+    let (code, out, err) = run(&["compare", "--json", "--config", "edge", "--fraction", "0.6"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for m in ["shell", "solid"] {
+        assert_eq!(v[m]["model"], m);
+        assert!(v[m]["kappa_c_error"].as_f64().unwrap() > 0.0);
+    }
+    let r = v["ratio_solid_shell"].as_f64().unwrap();
+    assert!((r - 0.9926).abs() < 2e-3, "{r}");
+    assert!(v["ratio_uncertainty"].as_f64().unwrap() < 1e-3);
+    let d = dir("cmp");
+    let bil = d.join("bilayer.toml");
+    std::fs::write(
+        &bil,
+        "[stimulus]\nkind = \"bilayer\"\n[solid]\nn_merid = 24\n",
+    )
+    .unwrap();
+    let (code, out, err) = run(&["compare", s(&bil), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert!(v["solid_bilayer"]["eps_c"].as_f64().unwrap() > 0.0);
+    assert!(
+        v["shell_bilayer_equivalent"]["shell_modulus"]
+            .as_str()
+            .unwrap()
+            .contains("E_eq")
+    );
+    assert!(v["ratio_bilayer_shell"].is_number());
+}
+
+#[test]
+fn shell_vtk_files_read_back() {
+    use vtkio::model::{Attribute, DataSet};
+    let d = dir("vtk");
+    let (code, _, err) = run(&[
+        "shell",
+        "--config",
+        "edge",
+        "--fraction",
+        "0.5",
+        "--vtk",
+        s(&d),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let read = |f: &str| {
+        let vtk = vtkio::Vtk::import(d.join(f)).unwrap();
+        let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+            panic!()
+        };
+        pieces[0].load_piece_data(None).unwrap()
+    };
+    let m = read("shell_meridian_fold.vtu");
+    let n = m.num_points();
+    assert_eq!(m.cells.types.len(), 1);
+    let names: Vec<String> = m
+        .data
+        .point
+        .iter()
+        .map(|a| match a {
+            Attribute::DataArray(d) => d.name.clone(),
+            Attribute::Field { name, .. } => name.clone(),
+        })
+        .collect();
+    for f in [
+        "displacement",
+        "thickness",
+        "kappa",
+        "rotation",
+        "stretch",
+        "g_s",
+        "g_t",
+        "p_s",
+        "p_t",
+        "N_s",
+        "N_t",
+        "M_s",
+        "M_t",
+    ] {
+        assert!(names.iter().any(|x| x == f), "no {f}");
+    }
+    let surf = read("shell_surface_fold.vtu");
+    assert_eq!(surf.num_points(), 48 * n);
+    assert_eq!(surf.cells.types.len(), 48 * (n - 1));
+    let pvd = std::fs::read_to_string(d.join("shell_meridian.pvd")).unwrap();
+    assert!(pvd.matches("<DataSet").count() > 5);
+    for line in pvd.lines().filter(|l| l.contains("file=")) {
+        let f = line
+            .split("file=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        assert!(d.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn bad_sweeps_and_results() {
+    let d = dir("bad");
+    let cases = [
+        ("unknown.toml", SHELL_SWEEP.replace("\"cap.h\"", "\"cap.thickness\""), "thickness"),
+        ("empty.toml", SHELL_SWEEP.replace("[1.0, 0.5]", "[]"), "empty"),
+        ("impossible.toml", SHELL_SWEEP.replace("\"active.fraction\" = [0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]", "\"active.theta_a\" = [0.4, 0.9]"), "active.theta_a"),
+        ("nosweep.toml", "[cap]\nR = 25.0\n".to_string(), "no [sweep]"),
+        ("badmodel.toml", SHELL_SWEEP.replace("models = [\"shell\"]", "models = [\"fem\"]"), "sweep.models"),
+    ];
+    for (name, text, expect) in cases {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        let (code, _, err) = run(&["sweep", s(&p), "--out", s(&d.join("o.jsonl"))]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(expect), "{name}: expected `{expect}` in {err}");
+    }
+    let (code, _, err) = run(&[
+        "sweep",
+        s(&d.join("unknown.toml")),
+        "--out",
+        s(&d.join("o.jsonl")),
+        "--shard",
+        "4/3",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = run(&["report", s(&d.join("none.jsonl"))]);
+    assert_eq!(code, 2, "{err}");
+}
