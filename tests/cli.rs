@@ -186,15 +186,47 @@ fn demo_runs_and_writes_results() {
     let d = tmp("demo");
     let (code, out, err) = snapcap(&["demo", "--out", d.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    for config in ["full", "edge", "bulk"] {
-        assert!(out.lines().any(|l| l.starts_with(config)), "{out}");
+    for cap in [
+        "reference, full",
+        "reference, edge 0.6",
+        "reference, bulk 0.9",
+        "thin",
+        "thick",
+    ] {
+        assert!(
+            out.lines().any(|l| l.starts_with(cap)),
+            "{cap} row missing: {out}"
+        );
     }
-    let jsonl = std::fs::read_to_string(d.join("demo_shell.jsonl")).unwrap();
-    assert_eq!(jsonl.lines().count(), 5);
-    for line in jsonl.lines() {
-        let v: serde_json::Value = serde_json::from_str(line).unwrap();
-        assert_eq!(v["fold"], true);
+    let recs: Vec<serde_json::Value> = std::fs::read_to_string(d.join("demo.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(recs.len(), 5 + 24);
+    for r in &recs[..5] {
+        assert_eq!(r["shell"]["fold"], true);
+        assert_eq!(r["solid"]["fold"], true);
+        let ratio = r["ratio_solid_shell"].as_f64().unwrap();
+        assert!((ratio - 1.0).abs() < 0.03, "{ratio}");
     }
+    for f in [
+        "a_ratio_vs_fraction.png",
+        "e_thin_shell_map.svg",
+        "f_paths.png",
+        "cases.csv",
+    ] {
+        assert!(d.join("figures").join(f).exists(), "{f}");
+    }
+    for f in [
+        "path.pvd",
+        "fold.vtu",
+        "shell_surface.pvd",
+        "shell_meridian_fold.vtu",
+    ] {
+        assert!(d.join("vtk").join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
