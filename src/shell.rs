@@ -119,21 +119,10 @@ impl ShellRun {
 
     /// A plain statement of the outcome.
     pub fn outcome(&self) -> String {
-        match (&self.snap, &self.path.termination) {
-            (Some(s), _) => format!("snap-through at kappa_c = {:.6e} 1/mm", s.kappa_c),
-            (None, Termination::Finished(why)) => {
-                format!("no fold: the cap everts smoothly ({why})")
-            }
-            (None, Termination::Inadmissible(why)) => {
-                format!("no physical fold: {why} before any fold")
-            }
-            (None, Termination::LambdaRange) => {
-                "no fold up to the largest stimulus followed (kappa R = 40)".into()
-            }
-            (None, Termination::MaxSteps) => "no fold within the step limit".into(),
-            (None, Termination::StoppedAtFold) => unreachable!(),
-            (None, Termination::Failed(why)) => format!("solve failed: {why}"),
-        }
+        outcome_text(
+            self.snap.as_ref().map(|s| s.kappa_c),
+            &self.path.termination,
+        )
     }
 
     pub fn failed(&self) -> Option<&str> {
@@ -141,6 +130,21 @@ impl ShellRun {
             Termination::Failed(why) if self.snap.is_none() => Some(why),
             _ => None,
         }
+    }
+}
+
+/// A plain statement of a path's outcome (both models): the fold, or why there is none.
+pub fn outcome_text(kappa_c: Option<f64>, termination: &Termination) -> String {
+    match (kappa_c, termination) {
+        (Some(k), _) => format!("snap-through at kappa_c = {k:.6e} 1/mm"),
+        (None, Termination::Finished(why)) => format!("no fold: the cap everts smoothly ({why})"),
+        (None, Termination::Inadmissible(why)) => {
+            format!("no physical fold: {why} before any fold")
+        }
+        (None, Termination::LambdaRange) => "no fold up to the largest stimulus followed".into(),
+        (None, Termination::MaxSteps) => "no fold within the step limit".into(),
+        (None, Termination::StoppedAtFold) => "stopped at a fold that was not located".into(),
+        (None, Termination::Failed(why)) => format!("solve failed: {why}"),
     }
 }
 

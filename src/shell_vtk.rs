@@ -7,9 +7,10 @@
 use std::path::Path;
 
 use shell1d::{FieldSample, ShellModel};
+use solid2d::vtk::scalars;
 use vtkio::model::{
-    Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, ElementType, IOBuffer,
-    UnstructuredGridPiece, Version, VertexNumbers, Vtk,
+    Attribute, Attributes, CellType, Cells, DataArray, ElementType, IOBuffer,
+    UnstructuredGridPiece, VertexNumbers,
 };
 
 use crate::shell::ShellRun;
@@ -17,17 +18,6 @@ use crate::shell::ShellRun;
 /// Samples per element on the meridian, and segments around the axis.
 const PER_ELEMENT: usize = 8;
 const AZIMUTH: usize = 48;
-
-fn scalars(name: &str, data: Vec<f64>) -> Attribute {
-    Attribute::DataArray(DataArray {
-        name: name.into(),
-        elem: ElementType::Scalars {
-            num_comp: 1,
-            lookup_table: None,
-        },
-        data: IOBuffer::F64(data),
-    })
-}
 
 fn point_data(
     f: &[FieldSample],
@@ -67,17 +57,7 @@ fn point_data(
 }
 
 fn write(path: &Path, piece: UnstructuredGridPiece) -> Result<(), String> {
-    let vtk = Vtk {
-        version: Version::new_xml(1, 0),
-        byte_order: ByteOrder::LittleEndian,
-        title: "snapcap shell".into(),
-        file_path: None,
-        data: DataSet::inline(piece),
-    };
-    let xml = vtk
-        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 6)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, xml.to_string()).map_err(|e| format!("{}: {e}", path.display()))
+    solid2d::vtk::write_piece(path, piece, "snapcap shell")
 }
 
 /// The meridian of state `u` under `kappa` as a VTU polyline.

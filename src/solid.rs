@@ -172,22 +172,10 @@ impl Equilibrium for BodyProblem {
 impl SolidRun {
     /// A plain statement of the outcome.
     pub fn outcome(&self) -> String {
-        use crate::continuation::Termination;
-        match (&self.snap, &self.path.termination) {
-            (Some(s), _) => format!("snap-through at kappa_c = {:.6e} 1/mm", s.kappa_c),
-            (None, Termination::Finished(why)) => {
-                format!("no fold: the cap everts smoothly ({why})")
-            }
-            (None, Termination::Inadmissible(why)) => {
-                format!("no physical fold: {why} before any fold")
-            }
-            (None, Termination::LambdaRange) => {
-                "no fold up to the largest stimulus followed (kappa R = 40)".into()
-            }
-            (None, Termination::MaxSteps) => "no fold within the step limit".into(),
-            (None, Termination::StoppedAtFold) => unreachable!(),
-            (None, Termination::Failed(why)) => format!("solve failed: {why}"),
-        }
+        crate::shell::outcome_text(
+            self.snap.as_ref().map(|s| s.kappa_c),
+            &self.path.termination,
+        )
     }
 
     pub fn failed(&self) -> bool {

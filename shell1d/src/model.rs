@@ -535,7 +535,7 @@ fn end_slots(nd: NodeDofs, end: End) -> Vec<usize> {
 }
 
 /// Hermite dofs of the reference sphere on [s_a, s_b].
-fn reference_element_dofs(rad: f64, s_a: f64, s_b: f64) -> Vec8 {
+pub(crate) fn reference_element_dofs(rad: f64, s_a: f64, s_b: f64) -> Vec8 {
     let (pa, pb) = (s_a / rad, s_b / rad);
     Vec8::from_column_slice(&[
         rad * pa.sin(),

@@ -158,17 +158,10 @@ impl ShellModel {
             let a = self.element_dofs(e, u);
             let le = self.element_length(e);
             let s_a = self.nodes_s[e];
-            let (pa, pb) = (s_a / rad, (s_a + le) / rad);
-            let aref = [
-                rad * pa.sin(),
-                pa.cos(),
-                rad * pa.cos(),
-                -pa.sin(),
-                rad * pb.sin(),
-                pb.cos(),
-                rad * pb.cos(),
-                -pb.sin(),
-            ];
+            let aref: Vec<f64> = crate::model::reference_element_dofs(rad, s_a, s_a + le)
+                .iter()
+                .copied()
+                .collect();
             let sec = crate::strains::Section::new(
                 if self.element_active(e) {
                     self.params.e_active

@@ -110,7 +110,8 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
     f
 }
 
-fn scalars(name: &str, data: Vec<f64>) -> Attribute {
+/// A one-component point or cell array.
+pub fn scalars(name: &str, data: Vec<f64>) -> Attribute {
     Attribute::DataArray(DataArray {
         name: name.into(),
         elem: ElementType::Scalars {
@@ -197,10 +198,15 @@ pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), S
             cell: vec![scalars("region", region)],
         },
     };
+    write_piece(path, piece, "snapcap solid")
+}
+
+/// Writes one unstructured-grid piece as a zlib-compressed VTU file.
+pub fn write_piece(path: &Path, piece: UnstructuredGridPiece, title: &str) -> Result<(), String> {
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
         byte_order: ByteOrder::LittleEndian,
-        title: "snapcap solid".into(),
+        title: title.into(),
         file_path: None,
         data: DataSet::inline(piece),
     };
