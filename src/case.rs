@@ -197,6 +197,47 @@ impl Default for SolidSection {
     }
 }
 
+/// `[load]`: mechanical loads of the shell, and what the path follows.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoadSection {
+    /// What the path follows: "kappa" (default), "pressure" or "edge_moment".
+    pub parameter: String,
+    /// MPa on the outer surface, positive pushing inward; held when not the parameter.
+    pub pressure: f64,
+    /// "follower" (normal, deformed area) or "dead" (vertical, per unit projected area).
+    pub pressure_kind: String,
+    /// N mm/mm at the free or hinged edge, positive curling it up; held when not the parameter.
+    pub edge_moment: f64,
+}
+
+impl Default for LoadSection {
+    fn default() -> Self {
+        LoadSection {
+            parameter: "kappa".into(),
+            pressure: 0.0,
+            pressure_kind: "follower".into(),
+            edge_moment: 0.0,
+        }
+    }
+}
+
+/// `[edge]`: the support of the edge.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct EdgeSection {
+    /// "free" (default), "hinged" (edge position held) or "clamped" (position and tangent).
+    pub support: String,
+}
+
+impl Default for EdgeSection {
+    fn default() -> Self {
+        EdgeSection {
+            support: "free".into(),
+        }
+    }
+}
+
 /// `[path]`: path-following limits.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -235,6 +276,10 @@ pub struct Case {
     pub solid: SolidSection,
     #[serde(default)]
     pub path: PathSection,
+    #[serde(default)]
+    pub load: LoadSection,
+    #[serde(default)]
+    pub edge: EdgeSection,
 }
 
 impl Case {
@@ -421,6 +466,35 @@ impl Case {
                 format!("{} is out of range: allowed 0..=100", self.solid.grading),
             ));
         }
+        match self.load.parameter.as_str() {
+            "kappa" | "pressure" | "edge_moment" => {}
+            other => {
+                return Err(invalid(
+                    "load.parameter",
+                    format!(
+                        "\"{other}\" is not allowed: use \"kappa\", \"pressure\" or \"edge_moment\""
+                    ),
+                ));
+            }
+        }
+        match self.load.pressure_kind.as_str() {
+            "follower" | "dead" => {}
+            other => {
+                return Err(invalid(
+                    "load.pressure_kind",
+                    format!("\"{other}\" is not allowed: use \"follower\" or \"dead\""),
+                ));
+            }
+        }
+        match self.edge.support.as_str() {
+            "free" | "hinged" | "clamped" => {}
+            other => {
+                return Err(invalid(
+                    "edge.support",
+                    format!("\"{other}\" is not allowed: use \"free\", \"hinged\" or \"clamped\""),
+                ));
+            }
+        }
         if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
             return Err(invalid(
                 "path.kappa_max_R",
@@ -503,6 +577,23 @@ impl Case {
             }),
             grading: self.shell.grading,
             gauss_points: self.shell.gauss_points,
+            support: match self.edge.support.as_str() {
+                "hinged" => shell1d::Support::Hinged,
+                "clamped" => shell1d::Support::Clamped,
+                _ => shell1d::Support::Free,
+            },
+            pressure: self.load.pressure,
+            pressure_kind: if self.load.pressure_kind == "dead" {
+                shell1d::PressureKind::Dead
+            } else {
+                shell1d::PressureKind::Follower
+            },
+            edge_moment: self.load.edge_moment,
+            parameter: match self.load.parameter.as_str() {
+                "pressure" => shell1d::LoadParameter::Pressure,
+                "edge_moment" => shell1d::LoadParameter::EdgeMoment,
+                _ => shell1d::LoadParameter::Kappa,
+            },
             continuous_stretch: false,
         }
     }

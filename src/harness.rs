@@ -77,8 +77,10 @@ pub fn run_shell_case(case: &Case, opt: RunOptions) -> Result<Value, String> {
         }
     }
     let mut settings = crate::shell::default_settings(&params);
-    settings.lambda_max = case.path.kappa_max_r / params.radius;
-    settings.lambda_min = -settings.lambda_max;
+    if params.parameter == shell1d::LoadParameter::Kappa {
+        settings.lambda_max = case.path.kappa_max_r / params.radius;
+        settings.lambda_min = -settings.lambda_max;
+    }
     let run = crate::shell::run_shell(params.clone(), &settings, &mut |_| {})
         .map_err(|e| e.to_string())?;
     if let Some(why) = run.failed() {

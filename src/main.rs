@@ -286,8 +286,10 @@ fn shell(args: ShellArgs) -> ExitCode {
     };
     let params = case.shell_params();
     let mut settings = default_settings(&params);
-    settings.lambda_max = case.path.kappa_max_r / params.radius;
-    settings.lambda_min = -settings.lambda_max;
+    if params.parameter == shell1d::LoadParameter::Kappa {
+        settings.lambda_max = case.path.kappa_max_r / params.radius;
+        settings.lambda_min = -settings.lambda_max;
+    }
     settings.max_steps = case.path.max_steps;
     let pb = spinner(true);
     let radius = params.radius;

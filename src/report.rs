@@ -78,19 +78,26 @@ pub struct ShellResult {
     pub path_points: usize,
     pub folds: Vec<f64>,
     pub seconds: f64,
+    /// What the path followed: "kappa", "pressure" (MPa) or "edge_moment" (N mm/mm).
+    pub load_parameter: &'static str,
+    /// The parameter's value at the first fold, in its units.
+    pub load_c: Option<f64>,
 }
 
 impl ShellResult {
     pub fn new(run: &ShellRun, kappa_c_full: Option<f64>) -> Self {
         let p = &run.problem.model.params;
-        let kappa_c = run.snap.as_ref().map(|s| s.kappa_c);
+        let load_c = run.snap.as_ref().map(|s| s.kappa_c);
+        let is_kappa = p.parameter == shell1d::LoadParameter::Kappa;
+        let kappa_c = load_c.filter(|_| is_kappa);
+        let kappa_c_full = kappa_c_full.filter(|_| is_kappa);
         let d = Derived::new(p, kappa_c, kappa_c_full);
         ShellResult {
             model: "shell",
             config: p.config.name(),
             kappa_c,
             kappa_c_error: kappa_c.and_then(|k| crate::shell::kappa_c_error(p, k)),
-            fold: kappa_c.is_some(),
+            fold: load_c.is_some(),
             kappa_c_r: d.kappa_c_r,
             prefactor: d.prefactor,
             depth: d.depth,
@@ -107,6 +114,12 @@ impl ShellResult {
             path_points: run.path.points.len(),
             folds: run.path.folds.iter().map(|f| f.lambda).collect(),
             seconds: run.seconds,
+            load_parameter: match p.parameter {
+                shell1d::LoadParameter::Kappa => "kappa",
+                shell1d::LoadParameter::Pressure => "pressure",
+                shell1d::LoadParameter::EdgeMoment => "edge_moment",
+            },
+            load_c,
         }
     }
 }

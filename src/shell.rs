@@ -1,7 +1,7 @@
 //! The shell model behind the path follower, and the driver that turns a path into a
 //! snap-through result.
 
-use shell1d::{Assembly, Config, Observables, ShellModel, ShellParams};
+use shell1d::{Assembly, Config, LoadParameter, Loads, Observables, ShellModel, ShellParams};
 
 use crate::continuation::{self, Equilibrium, Path, PathPoint, Settings, Termination, Verdict};
 
@@ -37,8 +37,12 @@ impl Equilibrium for ShellProblem {
     /// 10 over the ranges of MODEL.md), so that kappa and the displacements (over R) weigh
     /// alike in the arclength. Weighting kappa more makes the fold a sharp corner of the
     /// scaled path and costs 2-3 times the steps, for the same kappa_c.
+    ///
+    /// A pressure is scaled by the classical buckling pressure
+    /// p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2)), an edge moment by D (1 + nu) 10/R (the edge
+    /// moment equivalent of the stimulus scale).
     fn lambda_scale(&self) -> f64 {
-        STIMULUS_SCALE / self.model.params.radius
+        parameter_scale(&self.model.params)
     }
     fn initial_state(&self) -> Vec<f64> {
         self.model.reference_state()
@@ -46,20 +50,64 @@ impl Equilibrium for ShellProblem {
     fn evaluate(
         &self,
         u: &[f64],
-        kappa: f64,
+        lambda: f64,
         residual: Option<&mut [f64]>,
         tangent: Option<&mut [f64]>,
         residual_lambda: Option<&mut [f64]>,
     ) {
-        self.model.assemble(
-            u,
-            kappa,
-            Assembly {
-                residual,
-                tangent,
-                residual_kappa: residual_lambda,
-            },
-        );
+        let held = self.model.loads;
+        match self.model.params.parameter {
+            LoadParameter::Kappa => {
+                self.model.assemble_with(
+                    u,
+                    lambda,
+                    &held,
+                    Assembly {
+                        residual,
+                        tangent,
+                        residual_kappa: residual_lambda,
+                    },
+                );
+            }
+            LoadParameter::Pressure => {
+                let loads = Loads {
+                    pressure: lambda,
+                    ..held
+                };
+                self.model.assemble_with(
+                    u,
+                    0.0,
+                    &loads,
+                    Assembly {
+                        residual,
+                        tangent,
+                        residual_kappa: None,
+                    },
+                );
+                if let Some(rl) = residual_lambda {
+                    rl.copy_from_slice(&self.model.pressure_force(u, held.pressure_kind));
+                }
+            }
+            LoadParameter::EdgeMoment => {
+                let loads = Loads {
+                    edge_moment: lambda,
+                    ..held
+                };
+                self.model.assemble_with(
+                    u,
+                    0.0,
+                    &loads,
+                    Assembly {
+                        residual,
+                        tangent,
+                        residual_kappa: None,
+                    },
+                );
+                if let Some(rl) = residual_lambda {
+                    rl.copy_from_slice(&self.model.edge_moment_force(u));
+                }
+            }
+        }
     }
     fn check(&self, u: &[f64], _kappa: f64) -> Verdict {
         if let Some(why) = self.model.self_contact(u) {
@@ -67,6 +115,13 @@ impl Equilibrium for ShellProblem {
         }
         let theta = self.model.params.theta;
         let o = self.model.observe(u);
+        let h0 = self.model.params.radius * (1.0 - theta.cos());
+        if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
+            return Verdict::Finished(format!(
+                "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
+                o.apex_deflection, h0
+            ));
+        }
         if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
             return Verdict::Finished(format!(
                 "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
@@ -78,11 +133,34 @@ impl Equilibrium for ShellProblem {
     }
 }
 
-/// Default path-following settings for the cap: kappa R up to 40.
+/// The scale of the path parameter in the arclength (see [`ShellProblem`]).
+pub fn parameter_scale(p: &ShellParams) -> f64 {
+    match p.parameter {
+        LoadParameter::Kappa => STIMULUS_SCALE / p.radius,
+        LoadParameter::Pressure => classical_pressure(p),
+        LoadParameter::EdgeMoment => {
+            let d = p.e_passive.max(p.e_active) * p.h.powi(3) / (12.0 * (1.0 - p.nu * p.nu));
+            d * (1.0 + p.nu) * STIMULUS_SCALE / p.radius
+        }
+    }
+}
+
+/// The classical buckling pressure of a complete sphere, p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2))
+/// (MPa), with the passive modulus.
+pub fn classical_pressure(p: &ShellParams) -> f64 {
+    2.0 * p.e_passive * (p.h / p.radius).powi(2) / (3.0 * (1.0 - p.nu * p.nu)).sqrt()
+}
+
+/// Default path-following settings: kappa R up to 40, a pressure up to 4 p_cl, an edge
+/// moment up to 4 times its scale.
 pub fn default_settings(params: &ShellParams) -> Settings {
+    let max = match params.parameter {
+        LoadParameter::Kappa => 40.0 / params.radius,
+        _ => 4.0 * parameter_scale(params),
+    };
     Settings {
-        lambda_max: 40.0 / params.radius,
-        lambda_min: -40.0 / params.radius,
+        lambda_max: max,
+        lambda_min: -max,
         ..Settings::default()
     }
 }

@@ -269,3 +269,32 @@ fn solid_json_and_bad_solid_input() {
     assert_eq!(code, 2);
     assert!(err.contains("/nonexistent/cap.msh"), "{err}");
 }
+
+#[test]
+fn mechanical_loads_and_supports_from_a_case_file() {
+    let d = tmp("loads");
+    let case = d.join("clamped.toml");
+    // A clamped shallow cap (lambda = 5, h/R = 1e-3) under follower pressure.
+    std::fs::write(&case, "[cap]\nR = 1000.0\nh = 1.0\ntheta = 0.0605\n[material]\nnu = 0.3\n[edge]\nsupport = \"clamped\"\n[load]\nparameter = \"pressure\"\npressure_kind = \"follower\"\n").unwrap();
+    let (code, out, err) = snapcap(&["shell", case.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["load_parameter"], "pressure");
+    assert!(v["kappa_c"].is_null(), "kappa_c is the stimulus' fold only");
+    assert!(v.get("load_c").is_some());
+    for (text, field) in [
+        ("[edge]\nsupport = \"glued\"\n", "edge.support"),
+        ("[load]\nparameter = \"heat\"\n", "load.parameter"),
+        ("[load]\npressure_kind = \"wind\"\n", "load.pressure_kind"),
+        (
+            "[edge]\nsupport = \"clamped\"\n[load]\nedge_moment = 1.0\n",
+            "load.edge_moment",
+        ),
+    ] {
+        let bad = d.join("bad.toml");
+        std::fs::write(&bad, text).unwrap();
+        let (code, _, err) = snapcap(&["shell", bad.to_str().unwrap()]);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(err.contains(field), "{text}: {err}");
+    }
+}

@@ -178,7 +178,7 @@ fn mirrored(m: &ShellModel, u: &[f64]) -> Vec<f64> {
                 v[z] = 2.0 * rad - u[z];
                 v[phi] = -u[phi];
             }
-            NodeDofs::Pole { .. } => {}
+            _ => {}
         }
     }
     v

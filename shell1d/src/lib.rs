@@ -30,14 +30,16 @@
 pub mod element;
 pub mod hermite;
 pub mod jet;
+pub mod loads;
 pub mod mesh;
 pub mod model;
 pub mod observe;
 pub mod params;
 pub mod strains;
 
-pub use model::{Assembly, Energies, NodeDofs, ShellModel};
+pub use model::{Assembly, Energies, Loads, NodeDofs, ShellModel};
 pub use observe::{FieldSample, MeridianPoint, Observables};
 pub use params::{
-    Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, ParamError, ShellParams, default_elements,
+    Config, DEFAULT_ELEMENTS, DEFAULT_GRADING, LoadParameter, ParamError, PressureKind,
+    ShellParams, Support, default_elements,
 };

@@ -13,8 +13,9 @@
 //! (N mm/mm, positive curling the edge up) adds the potential -2 pi r0(L) M (theta - phi(L)).
 
 use crate::element::{ElementData, ElementOutput, Mat8, Vec8, Want, element_kernel};
+use crate::loads::add_pressure;
 use crate::mesh::graded_nodes;
-use crate::params::{ParamError, ShellParams};
+use crate::params::{ParamError, PressureKind, ShellParams, Support};
 use crate::strains::Section;
 
 /// The unknowns of one node.
@@ -22,6 +23,20 @@ use crate::strains::Section;
 pub enum NodeDofs {
     Pole {
         dr: usize,
+    },
+    /// The pole when the edge is supported: z is free (the edge holds the cap).
+    PoleFree {
+        dr: usize,
+        z: usize,
+    },
+    /// A hinged edge: position held, (r', z') free.
+    EdgeHinged {
+        dr: usize,
+        dz: usize,
+    },
+    /// A clamped edge: position and tangent held, (r', z') = lambda (cos theta, -sin theta).
+    EdgeClamped {
+        lam: usize,
     },
     Hermite {
         r: usize,
@@ -81,7 +96,17 @@ pub struct ShellModel {
     ndof: usize,
     pattern: Vec<(usize, usize)>,
     scales: Vec<f64>,
-    /// Dead edge moment per unit length M (N mm/mm).
+    /// The mechanical loads in force (pressure, edge moment), from the parameters.
+    pub loads: Loads,
+}
+
+/// Mechanical loads (MODEL.md section 3): surface pressure and edge moment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Loads {
+    /// Pressure on the outer surface (MPa, positive inward).
+    pub pressure: f64,
+    pub pressure_kind: PressureKind,
+    /// Dead edge moment per unit length (N mm/mm, positive curling the edge up).
     pub edge_moment: f64,
 }
 
@@ -111,10 +136,20 @@ impl ShellModel {
             ndof += k;
             first
         };
+        let last = nodes_s.len() - 1;
+        let support = params.support;
         let node_dofs: Vec<NodeDofs> = (0..nodes_s.len())
             .map(|i| {
-                if i == 0 {
+                if i == 0 && support == Support::Free {
                     NodeDofs::Pole { dr: next(1) }
+                } else if i == 0 {
+                    let f = next(2);
+                    NodeDofs::PoleFree { dr: f, z: f + 1 }
+                } else if i == last && support == Support::Hinged {
+                    let f = next(2);
+                    NodeDofs::EdgeHinged { dr: f, dz: f + 1 }
+                } else if i == last && support == Support::Clamped {
+                    NodeDofs::EdgeClamped { lam: next(1) }
                 } else if Some(i) == interface_node && !params.continuous_stretch {
                     let f = next(5);
                     NodeDofs::Interface {
@@ -170,13 +205,21 @@ impl ShellModel {
         let mut scales = vec![1.0; ndof];
         for nd in &node_dofs {
             match *nd {
-                NodeDofs::Pole { .. } => {}
                 NodeDofs::Hermite { r, z, .. } | NodeDofs::Interface { r, z, .. } => {
                     scales[r] = rad;
                     scales[z] = rad;
                 }
+                NodeDofs::PoleFree { z, .. } => scales[z] = rad,
+                NodeDofs::Pole { .. }
+                | NodeDofs::EdgeHinged { .. }
+                | NodeDofs::EdgeClamped { .. } => {}
             }
         }
+        let loads = Loads {
+            pressure: params.pressure,
+            pressure_kind: params.pressure_kind,
+            edge_moment: params.edge_moment,
+        };
         Ok(ShellModel {
             params,
             nodes_s,
@@ -186,7 +229,7 @@ impl ShellModel {
             ndof,
             pattern,
             scales,
-            edge_moment: 0.0,
+            loads,
         })
     }
 
@@ -214,6 +257,15 @@ impl ShellModel {
             let psi = self.nodes_s[i] / rad;
             match *nd {
                 NodeDofs::Pole { dr } => u[dr] = 1.0,
+                NodeDofs::PoleFree { dr, z } => {
+                    u[dr] = 1.0;
+                    u[z] = rad;
+                }
+                NodeDofs::EdgeHinged { dr, dz } => {
+                    u[dr] = psi.cos();
+                    u[dz] = -psi.sin();
+                }
+                NodeDofs::EdgeClamped { lam } => u[lam] = 1.0,
                 NodeDofs::Hermite { r, dr, z, dz } => {
                     u[r] = rad * psi.sin();
                     u[dr] = psi.cos();
@@ -255,6 +307,37 @@ impl ShellModel {
                     a[base + 2] = self.params.radius;
                     a[base + 3] = 0.0;
                     t[(base + 1, slot)] = 1.0;
+                    slot += 1;
+                }
+                (NodeDofs::PoleFree { dr, z }, _) => {
+                    a[base] = 0.0;
+                    a[base + 1] = u[dr];
+                    a[base + 2] = u[z];
+                    a[base + 3] = 0.0;
+                    t[(base + 1, slot)] = 1.0;
+                    t[(base + 2, slot + 1)] = 1.0;
+                    slot += 2;
+                }
+                (NodeDofs::EdgeHinged { dr, dz }, _) => {
+                    let (s, c) = self.params.theta.sin_cos();
+                    let rad = self.params.radius;
+                    a[base] = rad * s;
+                    a[base + 1] = u[dr];
+                    a[base + 2] = rad * c;
+                    a[base + 3] = u[dz];
+                    t[(base + 1, slot)] = 1.0;
+                    t[(base + 3, slot + 1)] = 1.0;
+                    slot += 2;
+                }
+                (NodeDofs::EdgeClamped { lam }, _) => {
+                    let (s, c) = self.params.theta.sin_cos();
+                    let rad = self.params.radius;
+                    a[base] = rad * s;
+                    a[base + 1] = u[lam] * c;
+                    a[base + 2] = rad * c;
+                    a[base + 3] = -u[lam] * s;
+                    t[(base + 1, slot)] = c;
+                    t[(base + 3, slot)] = -s;
                     slot += 1;
                 }
                 (NodeDofs::Hermite { r, dr, z, dz }, _) => {
@@ -312,7 +395,18 @@ impl ShellModel {
 
     /// Residual dE/du, tangent d2E/du2 (stream) and dR/dkappa at state `u` under the
     /// stimulus `kappa` (1/mm), as asked by `out`; returns the energies.
-    pub fn assemble(&self, u: &[f64], kappa: f64, mut out: Assembly<'_>) -> Energies {
+    pub fn assemble(&self, u: &[f64], kappa: f64, out: Assembly<'_>) -> Energies {
+        self.assemble_with(u, kappa, &self.loads, out)
+    }
+
+    /// As [`ShellModel::assemble`], with the mechanical loads `loads` instead of the model's.
+    pub fn assemble_with(
+        &self,
+        u: &[f64],
+        kappa: f64,
+        loads: &Loads,
+        mut out: Assembly<'_>,
+    ) -> Energies {
         assert_eq!(u.len(), self.ndof, "state length (programmer error)");
         if let Some(r) = out.residual.as_deref_mut() {
             r.fill(0.0);
@@ -332,6 +426,27 @@ impl ShellModel {
             element_kernel(&el.data, &a, kappa, want, &mut ko);
             energies.membrane += ko.membrane;
             energies.bending += ko.bending;
+            if loads.pressure != 0.0 {
+                let a_ref = reference_element_dofs(
+                    self.params.radius,
+                    el.data.s_a,
+                    el.data.s_a + el.data.le,
+                );
+                let tan = if want.tangent {
+                    Some(&mut ko.tangent)
+                } else {
+                    None
+                };
+                energies.load += add_pressure(
+                    el.data.le,
+                    &a,
+                    &a_ref,
+                    loads.pressure,
+                    loads.pressure_kind,
+                    &mut ko.residual,
+                    tan,
+                );
+            }
             let m = el.slots.len();
             // Elements between two ordinary nodes map their dofs one to one: skip T.
             let identity = m == 8 && second.is_empty();
@@ -385,23 +500,39 @@ impl ShellModel {
                 }
             }
         }
-        if self.edge_moment != 0.0 {
-            energies.load = self.add_edge_moment(u, &mut out);
+        if loads.edge_moment != 0.0 {
+            energies.load += self.add_edge_moment(u, loads.edge_moment, &mut out);
         }
         energies
     }
 
+    /// d residual / d (pressure) at state `u` for the given kind (per MPa): the pressure
+    /// terms are linear in the pressure.
+    pub fn pressure_force(&self, u: &[f64], kind: PressureKind) -> Vec<f64> {
+        let mut r = vec![0.0; self.ndof];
+        for (e, el) in self.elements.iter().enumerate() {
+            let (a, t, _) = self.gather(e, u);
+            let a_ref =
+                reference_element_dofs(self.params.radius, el.data.s_a, el.data.s_a + el.data.le);
+            let mut local = Vec8::zeros();
+            add_pressure(el.data.le, &a, &a_ref, 1.0, kind, &mut local, None);
+            let rg = t.transpose() * local;
+            for (alpha, &g) in el.slots.iter().enumerate() {
+                r[g] += rg[alpha];
+            }
+        }
+        r
+    }
+
     /// Potential V = 2 pi r0(L) M phi(L) (up to a constant) of the dead edge moment, with
     /// its derivatives added to `out`; returns V - V(reference).
-    fn add_edge_moment(&self, u: &[f64], out: &mut Assembly<'_>) -> f64 {
-        let NodeDofs::Hermite { dr, dz, .. } = *self.node_dofs.last().unwrap() else {
-            unreachable!("the edge node is an ordinary node")
+    fn add_edge_moment(&self, u: &[f64], moment: f64, out: &mut Assembly<'_>) -> f64 {
+        let (dr, dz) = match *self.node_dofs.last().unwrap() {
+            NodeDofs::Hermite { dr, dz, .. } | NodeDofs::EdgeHinged { dr, dz } => (dr, dz),
+            _ => unreachable!("no edge moment on a clamped edge (validated)"),
         };
-        let coef = 2.0
-            * std::f64::consts::PI
-            * self.params.radius
-            * self.params.theta.sin()
-            * self.edge_moment;
+        let coef =
+            2.0 * std::f64::consts::PI * self.params.radius * self.params.theta.sin() * moment;
         let (x, y) = (u[dr], u[dz]);
         let rho2 = x * x + y * y;
         let phi = (-y).atan2(x);
@@ -441,30 +572,17 @@ impl ShellModel {
 
     /// d residual / d M of the edge moment (per N mm/mm) at state `u`.
     pub fn edge_moment_force(&self, u: &[f64]) -> Vec<f64> {
-        let mut probe = self.clone();
-        probe.edge_moment = 1.0;
-        let mut r1 = vec![0.0; self.ndof];
-        let mut r0 = vec![0.0; self.ndof];
-        probe.assemble(
+        let mut r = vec![0.0; self.ndof];
+        self.add_edge_moment(
             u,
-            0.0,
-            Assembly {
-                residual: Some(&mut r1),
+            1.0,
+            &mut Assembly {
+                residual: Some(&mut r),
                 tangent: None,
                 residual_kappa: None,
             },
         );
-        probe.edge_moment = 0.0;
-        probe.assemble(
-            u,
-            0.0,
-            Assembly {
-                residual: Some(&mut r0),
-                tangent: None,
-                residual_kappa: None,
-            },
-        );
-        r1.iter().zip(&r0).map(|(a, b)| a - b).collect()
+        r
     }
 
     /// Total potential energy (N mm) of state `u` under `kappa`.
@@ -523,6 +641,9 @@ enum End {
 fn end_slots(nd: NodeDofs, end: End) -> Vec<usize> {
     match nd {
         NodeDofs::Pole { dr } => vec![dr],
+        NodeDofs::PoleFree { dr, z } => vec![dr, z],
+        NodeDofs::EdgeHinged { dr, dz } => vec![dr, dz],
+        NodeDofs::EdgeClamped { lam } => vec![lam],
         NodeDofs::Hermite { r, dr, z, dz } => vec![r, dr, z, dz],
         NodeDofs::Interface {
             r,

@@ -23,6 +23,37 @@ impl Config {
     }
 }
 
+/// How the edge S = L is supported.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Support {
+    /// Free (the default): then the pole's z is held against rigid translation.
+    Free,
+    /// Edge position held (r, z); the pole's z is then free.
+    Hinged,
+    /// Edge position and tangent held.
+    Clamped,
+}
+
+/// How a surface pressure acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PressureKind {
+    /// Normal to the deformed surface, with the deformed area (potential p V).
+    Follower,
+    /// Vertical, per unit projected reference area.
+    Dead,
+}
+
+/// What the path parameter lambda is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadParameter {
+    /// The natural-curvature stimulus kappa (1/mm).
+    Kappa,
+    /// The pressure (MPa), positive pushing inward.
+    Pressure,
+    /// The edge moment per unit length (N mm/mm), positive curling the edge up.
+    EdgeMoment,
+}
+
 /// A cap, its active region, its materials and its discretisation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShellParams {
@@ -50,6 +81,14 @@ pub struct ShellParams {
     pub grading: f64,
     /// Gauss points per element.
     pub gauss_points: usize,
+    pub support: Support,
+    /// Surface pressure on the outer surface (MPa, positive inward); held unless it is the
+    /// path parameter.
+    pub pressure: f64,
+    pub pressure_kind: PressureKind,
+    /// Dead edge moment per unit length (N mm/mm); held unless it is the path parameter.
+    pub edge_moment: f64,
+    pub parameter: LoadParameter,
     /// Force a continuous stretch at the active/passive interface (an ordinary C1 node).
     /// Wrong physics (MODEL.md section 8), kept to demonstrate the first-order convergence
     /// it causes; the default `false` lets the stretch jump.
@@ -73,6 +112,11 @@ impl ShellParams {
             elements: DEFAULT_ELEMENTS,
             grading: DEFAULT_GRADING,
             gauss_points: 4,
+            support: Support::Free,
+            pressure: 0.0,
+            pressure_kind: PressureKind::Follower,
+            edge_moment: 0.0,
+            parameter: LoadParameter::Kappa,
             continuous_stretch: false,
         }
     }
@@ -180,6 +224,25 @@ impl ShellParams {
         }
         if !(1..=5).contains(&self.gauss_points) {
             return bad("shell.gauss_points", self.gauss_points as f64, "1..=5");
+        }
+        if !self.pressure.is_finite() {
+            return bad("load.pressure", self.pressure, "a finite pressure (MPa)");
+        }
+        if !self.edge_moment.is_finite() {
+            return bad(
+                "load.edge_moment",
+                self.edge_moment,
+                "a finite moment (N mm/mm)",
+            );
+        }
+        if self.support == Support::Clamped
+            && (self.edge_moment != 0.0 || self.parameter == LoadParameter::EdgeMoment)
+        {
+            return bad(
+                "load.edge_moment",
+                self.edge_moment,
+                "none on a clamped edge (support = \"free\" or \"hinged\")",
+            );
         }
         if let Some(p) = &self.profile {
             if p.is_empty() {

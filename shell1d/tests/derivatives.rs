@@ -153,7 +153,7 @@ fn derivatives_full_with_profile_and_edge_moment() {
     let mut p = small_params(Config::Full, 1.0);
     p.profile = Some(vec![(0.0, 1.0), (0.5, 0.4), (0.8, 0.2)]);
     let mut m = ShellModel::new(p).unwrap();
-    m.edge_moment = 0.3;
+    m.loads.edge_moment = 0.3;
     check_model(&m, 0.07);
 }
 
@@ -230,4 +230,57 @@ fn rigid_translation_along_z_costs_no_energy() {
     assert!((e1 - e2).abs() <= 1e-14 * e1, "{e1} vs {e2}");
     // The z-residuals of a translation mode sum to zero (no net vertical force).
     assert!((o1.residual[2] + o1.residual[6]).abs() < 1e-12 * o1.residual.amax());
+}
+
+#[test]
+fn derivatives_with_pressure_for_every_support() {
+    use shell1d::{PressureKind, Support};
+    for support in [Support::Free, Support::Hinged, Support::Clamped] {
+        for kind in [PressureKind::Follower, PressureKind::Dead] {
+            let mut p = small_params(Config::Edge, 0.5);
+            p.support = support;
+            p.pressure = 0.02;
+            p.pressure_kind = kind;
+            if support != Support::Clamped {
+                p.edge_moment = 0.1;
+            }
+            let m = ShellModel::new(p).unwrap();
+            check_model(&m, 0.04);
+            // d residual / d pressure against differences in the pressure.
+            let u = deformed_state(&m);
+            let f = m.pressure_force(&u, kind);
+            let mut lp = m.loads;
+            let dp = 1e-6;
+            lp.pressure += dp;
+            let mut lm = m.loads;
+            lm.pressure -= dp;
+            let mut rp = vec![0.0; m.ndof()];
+            let mut rm = vec![0.0; m.ndof()];
+            m.assemble_with(
+                &u,
+                0.04,
+                &lp,
+                Assembly {
+                    residual: Some(&mut rp),
+                    tangent: None,
+                    residual_kappa: None,
+                },
+            );
+            m.assemble_with(
+                &u,
+                0.04,
+                &lm,
+                Assembly {
+                    residual: Some(&mut rm),
+                    tangent: None,
+                    residual_kappa: None,
+                },
+            );
+            let fmax = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let worst = (0..m.ndof())
+                .map(|i| ((rp[i] - rm[i]) / (2.0 * dp) - f[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-6 * fmax, "{support:?} {kind:?}: dR/dp {worst:e}");
+        }
+    }
 }

@@ -14,7 +14,7 @@ fn mirror(m: &ShellModel, u: &[f64]) -> Vec<f64> {
                 v[z] = 2.0 * m.params.radius - u[z];
                 v[phi] = -u[phi];
             }
-            NodeDofs::Pole { .. } => {}
+            _ => {}
         }
     }
     v

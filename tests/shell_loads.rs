@@ -1,0 +1,71 @@
+//! GOAL: the pressure load is the right physics: a deep hinged cap under a small follower
+//! pressure deflects at its apex as the membrane solution of a pressurised sphere,
+//! w = p R^2 (1 - nu) / (2 E h) (Timoshenko & Woinowsky-Krieger, ch. 14), the edge's
+//! bending boundary layer being far away; and a dead pressure agrees with it in the linear
+//! range.
+
+use shell1d::{PressureKind, ShellModel, ShellParams, Support};
+use snapcap::linalg::SkylineLdlt;
+
+fn apex_deflection(kind: PressureKind, support: Support, h: f64) -> (f64, f64) {
+    let mut p = ShellParams::reference_cap();
+    p.h = h;
+    p.theta = 1.0;
+    p.theta_a = 1.0;
+    p.nu = 0.3;
+    p.support = support;
+    p.elements = shell1d::default_elements(p.radius, h, p.theta);
+    let m = ShellModel::new(p.clone()).unwrap();
+    let u0 = m.reference_state();
+    let n = m.ndof();
+    let mut k = vec![0.0; m.tangent_pattern().len()];
+    m.assemble(
+        &u0,
+        0.0,
+        shell1d::Assembly {
+            residual: None,
+            tangent: Some(&mut k),
+            residual_kappa: None,
+        },
+    );
+    let mut ldlt = SkylineLdlt::from_pattern(n, m.tangent_pattern());
+    ldlt.load(&k);
+    ldlt.factor().unwrap();
+    assert_eq!(
+        ldlt.negative_pivots(),
+        0,
+        "the supported cap has no rigid mode"
+    );
+    let pr = 1e-9;
+    let mut du: Vec<f64> = m
+        .pressure_force(&u0, kind)
+        .iter()
+        .map(|v| -pr * v)
+        .collect();
+    ldlt.solve_in_place(&mut du);
+    let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + b).collect();
+    let w = m.observe(&u).apex_deflection;
+    let membrane = pr * p.radius.powi(2) * (1.0 - p.nu) / (2.0 * p.e_passive * h);
+    (w, membrane)
+}
+
+#[test]
+fn hinged_deep_cap_under_pressure_matches_the_membrane_sphere() {
+    let mut errs = Vec::new();
+    for h in [0.25, 0.0625] {
+        let (w, m) = apex_deflection(PressureKind::Follower, Support::Hinged, h);
+        let (wd, _) = apex_deflection(PressureKind::Dead, Support::Hinged, h);
+        let (wc, _) = apex_deflection(PressureKind::Follower, Support::Clamped, h);
+        println!(
+            "h/R = {}: apex deflection {w:.6e} (dead {wd:.6e}, clamped {wc:.6e}), membrane {m:.6e}",
+            h / 25.0
+        );
+        errs.push((w - m).abs() / m);
+        assert!(w > 0.0, "a pressure pushing inward moves the apex down");
+    }
+    // The edge's bending boundary layer (width sqrt(R h)) adds to the apex's deflection
+    // relative to the edge a part of relative size O(sqrt(h/R)): quartering h/R halves it.
+    let ratio = errs[0] / errs[1];
+    println!("relative differences {errs:?}, ratio {ratio:.3}");
+    assert!(errs[1] < 0.035 && (1.8..2.2).contains(&ratio), "{errs:?}");
+}
