@@ -69,3 +69,45 @@ fn hinged_deep_cap_under_pressure_matches_the_membrane_sphere() {
     println!("relative differences {errs:?}, ratio {ratio:.3}");
     assert!(errs[1] < 0.035 && (1.8..2.2).contains(&ratio), "{errs:?}");
 }
+
+/// A clamped shallow cap of rise parameter `lam` (lambda^2 = 4 sqrt(3 (1 - nu^2)) H/h),
+/// h/R = 1e-4, nu = 0.3, under follower pressure: p_cr / p_cl at the first fold, if any.
+fn clamped_snap(lam: f64, ds_max: f64) -> Option<f64> {
+    use shell1d::LoadParameter;
+    let nu: f64 = 0.3;
+    let (radius, h) = (1.0e4, 1.0);
+    let rise = lam * lam * h / (4.0 * (3.0 * (1.0 - nu * nu)).sqrt());
+    let theta = (1.0 - rise / radius).acos();
+    let mut p = ShellParams::reference_cap();
+    (p.radius, p.h, p.theta, p.theta_a, p.nu) = (radius, h, theta, theta, nu);
+    p.support = Support::Clamped;
+    p.parameter = LoadParameter::Pressure;
+    p.elements = 48;
+    let mut s = snapcap::shell::default_settings(&p);
+    s.stop_at_first_fold = true;
+    s.ds_max = ds_max;
+    s.ds_initial = s.ds_initial.min(ds_max);
+    let pcl = snapcap::shell::classical_pressure(&p);
+    let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
+    run.snap.map(|sn| sn.kappa_c / pcl)
+}
+
+#[test]
+fn clamped_shallow_caps_snap_only_above_the_rise_threshold() {
+    // Axisymmetric snap-through of clamped shallow caps under pressure exists only above
+    // lambda ~ 3.2 (Budiansky 1959; Weinitschke 1960).
+    assert!(clamped_snap(2.5, 0.4).is_none() && clamped_snap(3.0, 0.4).is_none());
+    let p35 = clamped_snap(3.5, 0.4).expect("a fold above the threshold");
+    println!("lambda 3.5: p_cr/p_cl = {p35:.4}");
+    assert!(p35 > 0.3 && p35 < 1.2);
+    // The fold's pressure does not depend on the steps (positions are scaled by the cap
+    // height for mechanical loads; against R a shallow cap's motion would be invisible).
+    for lam in [5.0, 7.0] {
+        let (a, b) = (
+            clamped_snap(lam, 0.4).unwrap(),
+            clamped_snap(lam, 0.02).unwrap(),
+        );
+        println!("lambda {lam}: p_cr/p_cl = {a:.6} (ds_max 0.4), {b:.6} (0.02)");
+        assert!((a - b).abs() < 1e-8 * a);
+    }
+}

@@ -203,13 +203,21 @@ impl ShellModel {
             });
         }
         let mut scales = vec![1.0; ndof];
+        // Positions are measured against R for the natural-curvature stimulus (whose paths
+        // move the cap by a good part of R); a mechanical load on a shallow cap moves it by
+        // about its height, which against R would be invisible in the arclength.
+        let length = if params.parameter == crate::params::LoadParameter::Kappa {
+            rad
+        } else {
+            (rad * (1.0 - params.theta.cos())).max(params.h)
+        };
         for nd in &node_dofs {
             match *nd {
                 NodeDofs::Hermite { r, z, .. } | NodeDofs::Interface { r, z, .. } => {
-                    scales[r] = rad;
-                    scales[z] = rad;
+                    scales[r] = length;
+                    scales[z] = length;
                 }
-                NodeDofs::PoleFree { z, .. } => scales[z] = rad,
+                NodeDofs::PoleFree { z, .. } => scales[z] = length,
                 NodeDofs::Pole { .. }
                 | NodeDofs::EdgeHinged { .. }
                 | NodeDofs::EdgeClamped { .. } => {}
