@@ -34,23 +34,33 @@ impl Real for f64 {
     }
 }
 
-/// Value, gradient and (full, symmetric) Hessian of a scalar function of `q`.
+/// Value, gradient and (full, symmetric) Hessian of a scalar function of N variables
+/// (by default the five kinematic variables `q` of a Gauss point).
 #[derive(Clone, Copy, Debug)]
-pub struct Jet {
+pub struct Jet<const N: usize = NQ> {
     pub v: f64,
-    pub g: [f64; NQ],
-    pub h: [[f64; NQ]; NQ],
+    pub g: [f64; N],
+    pub h: [[f64; N]; N],
 }
 
-impl Jet {
+impl<const N: usize> Jet<N> {
+    /// A constant.
+    pub fn constant(v: f64) -> Self {
+        Jet {
+            v,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        }
+    }
+
     /// The independent variable `q_i` with value `v`.
     pub fn variable(v: f64, i: usize) -> Self {
-        let mut g = [0.0; NQ];
+        let mut g = [0.0; N];
         g[i] = 1.0;
         Jet {
             v,
             g,
-            h: [[0.0; NQ]; NQ],
+            h: [[0.0; N]; N],
         }
     }
 
@@ -58,12 +68,12 @@ impl Jet {
     fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
         let mut out = Jet {
             v: f0,
-            g: [0.0; NQ],
-            h: [[0.0; NQ]; NQ],
+            g: [0.0; N],
+            h: [[0.0; N]; N],
         };
-        for i in 0..NQ {
+        for i in 0..N {
             out.g[i] = f1 * self.g[i];
-            for j in 0..NQ {
+            for j in 0..N {
                 out.h[i][j] = f1 * self.h[i][j] + f2 * self.g[i] * self.g[j];
             }
         }
@@ -71,7 +81,7 @@ impl Jet {
     }
 }
 
-impl Real for Jet {
+impl<const N: usize> Real for Jet<N> {
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
         self.chain(s, 0.5 / s, -0.25 / (s * self.v))
@@ -82,13 +92,13 @@ impl Real for Jet {
     }
 }
 
-impl Add for Jet {
-    type Output = Jet;
-    fn add(mut self, o: Jet) -> Jet {
+impl<const N: usize> Add for Jet<N> {
+    type Output = Jet<N>;
+    fn add(mut self, o: Jet<N>) -> Jet<N> {
         self.v += o.v;
-        for i in 0..NQ {
+        for i in 0..N {
             self.g[i] += o.g[i];
-            for j in 0..NQ {
+            for j in 0..N {
                 self.h[i][j] += o.h[i][j];
             }
         }
@@ -96,24 +106,24 @@ impl Add for Jet {
     }
 }
 
-impl Sub for Jet {
-    type Output = Jet;
-    fn sub(self, o: Jet) -> Jet {
+impl<const N: usize> Sub for Jet<N> {
+    type Output = Jet<N>;
+    fn sub(self, o: Jet<N>) -> Jet<N> {
         self + o * -1.0
     }
 }
 
-impl Mul for Jet {
-    type Output = Jet;
-    fn mul(self, o: Jet) -> Jet {
+impl<const N: usize> Mul for Jet<N> {
+    type Output = Jet<N>;
+    fn mul(self, o: Jet<N>) -> Jet<N> {
         let mut out = Jet {
             v: self.v * o.v,
-            g: [0.0; NQ],
-            h: [[0.0; NQ]; NQ],
+            g: [0.0; N],
+            h: [[0.0; N]; N],
         };
-        for i in 0..NQ {
+        for i in 0..N {
             out.g[i] = self.v * o.g[i] + o.v * self.g[i];
-            for j in 0..NQ {
+            for j in 0..N {
                 out.h[i][j] = self.v * o.h[i][j]
                     + o.v * self.h[i][j]
                     + self.g[i] * o.g[j]
@@ -124,13 +134,13 @@ impl Mul for Jet {
     }
 }
 
-impl Mul<f64> for Jet {
-    type Output = Jet;
-    fn mul(mut self, s: f64) -> Jet {
+impl<const N: usize> Mul<f64> for Jet<N> {
+    type Output = Jet<N>;
+    fn mul(mut self, s: f64) -> Jet<N> {
         self.v *= s;
-        for i in 0..NQ {
+        for i in 0..N {
             self.g[i] *= s;
-            for j in 0..NQ {
+            for j in 0..N {
                 self.h[i][j] *= s;
             }
         }
@@ -138,17 +148,17 @@ impl Mul<f64> for Jet {
     }
 }
 
-impl Add<f64> for Jet {
-    type Output = Jet;
-    fn add(mut self, s: f64) -> Jet {
+impl<const N: usize> Add<f64> for Jet<N> {
+    type Output = Jet<N>;
+    fn add(mut self, s: f64) -> Jet<N> {
         self.v += s;
         self
     }
 }
 
-impl Sub<f64> for Jet {
-    type Output = Jet;
-    fn sub(mut self, s: f64) -> Jet {
+impl<const N: usize> Sub<f64> for Jet<N> {
+    type Output = Jet<N>;
+    fn sub(mut self, s: f64) -> Jet<N> {
         self.v -= s;
         self
     }
@@ -163,8 +173,8 @@ mod tests {
     fn jet_matches_finite_differences() {
         let f = |x: f64, y: f64| (x * x + y * y).sqrt() / (x * y);
         let (x0, y0) = (0.7, 1.3);
-        let x = Jet::variable(x0, 0);
-        let y = Jet::variable(y0, 3);
+        let x = Jet::<NQ>::variable(x0, 0);
+        let y = Jet::<NQ>::variable(y0, 3);
         let j = (x * x + y * y).sqrt() * (x * y).recip();
         assert!((j.v - f(x0, y0)).abs() < 1e-14);
         let e = 1e-5;

@@ -28,6 +28,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod element;
+pub mod fourier;
 pub mod hermite;
 pub mod jet;
 pub mod loads;

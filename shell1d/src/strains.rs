@@ -251,7 +251,7 @@ mod derivative_tests {
         };
         let q = [7.9, 1.05, -0.07, -0.52, -0.03];
         let d = strain_derivatives(&q, &p);
-        let qj: [Jet; 5] = std::array::from_fn(|i| Jet::variable(q[i], i));
+        let qj: [Jet; 5] = std::array::from_fn(|i| Jet::<5>::variable(q[i], i));
         let ej = strains(&qj, &p);
         for k in 0..4 {
             assert!((d.e[k] - ej[k].v).abs() < 1e-15, "strain {k}");

@@ -1,0 +1,225 @@
+//! GOAL: the harmonic operators K_n are the second variation of the 2D Koiter energy:
+//! K_0 equals the axisymmetric tangent; K_1 annihilates the lateral translation at any
+//! state and the tilt at an equilibrium; each K_n matches central differences of the 2D
+//! energy evaluated directly on the perturbed surface with an azimuthal trapezoid rule
+//! (independent of the exact azimuthal integration).
+
+use shell1d::fourier::density_2d;
+use shell1d::hermite::{gauss_legendre, hermite_basis};
+use shell1d::strains::{RefPoint, Section};
+use shell1d::{Assembly, ShellModel, ShellParams};
+
+fn model() -> ShellModel {
+    let mut p = ShellParams::reference_cap();
+    p.elements = 10;
+    ShellModel::new(p).unwrap()
+}
+
+fn deformed(m: &ShellModel) -> Vec<f64> {
+    let mut u = m.reference_state();
+    let sc = m.unknown_scales().to_vec();
+    for (i, v) in u.iter_mut().enumerate() {
+        let amp = if sc[i] > 1.0 { 0.01 * sc[i] } else { 0.03 };
+        *v += amp * (0.37 * i as f64).sin();
+    }
+    u
+}
+
+fn dense(n: usize, pattern: &[(usize, usize)], vals: &[f64]) -> Vec<Vec<f64>> {
+    let mut k = vec![vec![0.0; n]; n];
+    for (&(i, j), v) in pattern.iter().zip(vals) {
+        k[i][j] += v;
+        if i != j {
+            k[j][i] += v;
+        }
+    }
+    k
+}
+
+#[test]
+fn k0_is_the_axisymmetric_tangent() {
+    let m = model();
+    let u = deformed(&m);
+    let kappa = 0.05;
+    let h = m.harmonic(0);
+    assert_eq!(
+        h.ndof,
+        m.ndof(),
+        "same unknowns (a, a', c, c') = (r, r', z, z')"
+    );
+    let k0 = dense(h.ndof, &h.pattern, &m.harmonic_tangent(&h, &u, kappa));
+    let mut vals = vec![0.0; m.tangent_pattern().len()];
+    m.assemble(
+        &u,
+        kappa,
+        Assembly {
+            residual: None,
+            tangent: Some(&mut vals),
+            residual_kappa: None,
+        },
+    );
+    let kt = dense(m.ndof(), m.tangent_pattern(), &vals);
+    let scale = kt.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+    let worst = (0..m.ndof())
+        .flat_map(|i| (0..m.ndof()).map(move |j| (i, j)))
+        .map(|(i, j)| (k0[i][j] - kt[i][j]).abs())
+        .fold(0.0, f64::max);
+    println!("K_0 vs axisymmetric tangent: {worst:e} of {scale:e}");
+    assert!(worst < 1e-11 * scale);
+}
+
+#[test]
+fn k1_translation_is_a_null_mode() {
+    let m = model();
+    let u = deformed(&m);
+    let h = m.harmonic(1);
+    let k1 = dense(h.ndof, &h.pattern, &m.harmonic_tangent(&h, &u, 0.05));
+    // Lateral translation e_x = e_r cos t - e_t sin t: a = 1, b = -1, derivatives 0. The
+    // unknowns per node are (a, a', b, b', c, c') except at the pole (a, a', b', c').
+    let mut v = vec![0.0; h.ndof];
+    v[0] = 1.0; // pole a (b = -a there)
+    let per = 6;
+    for node in 1..m.nodes_s.len() {
+        let base = 4 + (node - 1) * per;
+        v[base] = 1.0;
+        v[base + 2] = -1.0;
+    }
+    let kv: Vec<f64> = (0..h.ndof)
+        .map(|i| (0..h.ndof).map(|j| k1[i][j] * v[j]).sum())
+        .collect();
+    let scale = k1.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+    let worst = kv.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    println!("K_1 translation: |K v| = {worst:e} (scale {scale:e})");
+    assert!(worst < 1e-10 * scale);
+}
+
+/// E(eps) = Int Int w(g0 + eps dg(t)) r0 J0 dxi dt by Gauss in xi and an M-point trapezoid
+/// in t, for the local perturbation `v` (12 per element) of harmonic n.
+fn energy_2d(
+    m: &ShellModel,
+    u: &[f64],
+    kappa: f64,
+    n: usize,
+    v: &[Vec<f64>],
+    eps: f64,
+    mpts: usize,
+) -> f64 {
+    let sec = Section::new(m.params.e_active, m.params.h, m.params.nu);
+    let mut total = 0.0;
+    for e in 0..m.n_elements() {
+        let a = m.element_dofs(e, u);
+        let le = m.element_length(e);
+        let s_a = m.nodes_s[e];
+        let (pa, pb) = (s_a / m.params.radius, (s_a + le) / m.params.radius);
+        let rad = m.params.radius;
+        let ar = [
+            rad * pa.sin(),
+            pa.cos(),
+            rad * pa.cos(),
+            -pa.sin(),
+            rad * pb.sin(),
+            pb.cos(),
+            rad * pb.cos(),
+            -pb.sin(),
+        ];
+        for (xi, w) in gauss_legendre(4) {
+            let b = hermite_basis(xi, le);
+            let q = |x: &[f64], d: &[f64; 4], off: usize| {
+                d[0] * x[off] + d[1] * x[off + 1] + d[2] * x[off + 4] + d[3] * x[off + 5]
+            };
+            let av: Vec<f64> = a.iter().copied().collect();
+            let (r, rx, rxx, zx, zxx) = (
+                q(&av, &b.n, 0),
+                q(&av, &b.d1, 0),
+                q(&av, &b.d2, 0),
+                q(&av, &b.d1, 2),
+                q(&av, &b.d2, 2),
+            );
+            let refp = RefPoint::from_reference([
+                q(&ar, &b.n, 0),
+                q(&ar, &b.d1, 0),
+                q(&ar, &b.d2, 0),
+                q(&ar, &b.d1, 2),
+                q(&ar, &b.d2, 2),
+            ]);
+            // Perturbation fields and xi-derivatives at this point.
+            let f = |field: usize, d: &[f64; 4]| -> f64 {
+                let ve = &v[e];
+                d[0] * ve[2 * field]
+                    + d[1] * ve[2 * field + 1]
+                    + d[2] * ve[6 + 2 * field]
+                    + d[3] * ve[6 + 2 * field + 1]
+            };
+            let (fa, fb, fc) = (f(0, &b.n), f(1, &b.n), f(2, &b.n));
+            let (fax, fbx, fcx) = (f(0, &b.d1), f(1, &b.d1), f(2, &b.d1));
+            let (faxx, fbxx, fcxx) = (f(0, &b.d2), f(1, &b.d2), f(2, &b.d2));
+            for k in 0..mpts {
+                let t = std::f64::consts::TAU * k as f64 / mpts as f64;
+                let nf = n as f64;
+                let (c, s) = ((nf * t).cos(), (nf * t).sin());
+                // The perturbed surface in the rotating frame, from scratch:
+                // y = (r + eps a C, eps b S, z + eps c C); g_t = y_t + J y, etc.
+                let y = [r + eps * fa * c, eps * fb * s, 0.0];
+                let yx = [rx + eps * fax * c, eps * fbx * s, zx + eps * fcx * c];
+                let yxx = [rxx + eps * faxx * c, eps * fbxx * s, zxx + eps * fcxx * c];
+                let yt = [-eps * nf * fa * s, eps * nf * fb * c, -eps * nf * fc * s];
+                let yxt = [-eps * nf * fax * s, eps * nf * fbx * c, -eps * nf * fcx * s];
+                let ytt = [
+                    -eps * nf * nf * fa * c,
+                    -eps * nf * nf * fb * s,
+                    -eps * nf * nf * fc * c,
+                ];
+                let jv = |x: [f64; 3]| [-x[1], x[0], 0.0];
+                let gt = [yt[0] + jv(y)[0], yt[1] + jv(y)[1], yt[2]];
+                let gxt = [yxt[0] + jv(yx)[0], yxt[1] + jv(yx)[1], yxt[2]];
+                let jjy = jv(jv(y));
+                let jyt = jv(yt);
+                let gtt = [
+                    ytt[0] + 2.0 * jyt[0] + jjy[0],
+                    ytt[1] + 2.0 * jyt[1] + jjy[1],
+                    ytt[2],
+                ];
+                let g = [
+                    yx[0], yx[1], yx[2], gt[0], gt[1], gt[2], yxx[0], yxx[1], yxx[2], gxt[0],
+                    gxt[1], gxt[2], gtt[0], gtt[1], gtt[2],
+                ];
+                total += density_2d(&g, &refp, kappa, &sec)
+                    * refp.r0
+                    * refp.j0
+                    * w
+                    * std::f64::consts::TAU
+                    / mpts as f64;
+            }
+        }
+    }
+    total
+}
+
+#[test]
+fn kn_matches_differences_of_the_2d_energy() {
+    let m = model();
+    let u = deformed(&m);
+    let kappa = 0.05;
+    for n in [0usize, 1, 2, 3, 5] {
+        let h = m.harmonic(n);
+        let kn = dense(h.ndof, &h.pattern, &m.harmonic_tangent(&h, &u, kappa));
+        // A perturbation in the harmonic's unknowns, mapped to local element dofs by
+        // probing K_n's own dof map through the quadratic form: use unit-free smooth values.
+        let x: Vec<f64> = (0..h.ndof).map(|i| (0.7 * i as f64).sin() * 0.01).collect();
+        let quad: f64 = (0..h.ndof)
+            .map(|i| (0..h.ndof).map(|j| x[i] * kn[i][j] * x[j]).sum::<f64>())
+            .sum();
+        let local = h.local_values(&x);
+        // Fourth-order central difference: truncation O(eps^4), round-off O(1e-16 E / eps^2).
+        let eps = 2e-3;
+        let mpts = 4 * n + 9;
+        let e = |k: f64| energy_2d(&m, &u, kappa, n, &local, k * eps, mpts);
+        let fd = (-e(2.0) + 16.0 * e(1.0) - 30.0 * e(0.0) + 16.0 * e(-1.0) - e(-2.0))
+            / (12.0 * eps * eps);
+        println!("n = {n}: x^T K_n x = {quad:.10e}, d2E/deps2 = {fd:.10e}");
+        assert!(
+            (fd - quad).abs() < 1e-5 * quad.abs(),
+            "n = {n}: {fd:e} vs {quad:e}"
+        );
+    }
+}
