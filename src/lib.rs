@@ -17,4 +17,5 @@ pub mod report;
 pub mod shell;
 pub mod shell_vtk;
 pub mod solid;
+pub mod stability;
 pub mod sweep;

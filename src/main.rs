@@ -170,6 +170,9 @@ struct ShellArgs {
     /// Write VTU files (meridian polyline and revolved surface) and .pvd series here.
     #[arg(long)]
     vtk: Option<PathBuf>,
+    /// Check the harmonics n = 2..=MODES for symmetry breaking up to the fold (0: off).
+    #[arg(long, default_value_t = snapcap::stability::DEFAULT_MODES)]
+    modes: usize,
 }
 
 #[derive(Args)]
@@ -318,7 +321,12 @@ fn shell(args: ShellArgs) -> ExitCode {
             .ok()
             .and_then(|r| r.snap.map(|s| s.kappa_c))
     };
-    let result = ShellResult::new(&run, kappa_full);
+    let mut result = ShellResult::new(&run, kappa_full);
+    if args.modes >= 2 {
+        result.bifurcation =
+            snapcap::stability::first_bifurcation(&run.problem, &run.path, args.modes, &settings);
+        result.modes_checked = args.modes;
+    }
     if let Some(p) = &args.path
         && let Err(e) = write_path_csv(&run, p)
     {
@@ -397,6 +405,24 @@ fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
     println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
     println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
     println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
+    if r.modes_checked >= 2 {
+        match &r.bifurcation {
+            Some(b) if b.before_fold => println!(
+                "  symmetry breaking BEFORE the fold: harmonic n = {} at kappa = {:.6e} 1/mm (kappa R = {:.5}); the axisymmetric kappa_c is not the snap",
+                b.n,
+                b.value,
+                b.value * p.radius
+            ),
+            Some(b) => println!(
+                "  harmonic n = {} goes unstable at the fold (kappa = {:.6e})",
+                b.n, b.value
+            ),
+            None => println!(
+                "  no harmonic n = 2..{} goes unstable before the fold: the cap stays axisymmetric up to kappa_c",
+                r.modes_checked
+            ),
+        }
+    }
     if r.folds.len() > 1 {
         let list: Vec<String> = r
             .folds

@@ -82,6 +82,11 @@ pub struct ShellResult {
     pub load_parameter: &'static str,
     /// The parameter's value at the first fold, in its units.
     pub load_c: Option<f64>,
+    /// The first non-axisymmetric bifurcation (harmonics 2..=modes_checked) up to the first
+    /// fold; null when none, or when not checked.
+    pub bifurcation: Option<crate::stability::Bifurcation>,
+    /// The highest harmonic checked (0: not checked).
+    pub modes_checked: usize,
 }
 
 impl ShellResult {
@@ -120,6 +125,8 @@ impl ShellResult {
                 shell1d::LoadParameter::EdgeMoment => "edge_moment",
             },
             load_c,
+            bifurcation: None,
+            modes_checked: 0,
         }
     }
 }

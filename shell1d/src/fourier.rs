@@ -224,8 +224,15 @@ impl ShellModel {
     /// the second variation of the strain energy (a pressure's load stiffness is not
     /// included yet).
     pub fn harmonic_tangent(&self, h: &Harmonic, u: &[f64], kappa: f64) -> Vec<f64> {
-        let mut vals = vec![0.0; h.pattern.len()];
-        let nf = h.n as f64;
+        self.harmonic_tangents(std::slice::from_ref(h), u, kappa)
+            .pop()
+            .unwrap()
+    }
+
+    /// K_n for several harmonics at once: the 15 x 15 Hessian of the 2D density at each
+    /// Gauss point does not depend on n and is computed once.
+    pub fn harmonic_tangents(&self, hs: &[Harmonic], u: &[f64], kappa: f64) -> Vec<Vec<f64>> {
+        let mut all: Vec<Vec<f64>> = hs.iter().map(|h| vec![0.0; h.pattern.len()]).collect();
         let sec_a = Section::new(self.params.e_active, self.params.h, self.params.nu);
         let sec_p = Section::new(self.params.e_passive, self.params.h, self.params.nu);
         for e in 0..self.n_elements() {
@@ -235,7 +242,7 @@ impl ShellModel {
             let a_ref = crate::model::reference_element_dofs(self.params.radius, s_a, s_a + le);
             let active = self.element_active(e);
             let sec = if active { sec_a } else { sec_p };
-            let mut k = SMatrix::<f64, NL, NL>::zeros();
+            let mut ks = vec![SMatrix::<f64, NL, NL>::zeros(); hs.len()];
             for (xi, w) in crate::hermite::gauss_legendre(self.params.gauss_points) {
                 let b = hermite_basis(xi, le);
                 let q = |v: &[f64], d: &[f64; 4], off: usize| {
@@ -269,86 +276,103 @@ impl ShellModel {
                 let gj: [Jet<15>; 15] = std::array::from_fn(|i| Jet::<15>::variable(g0[i], i));
                 let wj = density_2d(&gj, &refp, kl, &sec);
                 let hmat = SMatrix::<f64, 15, 15>::from_fn(|i, j| wj.h[i][j]);
-                // G_c, G_s: 15 x 12 over local dofs (a, a', b, b', c, c') at both ends, with
-                // the Hermite basis for value (fun 0/2) and derivative (fun 1/3) dofs.
-                let mut gc = SMatrix::<f64, 15, NL>::zeros();
-                let mut gs = SMatrix::<f64, 15, NL>::zeros();
-                for end in 0..2 {
-                    for d in 0..2 {
-                        let fun = 2 * end + d;
-                        let (nv, n1, n2) = (b.n[fun], b.d1[fun], b.d2[fun]);
-                        let (ia, ib, ic) = (6 * end + d, 6 * end + 2 + d, 6 * end + 4 + d);
-                        // dg_xi = (a_xi C, b_xi S, c_xi C)
-                        gc[(0, ia)] += n1;
-                        gs[(1, ib)] += n1;
-                        gc[(2, ic)] += n1;
-                        // dg_t = ((-n a - b) S, (n b + a) C, -n c S)
-                        gs[(3, ia)] += -nf * nv;
-                        gs[(3, ib)] += -nv;
-                        gc[(4, ib)] += nf * nv;
-                        gc[(4, ia)] += nv;
-                        gs[(5, ic)] += -nf * nv;
-                        // dg_xixi = (a_xixi C, b_xixi S, c_xixi C)
-                        gc[(6, ia)] += n2;
-                        gs[(7, ib)] += n2;
-                        gc[(8, ic)] += n2;
-                        // dg_xit = ((-n a_xi - b_xi) S, (n b_xi + a_xi) C, -n c_xi S)
-                        gs[(9, ia)] += -nf * n1;
-                        gs[(9, ib)] += -n1;
-                        gc[(10, ib)] += nf * n1;
-                        gc[(10, ia)] += n1;
-                        gs[(11, ic)] += -nf * n1;
-                        // dg_tt = ((-n^2 a - 2n b - a) C, (-n^2 b - 2n a - b) S, -n^2 c C)
-                        gc[(12, ia)] += -(nf * nf + 1.0) * nv;
-                        gc[(12, ib)] += -2.0 * nf * nv;
-                        gs[(13, ib)] += -(nf * nf + 1.0) * nv;
-                        gs[(13, ia)] += -2.0 * nf * nv;
-                        gc[(14, ic)] += -nf * nf * nv;
-                    }
-                }
-                // Azimuthal integrals: Int C^2 = Int S^2 = pi (n >= 1); Int 1 = 2 pi (n = 0).
                 let r0j0 = refp.r0 * refp.j0 * w;
-                let pi = std::f64::consts::PI;
-                if h.n == 0 {
-                    k += gc.transpose() * hmat * gc * (2.0 * pi * r0j0);
-                } else {
-                    k += (gc.transpose() * hmat * gc + gs.transpose() * hmat * gs) * (pi * r0j0);
+                for (hk, kk) in hs.iter().zip(ks.iter_mut()) {
+                    let (gc, gs) = perturbation_maps(hk.n as f64, &b);
+                    let pi = std::f64::consts::PI;
+                    if hk.n == 0 {
+                        *kk += gc.transpose() * hmat * gc * (2.0 * pi * r0j0);
+                    } else {
+                        *kk +=
+                            (gc.transpose() * hmat * gc + gs.transpose() * hmat * gs) * (pi * r0j0);
+                    }
                 }
             }
-            // Scatter through the dof images.
-            let (img, off) = &h.maps[e];
-            let mut globals: Vec<usize> = img.iter().flatten().map(|x| x.0).collect();
-            globals.sort_unstable();
-            globals.dedup();
-            let pos = |gi: usize, gj: usize| -> usize {
-                let (i, j) = (
-                    globals.iter().position(|&x| x == gi).unwrap(),
-                    globals.iter().position(|&x| x == gj).unwrap(),
-                );
-                // Row-major lower triangle of the element block, as pushed in `harmonic`.
-                let mut p = 0;
-                for (ii, &x) in globals.iter().enumerate() {
-                    for (jj, &y) in globals.iter().enumerate() {
-                        if x >= y {
-                            if ii == i && jj == j {
-                                return p;
-                            }
-                            p += 1;
-                        }
+            for ((h, k), vals) in hs.iter().zip(&ks).zip(all.iter_mut()) {
+                scatter(h, e, k, vals);
+            }
+        }
+        all
+    }
+}
+
+/// G_c, G_s (15 x 12): the perturbation's contribution to the derivative vectors, over the
+/// local dofs (a, a', b, b', c, c') at both ends, for harmonic n at one point.
+fn perturbation_maps(
+    nf: f64,
+    b: &crate::hermite::HermiteBasis,
+) -> (SMatrix<f64, 15, NL>, SMatrix<f64, 15, NL>) {
+    let mut gc = SMatrix::<f64, 15, NL>::zeros();
+    let mut gs = SMatrix::<f64, 15, NL>::zeros();
+    for end in 0..2 {
+        for d in 0..2 {
+            let fun = 2 * end + d;
+            let (nv, n1, n2) = (b.n[fun], b.d1[fun], b.d2[fun]);
+            let (ia, ib, ic) = (6 * end + d, 6 * end + 2 + d, 6 * end + 4 + d);
+            // dg_xi = (a_xi C, b_xi S, c_xi C)
+            gc[(0, ia)] += n1;
+            gs[(1, ib)] += n1;
+            gc[(2, ic)] += n1;
+            // dg_t = ((-n a - b) S, (n b + a) C, -n c S)
+            gs[(3, ia)] += -nf * nv;
+            gs[(3, ib)] += -nv;
+            gc[(4, ib)] += nf * nv;
+            gc[(4, ia)] += nv;
+            gs[(5, ic)] += -nf * nv;
+            // dg_xixi = (a_xixi C, b_xixi S, c_xixi C)
+            gc[(6, ia)] += n2;
+            gs[(7, ib)] += n2;
+            gc[(8, ic)] += n2;
+            // dg_xit = ((-n a_xi - b_xi) S, (n b_xi + a_xi) C, -n c_xi S)
+            gs[(9, ia)] += -nf * n1;
+            gs[(9, ib)] += -n1;
+            gc[(10, ib)] += nf * n1;
+            gc[(10, ia)] += n1;
+            gs[(11, ic)] += -nf * n1;
+            // dg_tt = ((-n^2 a - 2n b - a) C, (-n^2 b - 2n a - b) S, -n^2 c C)
+            gc[(12, ia)] += -(nf * nf + 1.0) * nv;
+            gc[(12, ib)] += -2.0 * nf * nv;
+            gs[(13, ib)] += -(nf * nf + 1.0) * nv;
+            gs[(13, ia)] += -2.0 * nf * nv;
+            gc[(14, ic)] += -nf * nf * nv;
+        }
+    }
+    (gc, gs)
+}
+
+/// Adds element `e`'s local K into the harmonic's stream through its dof images.
+fn scatter(h: &Harmonic, e: usize, k: &SMatrix<f64, NL, NL>, vals: &mut [f64]) {
+    // Scatter through the dof images.
+    let (img, off) = &h.maps[e];
+    let mut globals: Vec<usize> = img.iter().flatten().map(|x| x.0).collect();
+    globals.sort_unstable();
+    globals.dedup();
+    let pos = |gi: usize, gj: usize| -> usize {
+        let (i, j) = (
+            globals.iter().position(|&x| x == gi).unwrap(),
+            globals.iter().position(|&x| x == gj).unwrap(),
+        );
+        // Row-major lower triangle of the element block, as pushed in `harmonic`.
+        let mut p = 0;
+        for (ii, &x) in globals.iter().enumerate() {
+            for (jj, &y) in globals.iter().enumerate() {
+                if x >= y {
+                    if ii == i && jj == j {
+                        return p;
                     }
-                }
-                unreachable!()
-            };
-            for (p_, ip) in img.iter().enumerate() {
-                let Some((gi, ci)) = ip else { continue };
-                for (q_, iq) in img.iter().enumerate() {
-                    let Some((gj, cj)) = iq else { continue };
-                    if gi >= gj {
-                        vals[off + pos(*gi, *gj)] += ci * cj * k[(p_, q_)];
-                    }
+                    p += 1;
                 }
             }
         }
-        vals
+        unreachable!()
+    };
+    for (p_, ip) in img.iter().enumerate() {
+        let Some((gi, ci)) = ip else { continue };
+        for (q_, iq) in img.iter().enumerate() {
+            let Some((gj, cj)) = iq else { continue };
+            if gi >= gj {
+                vals[off + pos(*gi, *gj)] += ci * cj * k[(p_, q_)];
+            }
+        }
     }
 }

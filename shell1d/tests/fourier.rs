@@ -4,6 +4,9 @@
 //! energy evaluated directly on the perturbed surface with an azimuthal trapezoid rule
 //! (independent of the exact azimuthal integration).
 
+// Index loops mirror the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use shell1d::fourier::density_2d;
 use shell1d::hermite::{gauss_legendre, hermite_basis};
 use shell1d::strains::{RefPoint, Section};

@@ -615,3 +615,35 @@ fn push_point(
     });
     progress(path.points.last().unwrap());
 }
+
+/// The equilibrium on the path between two nearby path points: the corrector (3) from
+/// `from` along the unit chord towards `to`, at the fraction `fraction` of the chord.
+pub fn point_between<P: Equilibrium>(
+    p: &P,
+    from: &PathPoint,
+    to: &PathPoint,
+    fraction: f64,
+    settings: &Settings,
+) -> Option<(Vec<f64>, f64)> {
+    let mut ws = Workspace::new(p);
+    ws.linearise(p, &from.u, from.lambda).ok()?;
+    ws.force_scale = ws
+        .rl
+        .iter()
+        .zip(p.unknown_scales())
+        .map(|(r, c)| (r * c).abs())
+        .fold(0.0, f64::max)
+        * p.lambda_scale();
+    if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
+        ws.force_scale = 1.0;
+    }
+    let du: Vec<f64> = to.u.iter().zip(&from.u).map(|(a, b)| a - b).collect();
+    let dl = to.lambda - from.lambda;
+    let len = ws.norm(&du, dl);
+    if len.is_nan() || len <= 0.0 {
+        return Some((from.u.clone(), from.lambda));
+    }
+    let tu: Vec<f64> = du.iter().map(|x| x / len).collect();
+    let c = correct(p, &mut ws, from, (&tu, dl / len), fraction * len, settings)?;
+    Some((c.u, c.lambda))
+}

@@ -1,0 +1,125 @@
+//! Symmetry breaking along a shell path: the inertia of the harmonic operators K_n
+//! (n = 2..N) of shell1d::fourier at the path's states; the first harmonic to lose
+//! positive definiteness is a bifurcation, located by bisection along the path on the
+//! inertia of K_n (to the corrector's accuracy, not to the step).
+
+use serde::Serialize;
+use shell1d::fourier::Harmonic;
+
+use crate::continuation::{Path, Settings, point_between};
+use crate::linalg::SkylineLdlt;
+use crate::shell::ShellProblem;
+
+/// Default highest harmonic checked.
+pub const DEFAULT_MODES: usize = 16;
+
+/// The first non-axisymmetric bifurcation (DESIGN.md's `bifurcation`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Bifurcation {
+    /// The path parameter there (kappa in 1/mm for the stimulus).
+    pub value: f64,
+    /// The harmonic that goes unstable first.
+    pub n: usize,
+    /// Whether it comes before the first fold (then the axisymmetric kappa_c is not the snap).
+    pub before_fold: bool,
+}
+
+/// K_n factors for n = 2..=n_max.
+pub struct HarmonicCheck {
+    harmonics: Vec<Harmonic>,
+    factors: Vec<SkylineLdlt>,
+}
+
+impl HarmonicCheck {
+    pub fn new(problem: &ShellProblem, n_max: usize) -> Self {
+        let m = &problem.model;
+        let harmonics: Vec<Harmonic> = (2..=n_max.max(2)).map(|n| m.harmonic(n)).collect();
+        let factors = harmonics
+            .iter()
+            .map(|h| SkylineLdlt::from_pattern(h.ndof, &h.pattern))
+            .collect();
+        HarmonicCheck { harmonics, factors }
+    }
+
+    /// The lowest unstable harmonic at state (u, kappa), if any (a zero pivot counts as
+    /// unstable).
+    pub fn unstable(&mut self, problem: &ShellProblem, u: &[f64], kappa: f64) -> Option<usize> {
+        let vals = problem.model.harmonic_tangents(&self.harmonics, u, kappa);
+        for ((h, f), v) in self
+            .harmonics
+            .iter()
+            .zip(self.factors.iter_mut())
+            .zip(&vals)
+        {
+            f.load(v);
+            if f.factor().is_err() || f.negative_pivots() > 0 {
+                return Some(h.n);
+            }
+        }
+        None
+    }
+}
+
+/// Scans the path up to (and including) its first fold for the first harmonic
+/// bifurcation, and locates it. None: no harmonic n = 2..=n_max loses stability there.
+pub fn first_bifurcation(
+    problem: &ShellProblem,
+    path: &Path,
+    n_max: usize,
+    settings: &Settings,
+) -> Option<Bifurcation> {
+    if problem.model.params.parameter != shell1d::LoadParameter::Kappa
+        || problem.model.params.pressure != 0.0
+    {
+        return None;
+    }
+    let mut check = HarmonicCheck::new(problem, n_max);
+    let fold_at = path.first_fold().map(|f| f.after);
+    let last = fold_at
+        .unwrap_or(path.points.len() - 1)
+        .min(path.points.len() - 1);
+    let mut prev = 0;
+    for i in 0..=last {
+        let q = &path.points[i];
+        let Some(n) = check.unstable(problem, &q.u, q.lambda) else {
+            prev = i;
+            continue;
+        };
+        if i == 0 {
+            return Some(Bifurcation {
+                value: 0.0,
+                n,
+                before_fold: true,
+            });
+        }
+        // Bisection on the inertia between the last stable point and this one.
+        let (a, b) = (&path.points[prev], &path.points[i]);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut n_found = n;
+        let mut value = b.lambda;
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            let Some((u, l)) = point_between(problem, a, b, mid, settings) else {
+                break;
+            };
+            match check.unstable(problem, &u, l) {
+                Some(k) => {
+                    hi = mid;
+                    n_found = k;
+                    value = l;
+                }
+                None => lo = mid,
+            }
+            if hi - lo < 1e-10 {
+                break;
+            }
+        }
+        let fold = path.first_fold().map(|f| f.lambda);
+        return Some(Bifurcation {
+            value,
+            n: n_found,
+            before_fold: fold.is_none_or(|k| value < k),
+        });
+    }
+    None
+}

@@ -1,0 +1,111 @@
+//! GOAL: symmetry breaking along natural-curvature paths. The harmonic operators K_n of
+//! the 2D Koiter energy (shell1d::fourier, checked there against K_0 = axisymmetric
+//! tangent and direct 2D-energy differences) decide whether a non-axisymmetric mode goes
+//! unstable before the fold.
+//! PARAMETERS: fully active caps, R = 25 mm, nu = 0.5; depth theta/sqrt(h/R) = 4, 6, 8.
+//! CHECKS: rigid tilt is a null mode of K_1 at every equilibrium; the bifurcation value
+//! converges under mesh refinement and does not depend on the steps; deeper caps break
+//! symmetry with more waves (the wavelength scales with the boundary layer sqrt(R h)).
+
+use shell1d::{ShellModel, ShellParams};
+use snapcap::shell::{default_settings, run_shell};
+use snapcap::stability::first_bifurcation;
+
+fn cap(h: f64, theta: f64, elements: usize) -> ShellParams {
+    let mut p = ShellParams::reference_cap();
+    (p.h, p.theta, p.theta_a, p.elements) = (h, theta, theta, elements);
+    p
+}
+
+fn bifurcation(p: ShellParams, ds_max: f64) -> (Option<snapcap::stability::Bifurcation>, f64) {
+    let mut s = default_settings(&p);
+    s.stop_at_first_fold = true;
+    s.ds_max = ds_max;
+    s.ds_initial = s.ds_initial.min(ds_max);
+    let run = run_shell(p, &s, &mut |_| {}).unwrap();
+    let kc = run.snap.as_ref().unwrap().kappa_c;
+    (first_bifurcation(&run.problem, &run.path, 16, &s), kc)
+}
+
+#[test]
+fn tilt_is_a_null_mode_of_k1_at_equilibria() {
+    let p = cap(1.0, 0.8, 16);
+    let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
+    let m: &ShellModel = &run.problem.model;
+    let h = m.harmonic(1);
+    for q in run.path.points.iter().step_by(7).take(5) {
+        let vals = m.harmonic_tangent(&h, &q.u, q.lambda);
+        // Tilt about the y axis: a = z, b = -z, c = -r (and their S-derivatives).
+        let nn = m.nodes_s.len();
+        let node = |i: usize| -> [f64; 4] {
+            let (e, off) = if i == 0 { (0, 0) } else { (i - 1, 4) };
+            let a = m.element_dofs(e, &q.u);
+            [a[off], a[off + 1], a[off + 2], a[off + 3]]
+        };
+        let mut v = Vec::new();
+        let [_, r1, z, z1] = node(0);
+        v.extend([z, z1, -z1, -r1]); // pole: a, a', b', c'
+        for i in 1..nn {
+            let [r, r1, z, z1] = node(i);
+            v.extend([z, z1, -z, -z1, -r, -r1]);
+        }
+        assert_eq!(v.len(), h.ndof);
+        let mut kv = vec![0.0; h.ndof];
+        snapcap::linalg::stream_matvec(&h.pattern, &vals, &v, &mut kv);
+        let scale = vals.iter().map(|x| x.abs()).fold(0.0, f64::max)
+            * v.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let worst = kv.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        println!(
+            "kappa R = {:.3}: |K_1 tilt| = {worst:.2e} (scale {scale:.2e})",
+            q.lambda * 25.0
+        );
+        // K_1 tilt = -(rotation generator)^T residual: zero to the Newton tolerance of the
+        // path points (their residual is ~1e-7 of the force scale), exactly at kappa = 0.
+        assert!(worst < 1e-6 * scale, "{worst:e}");
+    }
+}
+
+#[test]
+fn the_reference_cap_stays_axisymmetric_up_to_its_fold() {
+    let (b, kc) = bifurcation(ShellParams::reference_cap(), 0.4);
+    println!("depth 4: kappa_c R = {:.5}, bifurcation {b:?}", kc * 25.0);
+    assert!(b.is_none());
+}
+
+#[test]
+fn deep_caps_break_symmetry_before_the_fold_with_more_waves_when_deeper() {
+    let mut found = Vec::new();
+    for (h, theta) in [(0.5, 0.848528137423857), (0.25, 0.8)] {
+        let mut values = Vec::new();
+        for e in [24, 48, 96] {
+            let (b, kc) = bifurcation(cap(h, theta, e), 0.4);
+            let b = b.expect("a bifurcation");
+            assert!(b.before_fold && b.value < kc);
+            values.push((b.value, b.n, kc));
+        }
+        let errs = [
+            (values[0].0 - values[2].0).abs(),
+            (values[1].0 - values[2].0).abs(),
+        ];
+        let depth = theta / (h / 25.0f64).sqrt();
+        println!(
+            "depth {depth:.1}: kappa_b R = {:?} (n = {}), kappa_c R = {:.5}",
+            values.iter().map(|v| v.0 * 25.0).collect::<Vec<_>>(),
+            values[2].1,
+            values[2].2 * 25.0
+        );
+        assert!(
+            values.iter().all(|v| v.1 == values[2].1),
+            "the mode is mesh independent"
+        );
+        assert!(errs[1] < errs[0] / 8.0, "converges: {errs:?}");
+        // Steps do not matter.
+        let (b2, _) = bifurcation(cap(h, theta, 48), 0.05);
+        assert!((b2.unwrap().value - values[1].0).abs() < 1e-8 * values[1].0);
+        found.push(values[2].1);
+    }
+    assert!(
+        found[1] > found[0],
+        "deeper caps wrinkle with more waves: {found:?}"
+    );
+}
