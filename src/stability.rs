@@ -1,5 +1,6 @@
-//! Symmetry breaking along a shell path: the inertia of the harmonic operators K_n
-//! (n = 2..N) of shell1d::fourier at the path's states; the first harmonic to lose
+//! Symmetry breaking along a shell path (natural curvature, and follower or dead pressure):
+//! the inertia of the harmonic operators K_n (n = 2..N) of shell1d::fourier at the path's
+//! states (not checked for edge-moment loads); the first harmonic to lose
 //! positive definiteness is a bifurcation, located by bisection along the path on the
 //! inertia of K_n (to the corrector's accuracy, not to the step).
 
@@ -41,10 +42,16 @@ impl HarmonicCheck {
         HarmonicCheck { harmonics, factors }
     }
 
-    /// The lowest unstable harmonic at state (u, kappa), if any (a zero pivot counts as
-    /// unstable).
-    pub fn unstable(&mut self, problem: &ShellProblem, u: &[f64], kappa: f64) -> Option<usize> {
-        let vals = problem.model.harmonic_tangents(&self.harmonics, u, kappa);
+    /// The lowest unstable harmonic at the state (u, lambda) of the path, if any (a zero
+    /// pivot counts as unstable).
+    pub fn unstable(&mut self, problem: &ShellProblem, u: &[f64], lambda: f64) -> Option<usize> {
+        let m = &problem.model;
+        let follower = m.loads.pressure_kind == shell1d::PressureKind::Follower;
+        let (kappa, pressure) = match m.params.parameter {
+            shell1d::LoadParameter::Pressure => (0.0, if follower { lambda } else { 0.0 }),
+            _ => (lambda, if follower { m.loads.pressure } else { 0.0 }),
+        };
+        let vals = m.harmonic_tangents_with(&self.harmonics, u, kappa, pressure);
         for ((h, f), v) in self
             .harmonics
             .iter()
@@ -68,8 +75,9 @@ pub fn first_bifurcation(
     n_max: usize,
     settings: &Settings,
 ) -> Option<Bifurcation> {
-    if problem.model.params.parameter != shell1d::LoadParameter::Kappa
-        || problem.model.params.pressure != 0.0
+    // A dead edge moment's second variation for non-axisymmetric modes is not modelled.
+    if problem.model.params.parameter == shell1d::LoadParameter::EdgeMoment
+        || problem.model.params.edge_moment != 0.0
     {
         return None;
     }

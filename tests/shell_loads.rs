@@ -111,3 +111,48 @@ fn clamped_shallow_caps_snap_only_above_the_rise_threshold() {
         assert!((a - b).abs() < 1e-8 * a);
     }
 }
+
+/// (axisymmetric snap p_cr/p_cl, first bifurcation (n, p_b/p_cl, before the fold)).
+fn clamped_stability(lam: f64) -> (Option<f64>, Option<(usize, f64, bool)>) {
+    use shell1d::LoadParameter;
+    let nu: f64 = 1.0 / 3.0;
+    let (radius, h) = (1.0e4, 1.0);
+    let rise = lam * lam * h / (4.0 * (3.0 * (1.0 - nu * nu)).sqrt());
+    let theta = (1.0 - rise / radius).acos();
+    let mut p = ShellParams::reference_cap();
+    (p.radius, p.h, p.theta, p.theta_a, p.nu) = (radius, h, theta, theta, nu);
+    p.support = Support::Clamped;
+    p.parameter = LoadParameter::Pressure;
+    p.elements = 48;
+    let mut s = snapcap::shell::default_settings(&p);
+    s.stop_at_first_fold = true;
+    let pcl = snapcap::shell::classical_pressure(&p);
+    let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
+    let b = snapcap::stability::first_bifurcation(&run.problem, &run.path, 16, &s);
+    (
+        run.snap.map(|sn| sn.kappa_c / pcl),
+        b.map(|b| (b.n, b.value / pcl, b.before_fold)),
+    )
+}
+
+#[test]
+fn clamped_caps_bifurcate_asymmetrically_before_snapping_above_lambda_5_5() {
+    // Huang (1964): asymmetric bifurcation precedes the axisymmetric snap of clamped
+    // shallow caps under pressure for lambda beyond ~5.5, with more waves as lambda grows.
+    let (_, b5) = clamped_stability(5.0);
+    assert!(
+        b5.is_none_or(|b| !b.2),
+        "lambda 5 stays axisymmetric up to its snap: {b5:?}"
+    );
+    let mut modes = Vec::new();
+    for lam in [6.0, 8.0, 12.0] {
+        let (snap, b) = clamped_stability(lam);
+        let (n, pb, before) = b.expect("a bifurcation");
+        println!(
+            "lambda {lam}: axisymmetric snap {snap:?}, bifurcation n = {n} at p/p_cl = {pb:.4}"
+        );
+        assert!(before && pb < snap.unwrap());
+        modes.push(n);
+    }
+    assert!(modes.windows(2).all(|w| w[1] > w[0]), "{modes:?}");
+}

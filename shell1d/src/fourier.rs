@@ -70,6 +70,16 @@ pub fn density_2d<T: Real>(g: &[T; 15], p: &RefPoint, kappa: f64, sec: &Section)
     wm + wb
 }
 
+/// The volume density of a follower pressure's potential p V, per dxi dt, in the rotating
+/// frame: V = Int Int F . (x_xi x x_t) with F = (x, y, 0)/2 (divergence 1, and no flux
+/// through a horizontal base plane), so v = (y1 m1 + y2 m2)/2 with m = g_xi x g_t.
+/// Axisymmetric, Int v dt = -pi r^2 z_xi: the 1D potential of [`crate::loads`].
+pub fn volume_density<T: Real>(y1: T, y2: T, gx: [T; 3], gt: [T; 3]) -> T {
+    let m1 = gx[1] * gt[2] - gx[2] * gt[1];
+    let m2 = gx[2] * gt[0] - gx[0] * gt[2];
+    (y1 * m1 + y2 * m2) * 0.5
+}
+
 /// One local dof's global image: unknown index and coefficient.
 type Image = Option<(usize, f64)>;
 
@@ -232,6 +242,25 @@ impl ShellModel {
     /// K_n for several harmonics at once: the 15 x 15 Hessian of the 2D density at each
     /// Gauss point does not depend on n and is computed once.
     pub fn harmonic_tangents(&self, hs: &[Harmonic], u: &[f64], kappa: f64) -> Vec<Vec<f64>> {
+        let p = if self.loads.pressure_kind == crate::params::PressureKind::Follower {
+            self.loads.pressure
+        } else {
+            0.0
+        };
+        self.harmonic_tangents_with(hs, u, kappa, p)
+    }
+
+    /// As [`ShellModel::harmonic_tangents`] with a follower pressure `pressure` (MPa,
+    /// positive inward): its load stiffness p d2V is included (a dead pressure, linear in
+    /// the displacement, has none). On a free edge V closes the cap with a horizontal base,
+    /// as the axisymmetric model's sealed cap.
+    pub fn harmonic_tangents_with(
+        &self,
+        hs: &[Harmonic],
+        u: &[f64],
+        kappa: f64,
+        pressure: f64,
+    ) -> Vec<Vec<f64>> {
         let mut all: Vec<Vec<f64>> = hs.iter().map(|h| vec![0.0; h.pattern.len()]).collect();
         let sec_a = Section::new(self.params.e_active, self.params.h, self.params.nu);
         let sec_p = Section::new(self.params.e_passive, self.params.h, self.params.nu);
@@ -280,11 +309,36 @@ impl ShellModel {
                 for (hk, kk) in hs.iter().zip(ks.iter_mut()) {
                     let (gc, gs) = perturbation_maps(hk.n as f64, &b);
                     let pi = std::f64::consts::PI;
-                    if hk.n == 0 {
-                        *kk += gc.transpose() * hmat * gc * (2.0 * pi * r0j0);
-                    } else {
-                        *kk +=
-                            (gc.transpose() * hmat * gc + gs.transpose() * hmat * gs) * (pi * r0j0);
+                    let azimuth = if hk.n == 0 { 2.0 * pi } else { pi };
+                    *kk += gc.transpose() * hmat * gc * (azimuth * r0j0);
+                    if hk.n != 0 {
+                        *kk += gs.transpose() * hmat * gs * (pi * r0j0);
+                    }
+                }
+            }
+            // The pressure's volume term, with the 5-point rule that integrates it exactly
+            // (as the axisymmetric model does): Hessian in (y1, y2, g_xi, g_t).
+            if pressure != 0.0 {
+                for (xi, w) in crate::hermite::gauss_legendre(5) {
+                    let b = hermite_basis(xi, le);
+                    let q = |v: &[f64], d: &[f64; 4], off: usize| {
+                        d[0] * v[off] + d[1] * v[off + 1] + d[2] * v[off + 4] + d[3] * v[off + 5]
+                    };
+                    let av: Vec<f64> = a.iter().copied().collect();
+                    let (r, rx, zx) = (q(&av, &b.n, 0), q(&av, &b.d1, 0), q(&av, &b.d1, 2));
+                    let v0 = [r, 0.0, rx, 0.0, zx, 0.0, r, 0.0];
+                    let j: [Jet<8>; 8] = std::array::from_fn(|i| Jet::<8>::variable(v0[i], i));
+                    let vj = volume_density(j[0], j[1], [j[2], j[3], j[4]], [j[5], j[6], j[7]]);
+                    let hv = SMatrix::<f64, 8, 8>::from_fn(|i, k| vj.h[i][k]) * (pressure * w);
+                    for (hk, kk) in hs.iter().zip(ks.iter_mut()) {
+                        let (gc, gs) = perturbation_maps(hk.n as f64, &b);
+                        let (yc, ys) = volume_maps(&gc, &gs, &b);
+                        let pi = std::f64::consts::PI;
+                        if hk.n == 0 {
+                            *kk += yc.transpose() * hv * yc * (2.0 * pi);
+                        } else {
+                            *kk += (yc.transpose() * hv * yc + ys.transpose() * hv * ys) * pi;
+                        }
                     }
                 }
             }
@@ -338,6 +392,30 @@ fn perturbation_maps(
         }
     }
     (gc, gs)
+}
+
+/// The perturbation of (y1, y2, g_xi, g_t) (8 x 12, C and S parts) from that of g.
+fn volume_maps(
+    gc: &SMatrix<f64, 15, NL>,
+    gs: &SMatrix<f64, 15, NL>,
+    b: &crate::hermite::HermiteBasis,
+) -> (SMatrix<f64, 8, NL>, SMatrix<f64, 8, NL>) {
+    let mut yc = SMatrix::<f64, 8, NL>::zeros();
+    let mut ys = SMatrix::<f64, 8, NL>::zeros();
+    for end in 0..2 {
+        for d in 0..2 {
+            let fun = 2 * end + d;
+            yc[(0, 6 * end + d)] += b.n[fun]; // y1 = a C
+            ys[(1, 6 * end + 2 + d)] += b.n[fun]; // y2 = b S
+        }
+    }
+    for row in 0..6 {
+        for col in 0..NL {
+            yc[(2 + row, col)] = gc[(row, col)];
+            ys[(2 + row, col)] = gs[(row, col)];
+        }
+    }
+    (yc, ys)
 }
 
 /// Adds element `e`'s local K into the harmonic's stream through its dof images.

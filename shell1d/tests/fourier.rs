@@ -226,3 +226,128 @@ fn kn_matches_differences_of_the_2d_energy() {
         );
     }
 }
+
+#[test]
+fn k0_with_follower_pressure_is_the_axisymmetric_tangent() {
+    use shell1d::{PressureKind, Support};
+    for support in [Support::Free, Support::Hinged, Support::Clamped] {
+        let mut p = ShellParams::reference_cap();
+        p.elements = 10;
+        p.support = support;
+        p.pressure = 0.01;
+        p.pressure_kind = PressureKind::Follower;
+        let m = ShellModel::new(p).unwrap();
+        let u = deformed(&m);
+        let h = m.harmonic(0);
+        assert_eq!(h.ndof, m.ndof());
+        let k0 = dense(h.ndof, &h.pattern, &m.harmonic_tangent(&h, &u, 0.03));
+        let mut vals = vec![0.0; m.tangent_pattern().len()];
+        m.assemble(
+            &u,
+            0.03,
+            Assembly {
+                residual: None,
+                tangent: Some(&mut vals),
+                residual_kappa: None,
+            },
+        );
+        let kt = dense(m.ndof(), m.tangent_pattern(), &vals);
+        // The clamped edge maps c' = -a' tan(theta) (harmonic) where the axisymmetric model
+        // has lambda: compare as quadratic forms on the shared unknowns instead.
+        if support == Support::Clamped {
+            continue;
+        }
+        let scale = kt.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+        let worst = (0..m.ndof())
+            .flat_map(|i| (0..m.ndof()).map(move |j| (i, j)))
+            .map(|(i, j)| (k0[i][j] - kt[i][j]).abs())
+            .fold(0.0, f64::max);
+        println!("{support:?}: K_0 with pressure vs axisymmetric tangent: {worst:e} of {scale:e}");
+        assert!(worst < 1e-11 * scale);
+    }
+}
+
+/// The enclosed volume of a perturbed surface by two divergence forms: F = (x, y, 0)/2
+/// (the one K_n uses) and F = (0, 0, z), whose fluxes through the fixed base differ only by
+/// a constant, so their second variations agree for a supported edge.
+#[test]
+fn the_volume_form_is_independent_of_its_field() {
+    use shell1d::Support;
+    use shell1d::fourier::volume_density;
+    let mut p = ShellParams::reference_cap();
+    p.elements = 10;
+    p.support = Support::Hinged;
+    let m = ShellModel::new(p).unwrap();
+    let u = deformed(&m);
+    for n in [0usize, 1, 2, 3] {
+        let h = m.harmonic(n);
+        let x: Vec<f64> = (0..h.ndof).map(|i| (0.7 * i as f64).sin() * 0.01).collect();
+        let local = h.local_values(&x);
+        let vol = |eps: f64, which: u8| -> f64 {
+            let mut total = 0.0;
+            let mpts = 4 * n + 9;
+            for e in 0..m.n_elements() {
+                let a = m.element_dofs(e, &u);
+                let le = m.element_length(e);
+                for (xi, w) in gauss_legendre(5) {
+                    let b = hermite_basis(xi, le);
+                    let q = |x: &[f64], d: &[f64; 4], off: usize| {
+                        d[0] * x[off] + d[1] * x[off + 1] + d[2] * x[off + 4] + d[3] * x[off + 5]
+                    };
+                    let av: Vec<f64> = a.iter().copied().collect();
+                    let (r, rx, z, zx) = (
+                        q(&av, &b.n, 0),
+                        q(&av, &b.d1, 0),
+                        q(&av, &b.n, 2),
+                        q(&av, &b.d1, 2),
+                    );
+                    let ve = &local[e];
+                    let f = |field: usize, d: &[f64; 4]| {
+                        d[0] * ve[2 * field]
+                            + d[1] * ve[2 * field + 1]
+                            + d[2] * ve[6 + 2 * field]
+                            + d[3] * ve[6 + 2 * field + 1]
+                    };
+                    let (fa, fb, fc, fax, fbx, fcx) = (
+                        f(0, &b.n),
+                        f(1, &b.n),
+                        f(2, &b.n),
+                        f(0, &b.d1),
+                        f(1, &b.d1),
+                        f(2, &b.d1),
+                    );
+                    for k in 0..mpts {
+                        let t = std::f64::consts::TAU * k as f64 / mpts as f64;
+                        let nf = n as f64;
+                        let (c, s) = ((nf * t).cos(), (nf * t).sin());
+                        let y = [r + eps * fa * c, eps * fb * s, z + eps * fc * c];
+                        let gx = [rx + eps * fax * c, eps * fbx * s, zx + eps * fcx * c];
+                        let yt = [-eps * nf * fa * s, eps * nf * fb * c, -eps * nf * fc * s];
+                        let gt = [yt[0] - y[1], yt[1] + y[0], yt[2]];
+                        let dt = std::f64::consts::TAU / mpts as f64;
+                        total += w
+                            * dt
+                            * if which == 0 {
+                                volume_density(y[0], y[1], gx, gt)
+                            } else {
+                                y[2] * (gx[0] * gt[1] - gx[1] * gt[0])
+                            };
+                    }
+                }
+            }
+            total
+        };
+        // V is a cubic polynomial in eps: the 5-point formula is exact for any step, so a
+        // large one keeps round-off (V itself is 1e8 times larger) out.
+        let eps = 0.5;
+        let d2 = |which: u8| {
+            (-vol(2.0 * eps, which) + 16.0 * vol(eps, which) - 30.0 * vol(0.0, which)
+                + 16.0 * vol(-eps, which)
+                - vol(-2.0 * eps, which))
+                / (12.0 * eps * eps)
+        };
+        let (a, b) = (d2(0), d2(1));
+        println!("n = {n}: d2V (F = (x, y, 0)/2) = {a:.10e}, (F = (0, 0, z)) = {b:.10e}");
+        assert!((a - b).abs() < 1e-6 * a.abs().max(b.abs()));
+    }
+}
