@@ -51,6 +51,25 @@ fn bench_kappa_c(c: &mut Criterion) {
     }
 }
 
+fn bench_symmetry_check(c: &mut Criterion) {
+    // The harmonic check n = 2..16 up to the fold, on top of the path to the fold (the
+    // issue's target: at most 3 times a plain run).
+    let p = ShellParams::reference_cap();
+    c.bench_function("kappa_c_with_modes/full", |b| {
+        b.iter(|| {
+            let mut s = default_settings(&p);
+            s.stop_at_first_fold = true;
+            let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
+            black_box(snapcap::stability::first_bifurcation(
+                &run.problem,
+                &run.path,
+                16,
+                &s,
+            ))
+        })
+    });
+}
+
 fn bench_parts(c: &mut Criterion) {
     let m = ShellModel::new(ShellParams::reference_cap()).unwrap();
     let u = m.reference_state();
@@ -89,5 +108,5 @@ fn bench_parts(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_kappa_c, bench_parts);
+criterion_group!(benches, bench_kappa_c, bench_symmetry_check, bench_parts);
 criterion_main!(benches);

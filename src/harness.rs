@@ -97,6 +97,13 @@ pub fn run_shell_case(case: &Case, opt: RunOptions) -> Result<Value, String> {
     if !opt.error_estimates {
         r.kappa_c_error = None;
     }
+    r.bifurcation = crate::stability::first_bifurcation(
+        &run.problem,
+        &run.path,
+        crate::stability::DEFAULT_MODES,
+        &settings,
+    );
+    r.modes_checked = crate::stability::DEFAULT_MODES;
     let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
     if let Some(n) = note {
         v["shell_modulus"] = json!(n);
