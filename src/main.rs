@@ -170,6 +170,9 @@ struct ShellArgs {
     /// Write VTU files (meridian polyline and revolved surface) and .pvd series here.
     #[arg(long)]
     vtk: Option<PathBuf>,
+    /// Write the first bifurcation's mode on the revolved surface (VTU), if there is one.
+    #[arg(long)]
+    mode: Option<PathBuf>,
     /// Check the harmonics n = 2..=MODES for symmetry breaking up to the fold (0: off).
     #[arg(long, default_value_t = snapcap::stability::DEFAULT_MODES)]
     modes: usize,
@@ -326,6 +329,29 @@ fn shell(args: ShellArgs) -> ExitCode {
         result.bifurcation =
             snapcap::stability::first_bifurcation(&run.problem, &run.path, args.modes, &settings);
         result.modes_checked = args.modes;
+    }
+    if let (Some(file), Some(b)) = (&args.mode, &result.bifurcation) {
+        let written = snapcap::stability::bifurcation_mode(&run.problem, b)
+            .ok_or_else(|| "the mode's inverse iteration failed".to_string())
+            .and_then(|local| {
+                let kappa = if params.parameter == shell1d::LoadParameter::Kappa {
+                    b.value
+                } else {
+                    0.0
+                };
+                snapcap::shell_vtk::write_mode(
+                    file,
+                    &run.problem.model,
+                    &b.state,
+                    kappa,
+                    b.n,
+                    &local,
+                )
+            });
+        if let Err(e) = written {
+            eprintln!("error: writing the mode to {}: {e}", file.display());
+            return ExitCode::from(3);
+        }
     }
     if let Some(p) = &args.path
         && let Err(e) = write_path_csv(&run, p)

@@ -148,3 +148,81 @@ pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
     solid2d::vtk::write_pvd(&dir.join("shell_meridian.pvd"), &mer).map_err(|e| e.to_string())?;
     solid2d::vtk::write_pvd(&dir.join("shell_surface.pvd"), &sur).map_err(|e| e.to_string())
 }
+
+/// The bifurcation mode of harmonic `n` on the revolved surface of the state `u`: point
+/// data `mode` (the displacement a cos(nt) e_r + b sin(nt) e_t + c cos(nt) e_z, scaled to
+/// a largest magnitude of 1) next to the state's own fields.
+pub fn write_mode(
+    path: &Path,
+    m: &ShellModel,
+    u: &[f64],
+    kappa: f64,
+    n: usize,
+    local: &[Vec<f64>],
+) -> Result<(), String> {
+    let f = m.field_samples(u, kappa, PER_ELEMENT);
+    let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
+    let np = f.len();
+    // The mode's (a, b, c) at the same samples as field_samples (8 per element).
+    let mut abc = Vec::with_capacity(np);
+    for (e, ve) in local.iter().enumerate() {
+        let le = m.element_length(e);
+        let start = if e == 0 { 0 } else { 1 };
+        for k in start..=PER_ELEMENT {
+            let b = shell1d::hermite::hermite_basis(k as f64 / PER_ELEMENT as f64, le);
+            let fv = |field: usize| {
+                b.n[0] * ve[2 * field]
+                    + b.n[1] * ve[2 * field + 1]
+                    + b.n[2] * ve[6 + 2 * field]
+                    + b.n[3] * ve[6 + 2 * field + 1]
+            };
+            abc.push([fv(0), fv(1), fv(2)]);
+        }
+    }
+    let mut points = Vec::with_capacity(3 * np * AZIMUTH);
+    let mut mode = Vec::with_capacity(3 * np * AZIMUTH);
+    for j in 0..AZIMUTH {
+        let t = std::f64::consts::TAU * j as f64 / AZIMUTH as f64;
+        let (c, s) = ((n as f64 * t).cos(), (n as f64 * t).sin());
+        for (sp, v) in f.iter().zip(&abc) {
+            points.extend([sp.point.r * t.cos(), sp.point.r * t.sin(), sp.point.z]);
+            let (dr, dt, dz) = (v[0] * c, v[1] * s, v[2] * c);
+            mode.extend([dr * t.cos() - dt * t.sin(), dr * t.sin() + dt * t.cos(), dz]);
+        }
+    }
+    let peak = mode
+        .chunks(3)
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    mode.iter_mut().for_each(|v| *v /= peak);
+    let id = |i: usize, j: usize| ((j % AZIMUTH) * np + i) as u64;
+    let mut conn = Vec::new();
+    for j in 0..AZIMUTH {
+        for i in 0..np - 1 {
+            conn.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let nc = AZIMUTH * (np - 1);
+    let mut data = point_data(&f, &reference, m.params.h, AZIMUTH);
+    data.push(Attribute::DataArray(DataArray {
+        name: "mode".into(),
+        elem: ElementType::Vectors,
+        data: IOBuffer::F64(mode),
+    }));
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(points),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: conn,
+                offsets: (1..=nc as u64).map(|k| 4 * k).collect(),
+            },
+            types: vec![CellType::Quad; nc],
+        },
+        data: Attributes {
+            point: data,
+            cell: vec![],
+        },
+    };
+    write(path, piece)
+}

@@ -23,6 +23,9 @@ pub struct Bifurcation {
     pub n: usize,
     /// Whether it comes before the first fold (then the axisymmetric kappa_c is not the snap).
     pub before_fold: bool,
+    /// The axisymmetric state at the bifurcation (first unstable bisection point).
+    #[serde(skip)]
+    pub state: Vec<f64>,
 }
 
 /// K_n factors for n = 2..=n_max.
@@ -98,6 +101,7 @@ pub fn first_bifurcation(
                 value: 0.0,
                 n,
                 before_fold: true,
+                state: q.u.clone(),
             });
         }
         // Bisection on the inertia between the last stable point and this one.
@@ -105,6 +109,7 @@ pub fn first_bifurcation(
         let (mut lo, mut hi) = (0.0, 1.0);
         let mut n_found = n;
         let mut value = b.lambda;
+        let mut state = b.u.clone();
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
             let Some((u, l)) = point_between(problem, a, b, mid, settings) else {
@@ -115,6 +120,7 @@ pub fn first_bifurcation(
                     hi = mid;
                     n_found = k;
                     value = l;
+                    state = u;
                 }
                 None => lo = mid,
             }
@@ -127,7 +133,37 @@ pub fn first_bifurcation(
             value,
             n: n_found,
             before_fold: fold.is_none_or(|k| value < k),
+            state,
         });
     }
     None
+}
+
+/// The bifurcation mode: the eigenvector of K_n's smallest eigenvalue at the bifurcation
+/// state (inverse iteration in unit-free unknowns), as local element values
+/// (a, a', b, b', c, c' at both ends) per element.
+pub fn bifurcation_mode(problem: &ShellProblem, b: &Bifurcation) -> Option<Vec<Vec<f64>>> {
+    let m = &problem.model;
+    let h = m.harmonic(b.n);
+    let follower = m.loads.pressure_kind == shell1d::PressureKind::Follower;
+    let (kappa, pressure) = match m.params.parameter {
+        shell1d::LoadParameter::Pressure => (0.0, if follower { b.value } else { 0.0 }),
+        _ => (b.value, if follower { m.loads.pressure } else { 0.0 }),
+    };
+    let vals = m
+        .harmonic_tangents_with(std::slice::from_ref(&h), &b.state, kappa, pressure)
+        .pop()?;
+    let mut f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
+    f.load(&vals);
+    f.factor().ok()?;
+    let mut x: Vec<f64> = (0..h.ndof).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
+    for _ in 0..30 {
+        f.solve_in_place(&mut x);
+        let nrm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(nrm.is_finite() && nrm > 0.0) {
+            return None;
+        }
+        x.iter_mut().for_each(|v| *v /= nrm);
+    }
+    Some(h.local_values(&x))
 }

@@ -109,3 +109,74 @@ fn deep_caps_break_symmetry_before_the_fold_with_more_waves_when_deeper() {
         "deeper caps wrinkle with more waves: {found:?}"
     );
 }
+
+#[test]
+fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
+    use vtkio::model::{Attribute, DataSet};
+    let p = cap(0.25, 0.8, 48);
+    let mut s = default_settings(&p);
+    s.stop_at_first_fold = true;
+    let run = run_shell(p, &s, &mut |_| {}).unwrap();
+    let b = first_bifurcation(&run.problem, &run.path, 16, &s).unwrap();
+    let local = snapcap::stability::bifurcation_mode(&run.problem, &b).unwrap();
+    // Rayleigh quotient of the mode at the bifurcation state, against K_n's diagonal scale:
+    // the state is the first unstable bisection point, 1e-10 of a step past the crossing.
+    let m = &run.problem.model;
+    let h = m.harmonic(b.n);
+    let vals = m.harmonic_tangent(&h, &b.state, b.value);
+    let diag = h
+        .pattern
+        .iter()
+        .zip(&vals)
+        .filter(|((i, j), _)| i == j)
+        .map(|(_, v)| v.abs())
+        .fold(0.0, f64::max);
+    // Rebuild the unknowns' vector from the element values (first element's dofs and the
+    // B-end of every element cover every unknown) by least squares through local_values.
+    let n = h.ndof;
+    let probe: Vec<Vec<Vec<f64>>> = (0..n)
+        .map(|i| {
+            h.local_values(
+                &(0..n)
+                    .map(|j| if i == j { 1.0 } else { 0.0 })
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    let mut x = vec![0.0; n];
+    for i in 0..n {
+        // Take the first local slot where unknown i appears with coefficient 1.
+        'found: for (e, loc) in probe[i].iter().enumerate() {
+            for (k, &c) in loc.iter().enumerate() {
+                if c == 1.0 {
+                    x[i] = local[e][k];
+                    break 'found;
+                }
+            }
+        }
+    }
+    let mut kx = vec![0.0; n];
+    snapcap::linalg::stream_matvec(&h.pattern, &vals, &x, &mut kx);
+    let rq: f64 =
+        x.iter().zip(&kx).map(|(a, b)| a * b).sum::<f64>() / x.iter().map(|a| a * a).sum::<f64>();
+    println!(
+        "n = {}: Rayleigh quotient {rq:e} against the diagonal scale {diag:e}",
+        b.n
+    );
+    assert!(rq.abs() < 1e-6 * diag);
+    let file = std::env::temp_dir().join(format!("snapcap-mode-{}.vtu", std::process::id()));
+    snapcap::shell_vtk::write_mode(&file, m, &b.state, b.value, b.n, &local).unwrap();
+    let vtk = vtkio::Vtk::import(&file).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!()
+    };
+    let piece = pieces[0].load_piece_data(None).unwrap();
+    assert!(
+        piece
+            .data
+            .point
+            .iter()
+            .any(|a| matches!(a, Attribute::DataArray(d) if d.name == "mode"))
+    );
+    let _ = std::fs::remove_file(&file);
+}
