@@ -354,7 +354,7 @@ fn shell(args: ShellArgs) -> ExitCode {
         }
     }
     if let Some(p) = &args.path
-        && let Err(e) = write_path_csv(&run, p)
+        && let Err(e) = snapcap::report::write_path_csv_with_modes(&run, p, args.modes)
     {
         eprintln!("error: writing {}: {e}", p.display());
         return ExitCode::from(2);

@@ -131,52 +131,82 @@ impl ShellResult {
     }
 }
 
-/// One row of the path CSV.
-#[derive(Serialize)]
-struct PathRow {
-    s: f64,
-    kappa: f64,
-    #[serde(rename = "kappa_R")]
-    kappa_r: f64,
-    dbeta_out: f64,
-    dbeta_in: Option<f64>,
-    apex_deflection: f64,
-    membrane_energy: f64,
-    bending_energy: f64,
-    stable: bool,
-    negative_pivots: usize,
-    fold: bool,
+/// Writes the path as CSV: arclength, kappa (1/mm), kappa R, dbeta_out, dbeta_in (rad),
+/// apex deflection (mm), energies (N mm), stability (no negative pivot), fold flag, and with
+/// `modes` >= 2 the lowest eigenvalue of K_n per harmonic n = 2..=modes (`lambda_n2`, ...;
+/// unit-free, its sign and zero crossing matter).
+pub fn write_path_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Result<()> {
+    write_path_csv_with_modes(run, path, 0)
 }
 
-/// Writes the path as CSV: arclength, kappa (1/mm), kappa R, dbeta_out, dbeta_in (rad),
-/// apex deflection (mm), energies (N mm), stability (no negative pivot), fold flag.
-pub fn write_path_csv(run: &ShellRun, path: &std::path::Path) -> anyhow::Result<()> {
+/// As [`write_path_csv`], with the harmonics' lowest eigenvalues up to `modes`.
+pub fn write_path_csv_with_modes(
+    run: &ShellRun,
+    path: &std::path::Path,
+    modes: usize,
+) -> anyhow::Result<()> {
     let m = &run.problem.model;
-    let mut w = csv::Writer::from_path(path)?;
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_path(path)?;
+    let mut header: Vec<String> = [
+        "s",
+        "kappa",
+        "kappa_R",
+        "dbeta_out",
+        "dbeta_in",
+        "apex_deflection",
+        "membrane_energy",
+        "bending_energy",
+        "stable",
+        "negative_pivots",
+        "fold",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    if modes >= 2 {
+        header.extend((2..=modes).map(|n| format!("lambda_n{n}")));
+    }
+    w.write_record(&header)?;
+    let mut check = (modes >= 2).then(|| crate::stability::HarmonicCheck::new(&run.problem, modes));
     for q in &run.path.points {
         let o = m.observe(&q.u);
+        let kappa = if m.params.parameter == shell1d::LoadParameter::Kappa {
+            q.lambda
+        } else {
+            0.0
+        };
         let e = m.assemble(
             &q.u,
-            q.lambda,
+            kappa,
             shell1d::Assembly {
                 residual: None,
                 tangent: None,
                 residual_kappa: None,
             },
         );
-        w.serialize(PathRow {
-            s: q.s,
-            kappa: q.lambda,
-            kappa_r: q.lambda * m.params.radius,
-            dbeta_out: o.dbeta_out,
-            dbeta_in: o.dbeta_in,
-            apex_deflection: o.apex_deflection,
-            membrane_energy: e.membrane,
-            bending_energy: e.bending,
-            stable: q.negative_pivots == 0,
-            negative_pivots: q.negative_pivots,
-            fold: q.is_fold,
-        })?;
+        let mut row = vec![
+            q.s.to_string(),
+            q.lambda.to_string(),
+            (q.lambda * m.params.radius).to_string(),
+            o.dbeta_out.to_string(),
+            o.dbeta_in.map(|v| v.to_string()).unwrap_or_default(),
+            o.apex_deflection.to_string(),
+            e.membrane.to_string(),
+            e.bending.to_string(),
+            (q.negative_pivots == 0).to_string(),
+            q.negative_pivots.to_string(),
+            q.is_fold.to_string(),
+        ];
+        if let Some(c) = check.as_mut() {
+            row.extend(
+                crate::stability::lowest_eigenvalues(&run.problem, c, &q.u, q.lambda)
+                    .iter()
+                    .map(|v| v.to_string()),
+            );
+        }
+        w.write_record(&row)?;
     }
     w.flush()?;
     Ok(())

@@ -30,7 +30,7 @@ pub struct Bifurcation {
 
 /// K_n factors for n = 2..=n_max.
 pub struct HarmonicCheck {
-    harmonics: Vec<Harmonic>,
+    pub harmonics: Vec<Harmonic>,
     factors: Vec<SkylineLdlt>,
 }
 
@@ -166,4 +166,45 @@ pub fn bifurcation_mode(problem: &ShellProblem, b: &Bifurcation) -> Option<Vec<V
         x.iter_mut().for_each(|v| *v /= nrm);
     }
     Some(h.local_values(&x))
+}
+
+/// The lowest eigenvalue (signed, by inverse iteration and its Rayleigh quotient, in the
+/// harmonic's raw unknowns) of K_n for n = 2..=n_max at a path state; NaN where K_n is
+/// singular. Its sign and zero crossings are what matter (the scale depends on the units).
+pub fn lowest_eigenvalues(
+    problem: &ShellProblem,
+    check: &mut HarmonicCheck,
+    u: &[f64],
+    lambda: f64,
+) -> Vec<f64> {
+    let m = &problem.model;
+    let follower = m.loads.pressure_kind == shell1d::PressureKind::Follower;
+    let (kappa, pressure) = match m.params.parameter {
+        shell1d::LoadParameter::Pressure => (0.0, if follower { lambda } else { 0.0 }),
+        _ => (lambda, if follower { m.loads.pressure } else { 0.0 }),
+    };
+    let vals = m.harmonic_tangents_with(&check.harmonics, u, kappa, pressure);
+    let mut out = Vec::with_capacity(vals.len());
+    for ((h, f), v) in check
+        .harmonics
+        .iter()
+        .zip(check.factors.iter_mut())
+        .zip(&vals)
+    {
+        f.load(v);
+        if f.factor().is_err() {
+            out.push(f64::NAN);
+            continue;
+        }
+        let mut x: Vec<f64> = (0..h.ndof).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
+        for _ in 0..20 {
+            f.solve_in_place(&mut x);
+            let nrm = x.iter().map(|a| a * a).sum::<f64>().sqrt();
+            x.iter_mut().for_each(|a| *a /= nrm);
+        }
+        let mut kx = vec![0.0; h.ndof];
+        crate::linalg::stream_matvec(&h.pattern, v, &x, &mut kx);
+        out.push(x.iter().zip(&kx).map(|(a, b)| a * b).sum::<f64>());
+    }
+    out
 }

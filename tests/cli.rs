@@ -152,13 +152,23 @@ fn json_contract_and_outputs() {
     assert!(v["kappa_c_over_full"].as_f64().unwrap() < 1.0);
     let csv = std::fs::read_to_string(&path).unwrap();
     let header = csv.lines().next().unwrap();
-    assert_eq!(
-        header,
-        "s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold"
+    assert!(
+        header.starts_with("s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold,lambda_n2,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",lambda_n16"), "{header}");
+    // The harmonics' lowest eigenvalues are positive on this stable, axisymmetric path start.
+    let second = csv.lines().nth(1).unwrap();
+    assert!(
+        second
+            .split(',')
+            .skip(11)
+            .all(|v| v.parse::<f64>().unwrap() > 0.0),
+        "{second}"
     );
     assert!(csv.lines().count() > 10);
     assert!(
-        csv.lines().any(|l| l.ends_with(",true")),
+        csv.lines().any(|l| l.split(',').nth(10) == Some("true")),
         "the fold is marked in the path"
     );
     let prof = std::fs::read_to_string(&profile).unwrap();
