@@ -19,6 +19,22 @@ pub enum CaseError {
     Invalid { field: String, message: String },
 }
 
+/// Checks that a string key takes one of its allowed values, naming them otherwise.
+fn one_of(field: &str, value: &str, allowed: &[&str]) -> Result<(), CaseError> {
+    if allowed.contains(&value) {
+        return Ok(());
+    }
+    let quoted: Vec<String> = allowed.iter().map(|a| format!("\"{a}\"")).collect();
+    let list = match quoted.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => quoted.join(""),
+    };
+    Err(invalid(
+        field,
+        format!("\"{value}\" is not allowed: use {list}"),
+    ))
+}
+
 fn invalid(field: &str, message: impl Into<String>) -> CaseError {
     CaseError::Invalid {
         field: field.into(),
@@ -401,15 +417,11 @@ impl Case {
                 "psi and factor must be non-empty and of equal length",
             ));
         }
-        match self.stimulus.kind.as_str() {
-            "gradient" | "bilayer" => {}
-            other => {
-                return Err(invalid(
-                    "stimulus.kind",
-                    format!("\"{other}\" is not allowed: use \"gradient\" or \"bilayer\""),
-                ));
-            }
-        }
+        one_of(
+            "stimulus.kind",
+            &self.stimulus.kind,
+            &["gradient", "bilayer"],
+        )?;
         if let Some(f) = self.stimulus.outer_fraction
             && !(f > 0.0 && f < 1.0)
         {
@@ -426,24 +438,12 @@ impl Case {
                 pos(field, v, "MPa")?;
             }
         }
-        match self.solid.mesher.as_str() {
-            "builtin" | "gmsh" => {}
-            other => {
-                return Err(invalid(
-                    "solid.mesher",
-                    format!("\"{other}\" is not allowed: use \"builtin\" or \"gmsh\""),
-                ));
-            }
-        }
-        match self.solid.gmsh_elements.as_str() {
-            "quad9" | "quad8" | "tri6" => {}
-            other => {
-                return Err(invalid(
-                    "solid.gmsh_elements",
-                    format!("\"{other}\" is not allowed: use \"quad9\", \"quad8\" or \"tri6\""),
-                ));
-            }
-        }
+        one_of("solid.mesher", &self.solid.mesher, &["builtin", "gmsh"])?;
+        one_of(
+            "solid.gmsh_elements",
+            &self.solid.gmsh_elements,
+            &["quad9", "quad8", "tri6"],
+        )?;
         if let Some(n) = self.solid.n_thick
             && !(1..=64).contains(&n)
         {
@@ -466,35 +466,21 @@ impl Case {
                 format!("{} is out of range: allowed 0..=100", self.solid.grading),
             ));
         }
-        match self.load.parameter.as_str() {
-            "kappa" | "pressure" | "edge_moment" => {}
-            other => {
-                return Err(invalid(
-                    "load.parameter",
-                    format!(
-                        "\"{other}\" is not allowed: use \"kappa\", \"pressure\" or \"edge_moment\""
-                    ),
-                ));
-            }
-        }
-        match self.load.pressure_kind.as_str() {
-            "follower" | "dead" => {}
-            other => {
-                return Err(invalid(
-                    "load.pressure_kind",
-                    format!("\"{other}\" is not allowed: use \"follower\" or \"dead\""),
-                ));
-            }
-        }
-        match self.edge.support.as_str() {
-            "free" | "hinged" | "clamped" => {}
-            other => {
-                return Err(invalid(
-                    "edge.support",
-                    format!("\"{other}\" is not allowed: use \"free\", \"hinged\" or \"clamped\""),
-                ));
-            }
-        }
+        one_of(
+            "load.parameter",
+            &self.load.parameter,
+            &["kappa", "pressure", "edge_moment"],
+        )?;
+        one_of(
+            "load.pressure_kind",
+            &self.load.pressure_kind,
+            &["follower", "dead"],
+        )?;
+        one_of(
+            "edge.support",
+            &self.edge.support,
+            &["free", "hinged", "clamped"],
+        )?;
         if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
             return Err(invalid(
                 "path.kappa_max_R",
