@@ -92,6 +92,9 @@ pub struct Harmonic {
     pub pattern: Vec<(usize, usize)>,
     /// Per element: the 12 local dofs' images and the element's stream offset.
     maps: Vec<([Image; NL], usize)>,
+    /// Per element: (local p, local q, stream index, coefficient) of every local pair that
+    /// lands in the lower triangle, computed once with the pattern.
+    scatter: Vec<Vec<(usize, usize, usize, f64)>>,
 }
 
 /// Per-node perturbation unknowns (a, a', b, b', c, c') images for harmonic n.
@@ -202,6 +205,7 @@ impl ShellModel {
             .collect();
         let mut pattern = Vec::new();
         let mut maps = Vec::new();
+        let mut scatter = Vec::new();
         for e in 0..nn - 1 {
             let mut img = [None; NL];
             img[..6].copy_from_slice(&nodes[e]);
@@ -220,6 +224,32 @@ impl ShellModel {
                     }
                 }
             }
+            let mut table = Vec::new();
+            let pos = |gi: usize, gj: usize| -> usize {
+                // Row-major lower triangle of the element block, as pushed above.
+                let mut p = 0;
+                for &x in &globals {
+                    for &y in &globals {
+                        if x >= y {
+                            if x == gi && y == gj {
+                                return p;
+                            }
+                            p += 1;
+                        }
+                    }
+                }
+                unreachable!("a pair of the element's own unknowns")
+            };
+            for (lp, ip) in img.iter().enumerate() {
+                let Some((gi, ci)) = ip else { continue };
+                for (lq, iq) in img.iter().enumerate() {
+                    let Some((gj, cj)) = iq else { continue };
+                    if gi >= gj {
+                        table.push((lp, lq, off + pos(*gi, *gj), ci * cj));
+                    }
+                }
+            }
+            scatter.push(table);
             maps.push((img, off));
         }
         Harmonic {
@@ -227,6 +257,7 @@ impl ShellModel {
             ndof: count,
             pattern,
             maps,
+            scatter,
         }
     }
 
@@ -420,37 +451,7 @@ fn volume_maps(
 
 /// Adds element `e`'s local K into the harmonic's stream through its dof images.
 fn scatter(h: &Harmonic, e: usize, k: &SMatrix<f64, NL, NL>, vals: &mut [f64]) {
-    // Scatter through the dof images.
-    let (img, off) = &h.maps[e];
-    let mut globals: Vec<usize> = img.iter().flatten().map(|x| x.0).collect();
-    globals.sort_unstable();
-    globals.dedup();
-    let pos = |gi: usize, gj: usize| -> usize {
-        let (i, j) = (
-            globals.iter().position(|&x| x == gi).unwrap(),
-            globals.iter().position(|&x| x == gj).unwrap(),
-        );
-        // Row-major lower triangle of the element block, as pushed in `harmonic`.
-        let mut p = 0;
-        for (ii, &x) in globals.iter().enumerate() {
-            for (jj, &y) in globals.iter().enumerate() {
-                if x >= y {
-                    if ii == i && jj == j {
-                        return p;
-                    }
-                    p += 1;
-                }
-            }
-        }
-        unreachable!()
-    };
-    for (p_, ip) in img.iter().enumerate() {
-        let Some((gi, ci)) = ip else { continue };
-        for (q_, iq) in img.iter().enumerate() {
-            let Some((gj, cj)) = iq else { continue };
-            if gi >= gj {
-                vals[off + pos(*gi, *gj)] += ci * cj * k[(p_, q_)];
-            }
-        }
+    for &(p, q, at, c) in &h.scatter[e] {
+        vals[at] += c * k[(p, q)];
     }
 }
