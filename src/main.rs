@@ -271,6 +271,12 @@ impl CaseArgs {
     }
 }
 
+/// Reports bad input (exit status 2, DESIGN.md).
+fn bad_input(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
+}
+
 fn spinner(show: bool) -> ProgressBar {
     if !show || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -285,10 +291,7 @@ fn spinner(show: bool) -> ProgressBar {
 fn shell(args: ShellArgs) -> ExitCode {
     let case = match args.case.load() {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     let params = case.shell_params();
     let mut settings = default_settings(&params);
@@ -308,10 +311,7 @@ fn shell(args: ShellArgs) -> ExitCode {
         pb.tick();
     }) {
         Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     pb.finish_and_clear();
     let kappa_full = if params.config == shell1d::Config::Full {
@@ -609,10 +609,7 @@ fn demo(out: PathBuf) -> ExitCode {
 fn solid(args: SolidArgs) -> ExitCode {
     let mut case = match args.case.load() {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     if let Some(v) = args.n_thick {
         case.solid.n_thick = Some(v);
@@ -640,10 +637,7 @@ fn solid(args: SolidArgs) -> ExitCode {
     let k_per = params.kappa_per_parameter();
     let cap = match snapcap::solid::build_cap(&case, &params) {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     let run = snapcap::solid::run_solid_cap(cap, &settings, &mut |q| {
         pb.set_message(format!(
@@ -720,10 +714,7 @@ fn solid(args: SolidArgs) -> ExitCode {
 fn compare(args: CaseArgs, json: bool) -> ExitCode {
     let case = match args.load() {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     let pb = spinner(true);
     pb.set_message("compare: shell and solid, with refinement pairs");
@@ -826,10 +817,7 @@ fn sweep_cmd(
 ) -> ExitCode {
     let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     let shard = match shard.map(|s| {
         let (i, n) = s.split_once('/').ok_or(())?;
@@ -881,10 +869,7 @@ fn sweep_cmd(
 fn merge_cmd(sweep: &std::path::Path, out: &std::path::Path, inputs: &[PathBuf]) -> ExitCode {
     let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
     match snapcap::sweep::merge(&spec, &paths, out) {
@@ -921,10 +906,7 @@ fn report_cmd(results: &std::path::Path, out: &std::path::Path) -> ExitCode {
     }
     let r = match snapcap::sweep::read_results(results) {
         Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     for (l, e) in &r.bad_lines {
         eprintln!(
@@ -962,10 +944,7 @@ fn optimize_cmd(
 ) -> ExitCode {
     let mut case = match args.load() {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return bad_input(e),
     };
     if model != "shell" && model != "solid" {
         eprintln!("error: --model \"{model}\" is not allowed: use shell or solid");
