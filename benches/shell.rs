@@ -28,7 +28,7 @@ fn bench_kappa_c(c: &mut Criterion) {
         let t = &run.path.timings;
         eprintln!(
             "{name}: kappa_c = {:.10e}, {} points, {} factorisations, {} rejected steps; assembly {:.2} ms, factorisation {:.2} ms, solves {:.2} ms, fold location {:.2} ms (within), total {:.2} ms",
-            run.snap.as_ref().unwrap().kappa_c,
+            run.snap.as_ref().unwrap().value,
             run.path.points.len(),
             run.path.factorisations,
             run.path.rejected_steps,
@@ -47,7 +47,7 @@ fn bench_kappa_c(c: &mut Criterion) {
                         .unwrap()
                         .snap
                         .unwrap()
-                        .kappa_c,
+                        .value,
                 )
             })
         });
@@ -67,19 +67,19 @@ fn bench_symmetry_check(c: &mut Criterion) {
         .map_or(run.path.points.len(), |f| f.after + 1);
     eprintln!("symmetry check: {fold} path points up to the fold");
     let q = &run.path.points[fold / 2];
-    let mut check = snapcap::stability::HarmonicCheck::new(&run.problem, 16);
+    let mut check = snapcap::stability::HarmonicCheck::new(&run.model, 16);
     c.bench_function("harmonics/assemble_n2..16", |b| {
         b.iter(|| {
-            black_box(run.problem.model.harmonic_tangents_with(
+            black_box(run.model.model.harmonic_tangents_with(
                 &check.harmonics,
                 &q.u,
                 q.lambda,
-                &run.problem.model.loads,
+                &run.model.model.loads,
             ))
         })
     });
     c.bench_function("harmonics/check_one_state", |b| {
-        b.iter(|| black_box(check.unstable(&run.problem, &q.u, q.lambda)))
+        b.iter(|| black_box(check.unstable(&run.model, &q.u, q.lambda)))
     });
     // What `snapcap shell` does for this cap: the whole path (past the fold, to the end
     // of the inverted branch), without and with the check.
@@ -115,9 +115,9 @@ fn path(
     s.stop_at_first_fold = to_fold;
     let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
     let b = modes
-        .then(|| snapcap::stability::first_bifurcation(&run.problem, &run.path, 16, &s))
+        .then(|| snapcap::stability::first_bifurcation(&run.model, &run.path, 16, &s))
         .flatten();
-    (run.snap.map(|f| f.kappa_c), b)
+    (run.snap.map(|f| f.value), b)
 }
 
 fn bench_parts(c: &mut Criterion) {

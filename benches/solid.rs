@@ -18,8 +18,8 @@ fn bench_kappa_c(c: &mut Criterion) {
     let t = &run.path.timings;
     eprintln!(
         "solid kappa_c = {:.10e}, {} unknowns, {} points, {} factorisations; assembly {:.1} ms, factorisation {:.1} ms, solves {:.1} ms, fold location {:.1} ms (within), total {:.1} ms",
-        run.snap.as_ref().unwrap().kappa_c,
-        run.problem.cap.model.ndof(),
+        run.snap.as_ref().unwrap().value,
+        run.model.cap.model.ndof(),
         run.path.points.len(),
         run.path.factorisations,
         t.assembly * 1e3,
@@ -39,7 +39,7 @@ fn bench_kappa_c(c: &mut Criterion) {
                     .unwrap()
                     .snap
                     .unwrap()
-                    .kappa_c,
+                    .value,
             )
         })
     });

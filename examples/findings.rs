@@ -12,7 +12,7 @@ fn snap(p: ShellParams) -> Option<(f64, f64, f64)> {
     let run = run_shell(p, &s, &mut |_| {}).ok()?;
     run.snap.map(|s| {
         (
-            s.kappa_c,
+            s.value,
             s.observables.dbeta_out,
             s.observables.dbeta_in.unwrap_or(f64::NAN),
         )

@@ -49,8 +49,8 @@ fn main() {
         let mut s = default_settings(&p);
         s.stop_at_first_fold = true;
         let run = run_shell(p, &s, &mut |_| {}).unwrap();
-        let kc = run.snap.as_ref().map(|x| x.kappa_c * radius);
-        match first_bifurcation(&run.problem, &run.path, 16, &s) {
+        let kc = run.snap.as_ref().map(|x| x.value * radius);
+        match first_bifurcation(&run.model, &run.path, 16, &s) {
             Some(b) => println!(
                 "{name}: kappa_c R {kc:?}, bifurcation n = {} at kappa R = {:.6}{}",
                 b.n,

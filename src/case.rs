@@ -1,9 +1,13 @@
-//! Case files: one cap, its active region, materials and discretisation, as TOML
+//! Case files: one cap, its active region, materials, loads and discretisation, as TOML
 //! (DESIGN.md, "Case files"). Every key is optional and defaults to the source paper's
 //! reference cap; unknown keys are errors; every value is validated with the field named.
+//!
+//! A case is typed: the keys with a fixed set of values are enums ([`Choice`]), and a
+//! wrong type or value is reported with its dotted field name (`active.config: "rim" is
+//! not allowed: use "edge", "bulk" or "full"`) and its line. Command-line flags and sweep
+//! axes change a case through one path: dotted-key overrides ([`Case::with_overrides`]).
 
 use serde::{Deserialize, Serialize};
-use shell1d::{Config, ShellParams};
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -19,28 +23,144 @@ pub enum CaseError {
     Invalid { field: String, message: String },
 }
 
-/// Checks that a string key takes one of its allowed values, naming them otherwise.
-fn one_of(field: &str, value: &str, allowed: &[&str]) -> Result<(), CaseError> {
-    if allowed.contains(&value) {
-        return Ok(());
-    }
-    let quoted: Vec<String> = allowed.iter().map(|a| format!("\"{a}\"")).collect();
-    let list = match quoted.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
-        _ => quoted.join(""),
-    };
-    Err(invalid(
-        field,
-        format!("\"{value}\" is not allowed: use {list}"),
-    ))
-}
-
-fn invalid(field: &str, message: impl Into<String>) -> CaseError {
+pub(crate) fn invalid(field: &str, message: impl Into<String>) -> CaseError {
     CaseError::Invalid {
         field: field.into(),
         message: message.into(),
     }
 }
+
+/// A case key whose value is one of a fixed set of names (serialised as the name).
+pub trait Choice: Copy + PartialEq + Sized + 'static {
+    /// The allowed names and their values.
+    const NAMES: &'static [(&'static str, Self)];
+
+    fn name(self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, v)| *v == self)
+            .map(|(n, _)| *n)
+            .expect("every value of a Choice is named")
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+    }
+
+    /// "\"a\", \"b\" or \"c\"".
+    fn allowed() -> String {
+        let quoted: Vec<String> = Self::NAMES
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect();
+        match quoted.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => quoted.join(""),
+        }
+    }
+}
+
+/// Declares a [`Choice`] enum with its names, serialised as those names.
+macro_rules! choice {
+    ($(#[$m:meta])* $ty:ident { $($(#[$vm:meta])* $var:ident = $name:literal),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $ty { $($(#[$vm])* $var),+ }
+        impl Choice for $ty {
+            const NAMES: &'static [(&'static str, Self)] = &[$(($name, $ty::$var)),+];
+        }
+        impl Serialize for $ty {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let text = String::deserialize(d)?;
+                Self::from_name(&text).ok_or_else(|| {
+                    serde::de::Error::custom(format!(
+                        "\"{text}\" is not allowed: use {}",
+                        Self::allowed()
+                    ))
+                })
+            }
+        }
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    };
+}
+
+choice!(
+    /// Where the stimulus acts (MODEL.md section 1).
+    ActiveConfig {
+        /// Active for psi in [theta - theta_a, theta].
+        Edge = "edge",
+        /// Active for psi in [0, theta_a].
+        Bulk = "bulk",
+        /// The whole cap.
+        Full = "full",
+    }
+);
+choice!(
+    /// How the solid realises the stimulus (MODEL.md section 4).
+    StimulusKind {
+        /// g = 1 - kappa zeta on the active region.
+        Gradient = "gradient",
+        /// Outer layer g = 1 - eps, inner g = 1 + eps, own moduli.
+        Bilayer = "bilayer",
+    }
+);
+choice!(
+    /// How the solid's section is meshed.
+    Mesher {
+        Builtin = "builtin",
+        Gmsh = "gmsh",
+    }
+);
+choice!(
+    /// The elements gmsh makes of the cap template.
+    GmshElements {
+        Quad9 = "quad9",
+        Quad8 = "quad8",
+        Tri6 = "tri6",
+    }
+);
+choice!(
+    /// What the path follows.
+    LoadParameter {
+        /// The natural-curvature stimulus kappa (1/mm).
+        Kappa = "kappa",
+        /// The pressure (MPa).
+        Pressure = "pressure",
+        /// The edge moment (N mm/mm).
+        EdgeMoment = "edge_moment",
+    }
+);
+choice!(
+    /// How a pressure acts.
+    PressureKind {
+        /// Normal to the deformed surface, on the deformed area.
+        Follower = "follower",
+        /// Vertical, per unit projected reference area.
+        Dead = "dead",
+    }
+);
+choice!(
+    /// The support of the edge.
+    Support {
+        Free = "free",
+        /// Edge position held.
+        Hinged = "hinged",
+        /// Edge position and tangent held.
+        Clamped = "clamped",
+    }
+);
 
 /// `[cap]`: the spherical cap.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -80,7 +200,7 @@ pub struct ProfileSection {
 #[serde(deny_unknown_fields, default)]
 pub struct ActiveSection {
     /// "edge" | "bulk" | "full".
-    pub config: String,
+    pub config: ActiveConfig,
     /// Angular size of the active region (rad), 0 < theta_a <= theta.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub theta_a: Option<f64>,
@@ -95,7 +215,7 @@ pub struct ActiveSection {
 impl Default for ActiveSection {
     fn default() -> Self {
         ActiveSection {
-            config: "full".into(),
+            config: ActiveConfig::Full,
             theta_a: None,
             fraction: None,
             profile: None,
@@ -132,7 +252,7 @@ impl Default for MaterialSection {
 #[serde(deny_unknown_fields, default)]
 pub struct StimulusSection {
     /// "gradient" | "bilayer".
-    pub kind: String,
+    pub kind: StimulusKind,
     /// Bilayer: thickness fraction of the outer layer, in (0, 1).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub outer_fraction: Option<f64>,
@@ -147,7 +267,7 @@ pub struct StimulusSection {
 impl Default for StimulusSection {
     fn default() -> Self {
         StimulusSection {
-            kind: "gradient".into(),
+            kind: StimulusKind::Gradient,
             outer_fraction: None,
             e_outer: None,
             e_inner: None,
@@ -184,7 +304,7 @@ impl Default for ShellSection {
 #[serde(deny_unknown_fields, default)]
 pub struct SolidSection {
     /// "builtin" | "gmsh".
-    pub mesher: String,
+    pub mesher: Mesher,
     /// A user's MSH 4.1 file; overrides `mesher`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mesh: Option<String>,
@@ -197,18 +317,18 @@ pub struct SolidSection {
     /// Grading towards the edge and the interface, 0 (uniform) ..= 100 (built-in mesher).
     pub grading: f64,
     /// gmsh mesher only: "quad9" | "quad8" | "tri6".
-    pub gmsh_elements: String,
+    pub gmsh_elements: GmshElements,
 }
 
 impl Default for SolidSection {
     fn default() -> Self {
         SolidSection {
-            mesher: "builtin".into(),
+            mesher: Mesher::Builtin,
             mesh: None,
             n_thick: None,
             n_merid: None,
             grading: 4.0,
-            gmsh_elements: "quad9".into(),
+            gmsh_elements: GmshElements::Quad9,
         }
     }
 }
@@ -218,11 +338,11 @@ impl Default for SolidSection {
 #[serde(deny_unknown_fields, default)]
 pub struct LoadSection {
     /// What the path follows: "kappa" (default), "pressure" or "edge_moment".
-    pub parameter: String,
+    pub parameter: LoadParameter,
     /// MPa on the outer surface, positive pushing inward; held when not the parameter.
     pub pressure: f64,
     /// "follower" (normal, deformed area) or "dead" (vertical, per unit projected area).
-    pub pressure_kind: String,
+    pub pressure_kind: PressureKind,
     /// N mm/mm at the free or hinged edge, positive curling it up; held when not the parameter.
     pub edge_moment: f64,
 }
@@ -230,9 +350,9 @@ pub struct LoadSection {
 impl Default for LoadSection {
     fn default() -> Self {
         LoadSection {
-            parameter: "kappa".into(),
+            parameter: LoadParameter::Kappa,
             pressure: 0.0,
-            pressure_kind: "follower".into(),
+            pressure_kind: PressureKind::Follower,
             edge_moment: 0.0,
         }
     }
@@ -243,13 +363,13 @@ impl Default for LoadSection {
 #[serde(deny_unknown_fields, default)]
 pub struct EdgeSection {
     /// "free" (default), "hinged" (edge position held) or "clamped" (position and tangent).
-    pub support: String,
+    pub support: Support,
 }
 
 impl Default for EdgeSection {
     fn default() -> Self {
         EdgeSection {
-            support: "free".into(),
+            support: Support::Free,
         }
     }
 }
@@ -298,14 +418,104 @@ pub struct Case {
     pub edge: EdgeSection,
 }
 
+/// Line (1-based) of a byte offset in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    1 + text[..offset.min(text.len())].matches('\n').count()
+}
+
+/// The field name and message of a deserialisation error (`where_` locates it for the
+/// user: the file and line, or "override").
+fn typed_error(e: serde_path_to_error::Error<toml::de::Error>, where_: &str) -> CaseError {
+    let field = e.path().to_string();
+    let inner = e.inner();
+    let message = inner.message().trim().to_string();
+    let field = if field == "." { "case".into() } else { field };
+    invalid(&field, format!("{message} ({where_})"))
+}
+
+/// Sets the dotted key `key` ("cap.h") of a TOML table to `v`, creating tables on the way.
+/// Setting one of `active.theta_a` / `active.fraction` removes the other, since they are
+/// two ways of giving one size.
+pub fn set_dotted(t: &mut toml::Table, key: &str, v: toml::Value) -> Result<(), CaseError> {
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop().unwrap_or_default();
+    if parts.is_empty() || last.is_empty() || parts.iter().any(|p| p.is_empty()) {
+        return Err(invalid(
+            key,
+            "not a dotted case key: use section.key, such as cap.h",
+        ));
+    }
+    let mut cur = t;
+    for p in &parts {
+        let entry = cur
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = entry
+            .as_table_mut()
+            .ok_or_else(|| invalid(key, format!("{p} is not a table")))?;
+    }
+    if key == "active.fraction" {
+        cur.remove("theta_a");
+    } else if key == "active.theta_a" {
+        cur.remove("fraction");
+    }
+    cur.insert(last.to_string(), v);
+    Ok(())
+}
+
+/// Parses a command-line value as TOML (a number, boolean, string, array or inline table),
+/// or as a bare string when it is not TOML (`edge` for `"edge"`).
+pub fn parse_value(text: &str) -> toml::Value {
+    let doc = format!("v = {text}");
+    match doc.parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.into())),
+        Err(_) => toml::Value::String(text.into()),
+    }
+}
+
 impl Case {
-    /// Parses TOML text; `path` names the source in errors.
+    /// Parses and validates TOML text; `path` names the source in errors.
     pub fn from_toml(text: &str, path: &str) -> Result<Self, CaseError> {
-        let case: Case = toml::from_str(text).map_err(|e| CaseError::Parse {
+        let case = Self::parse(text, path)?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// The case file `path` (the reference cap without one) with dotted-key overrides
+    /// applied before validation, so that a flag may complete or correct the file.
+    pub fn load(
+        path: Option<&str>,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Self, CaseError> {
+        let base = match path {
+            Some(p) => {
+                let text = std::fs::read_to_string(p).map_err(|source| CaseError::Io {
+                    path: p.into(),
+                    source,
+                })?;
+                Self::parse(&text, p)?
+            }
+            None => Case::default(),
+        };
+        base.with_overrides(overrides)
+    }
+
+    /// Parses TOML text into a case, with typed errors naming field and line, unvalidated.
+    fn parse(text: &str, path: &str) -> Result<Self, CaseError> {
+        let de = toml::Deserializer::parse(text).map_err(|e| CaseError::Parse {
             path: path.into(),
             message: e.to_string(),
         })?;
-        case.validate()?;
+        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
+            let at = e
+                .inner()
+                .span()
+                .map(|s| format!("{path} line {}", line_of(text, s.start)))
+                .unwrap_or_else(|| path.to_string());
+            typed_error(e, &at)
+        })?;
         Ok(case)
     }
 
@@ -318,23 +528,41 @@ impl Case {
         Self::from_toml(&text, path)
     }
 
-    /// The configuration named in `[active] config`.
-    pub fn config(&self) -> Result<Config, CaseError> {
-        match self.active.config.as_str() {
-            "edge" => Ok(Config::Edge),
-            "bulk" => Ok(Config::Bulk),
-            "full" => Ok(Config::Full),
-            other => Err(invalid(
-                "active.config",
-                format!("\"{other}\" is not allowed: use \"edge\", \"bulk\" or \"full\""),
-            )),
+    /// A case from a TOML table (a sweep's grid point, a case with overrides), validated;
+    /// `source` names it in errors.
+    pub fn from_table(t: toml::Table, source: &str) -> Result<Self, CaseError> {
+        let case: Case = serde_path_to_error::deserialize(toml::Value::Table(t))
+            .map_err(|e| typed_error(e, source))?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// The case as a TOML table (absent optional keys stay absent).
+    pub fn to_table(&self) -> toml::Table {
+        match toml::Value::try_from(self) {
+            Ok(toml::Value::Table(t)) => t,
+            _ => unreachable!("a case serialises to a table"),
         }
+    }
+
+    /// The case with dotted-key overrides applied in order (the path command-line flags
+    /// and sweep axes take), validated.
+    pub fn with_overrides(&self, overrides: &[(String, toml::Value)]) -> Result<Self, CaseError> {
+        let mut t = self.to_table();
+        for (k, v) in overrides {
+            set_dotted(&mut t, k, v.clone())?;
+        }
+        Self::from_table(t, "command-line override")
     }
 
     /// theta_a (rad) from `theta_a` or `fraction`.
     pub fn theta_a(&self) -> Result<f64, CaseError> {
         let theta = self.cap.theta;
-        match (self.config()?, self.active.theta_a, self.active.fraction) {
+        match (
+            self.active.config,
+            self.active.theta_a,
+            self.active.fraction,
+        ) {
             (_, Some(_), Some(_)) => Err(invalid(
                 "active.theta_a",
                 "give either theta_a or fraction, not both",
@@ -361,12 +589,28 @@ impl Case {
                     ))
                 }
             }
-            (Config::Full, None, None) => Ok(theta),
+            (ActiveConfig::Full, None, None) => Ok(theta),
             (_, None, None) => Err(invalid(
                 "active.theta_a",
                 "an edge or bulk region needs theta_a (rad) or fraction (theta_a / theta)",
             )),
         }
+    }
+
+    /// theta_a of a valid case (theta for the full cap).
+    pub fn theta_a_eff(&self) -> f64 {
+        match self.active.config {
+            ActiveConfig::Full => self.cap.theta,
+            _ => self.theta_a().unwrap_or(self.cap.theta),
+        }
+    }
+
+    /// The same cap with the whole cap active and a uniform stimulus: the reference
+    /// kappa_c^full of MODEL.md section 2 is this twin's kappa_c.
+    pub fn fully_active(&self) -> Case {
+        let mut c = self.clone();
+        c.active = ActiveSection::default();
+        c
     }
 
     /// Checks every field; the first problem is reported with its field name.
@@ -380,7 +624,7 @@ impl Case {
                     field,
                     format!(
                         "{v} is out of range: allowed {} > 0 ({unit})",
-                        field.rsplit('.').next().unwrap()
+                        field.rsplit('.').next().unwrap_or(field)
                     ),
                 ))
             }
@@ -417,11 +661,6 @@ impl Case {
                 "psi and factor must be non-empty and of equal length",
             ));
         }
-        one_of(
-            "stimulus.kind",
-            &self.stimulus.kind,
-            &["gradient", "bilayer"],
-        )?;
         if let Some(f) = self.stimulus.outer_fraction
             && !(f > 0.0 && f < 1.0)
         {
@@ -438,12 +677,6 @@ impl Case {
                 pos(field, v, "MPa")?;
             }
         }
-        one_of("solid.mesher", &self.solid.mesher, &["builtin", "gmsh"])?;
-        one_of(
-            "solid.gmsh_elements",
-            &self.solid.gmsh_elements,
-            &["quad9", "quad8", "tri6"],
-        )?;
         if let Some(n) = self.solid.n_thick
             && !(1..=64).contains(&n)
         {
@@ -466,21 +699,6 @@ impl Case {
                 format!("{} is out of range: allowed 0..=100", self.solid.grading),
             ));
         }
-        one_of(
-            "load.parameter",
-            &self.load.parameter,
-            &["kappa", "pressure", "edge_moment"],
-        )?;
-        one_of(
-            "load.pressure_kind",
-            &self.load.pressure_kind,
-            &["follower", "dead"],
-        )?;
-        one_of(
-            "edge.support",
-            &self.edge.support,
-            &["free", "hinged", "clamped"],
-        )?;
         if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
             return Err(invalid(
                 "path.kappa_max_R",
@@ -490,98 +708,16 @@ impl Case {
         if self.path.max_steps == 0 {
             return Err(invalid("path.max_steps", "0 is out of range: allowed >= 1"));
         }
-        self.shell_params().validate().map_err(|e| match e {
-            shell1d::ParamError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => invalid(field, format!("{value} is out of range: allowed {allowed}")),
-            shell1d::ParamError::Profile(m) => invalid("active.profile", m),
-        })
-    }
-
-    /// The solid model's parameters (call after [`Case::validate`]). The bilayer's
-    /// defaults are the source paper's pair: outer (pink) E = 0.23 MPa, inner (green)
-    /// E = 0.96 MPa, equal halves.
-    pub fn solid_params(&self) -> solid2d::cap::SolidCapParams {
-        use solid2d::cap::{ActiveRegion, SolidCapParams, Stimulus};
-        let config = match self.config().unwrap_or(Config::Full) {
-            Config::Edge => ActiveRegion::Edge,
-            Config::Bulk => ActiveRegion::Bulk,
-            Config::Full => ActiveRegion::Full,
-        };
-        let stimulus = if self.stimulus.kind == "bilayer" {
-            Stimulus::Bilayer {
-                outer_fraction: self.stimulus.outer_fraction.unwrap_or(0.5),
-                e_outer: self.stimulus.e_outer.unwrap_or(0.23),
-                e_inner: self.stimulus.e_inner.unwrap_or(0.96),
-            }
-        } else {
-            Stimulus::Gradient
-        };
-        let depth = self.cap.theta / (self.cap.h / self.cap.radius).sqrt();
-        SolidCapParams {
-            radius: self.cap.radius,
-            h: self.cap.h,
-            theta: self.cap.theta,
-            config,
-            theta_a: self.theta_a().unwrap_or(self.cap.theta),
-            nu: self.material.nu,
-            e_active: self.material.e_active,
-            e_passive: self.material.e_passive,
-            stimulus,
-            n_thick: self.solid.n_thick.unwrap_or(2),
-            n_merid: self
-                .solid
-                .n_merid
-                .unwrap_or(((10.0 * depth).round() as usize).clamp(24, 2000)),
-            grading: self.solid.grading,
-        }
-    }
-
-    /// The shell model's parameters (call after [`Case::validate`]).
-    pub fn shell_params(&self) -> ShellParams {
-        let config = self.config().unwrap_or(Config::Full);
-        ShellParams {
-            radius: self.cap.radius,
-            h: self.cap.h,
-            theta: self.cap.theta,
-            config,
-            theta_a: self.theta_a().unwrap_or(self.cap.theta),
-            nu: self.material.nu,
-            e_active: self.material.e_active,
-            e_passive: self.material.e_passive,
-            profile: self.active.profile.as_ref().map(|p| {
-                p.psi
-                    .iter()
-                    .copied()
-                    .zip(p.factor.iter().copied())
-                    .collect()
-            }),
-            elements: self.shell.elements.unwrap_or_else(|| {
-                shell1d::default_elements(self.cap.radius, self.cap.h, self.cap.theta)
-            }),
-            grading: self.shell.grading,
-            gauss_points: self.shell.gauss_points,
-            support: match self.edge.support.as_str() {
-                "hinged" => shell1d::Support::Hinged,
-                "clamped" => shell1d::Support::Clamped,
-                _ => shell1d::Support::Free,
-            },
-            pressure: self.load.pressure,
-            pressure_kind: if self.load.pressure_kind == "dead" {
-                shell1d::PressureKind::Dead
-            } else {
-                shell1d::PressureKind::Follower
-            },
-            edge_moment: self.load.edge_moment,
-            parameter: match self.load.parameter.as_str() {
-                "pressure" => shell1d::LoadParameter::Pressure,
-                "edge_moment" => shell1d::LoadParameter::EdgeMoment,
-                _ => shell1d::LoadParameter::Kappa,
-            },
-            continuous_stretch: false,
-        }
+        crate::shell::shell_params(self)
+            .validate()
+            .map_err(|e| match e {
+                shell1d::ParamError::OutOfRange {
+                    field,
+                    value,
+                    allowed,
+                } => invalid(field, format!("{value} is out of range: allowed {allowed}")),
+                shell1d::ParamError::Profile(m) => invalid("active.profile", m),
+            })
     }
 }
 
@@ -595,6 +731,7 @@ mod tests {
         assert_eq!(c.cap, CapSection::default());
         let text = toml::to_string_pretty(&c).unwrap();
         assert_eq!(Case::from_toml(&text, "rt").unwrap(), c);
+        assert_eq!(Case::from_table(c.to_table(), "table").unwrap(), c);
     }
 
     #[test]
@@ -615,16 +752,64 @@ mod tests {
             ("[material]\nnu = 0.6", "material.nu"),
             ("[material]\nE_active = 0.0", "material.E_active"),
             ("[material]\nE_passive = -2.0", "material.E_passive"),
+            ("[cap]\nh = \"thin\"", "cap.h"),
+            ("[load]\nparameter = \"heat\"", "load.parameter"),
         ];
         for (text, field) in cases {
             let e = Case::from_toml(text, "t").unwrap_err().to_string();
             assert!(e.starts_with(field), "{text}: {e}");
         }
+        let e = Case::from_toml("[active]\nconfig = \"rim\"", "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("\"edge\", \"bulk\" or \"full\"") && e.contains("t.toml line 2"),
+            "{e}"
+        );
         let e = Case::from_toml("[cap]\nradius = 3.0", "t")
             .unwrap_err()
             .to_string();
         assert!(e.contains("unknown field") && e.contains("radius"), "{e}");
         let e = Case::from_toml("[cap\nR = 3", "t").unwrap_err().to_string();
         assert!(e.contains("not valid"), "{e}");
+    }
+
+    #[test]
+    fn overrides_take_the_sweep_path() {
+        let c = Case::default();
+        let o = c
+            .with_overrides(&[
+                ("cap.h".into(), parse_value("0.5")),
+                ("active.config".into(), parse_value("edge")),
+                ("active.theta_a".into(), parse_value("0.3")),
+                ("active.fraction".into(), parse_value("0.5")),
+            ])
+            .unwrap();
+        assert_eq!(o.cap.h, 0.5);
+        assert_eq!(o.active.config, ActiveConfig::Edge);
+        assert_eq!((o.active.theta_a, o.active.fraction), (None, Some(0.5)));
+        let e = c
+            .with_overrides(&[("cap.thickness".into(), parse_value("1"))])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("thickness"), "{e}");
+        let e = c
+            .with_overrides(&[("material.nu".into(), parse_value("0.7"))])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("material.nu"), "{e}");
+        assert!(c.with_overrides(&[("h".into(), parse_value("1"))]).is_err());
+    }
+
+    #[test]
+    fn choices_serialise_as_their_names() {
+        for (name, v) in Support::NAMES {
+            assert_eq!(v.name(), *name);
+            assert_eq!(Support::from_name(name), Some(*v));
+        }
+        assert_eq!(
+            LoadParameter::allowed(),
+            "\"kappa\", \"pressure\" or \"edge_moment\""
+        );
     }
 }

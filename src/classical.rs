@@ -118,12 +118,12 @@ pub fn solve_clamped(lambda: f64, nu: f64, elements: Option<usize>, modes: usize
     s.stop_at_first_fold = true;
     let pcl = classical_pressure(&p);
     let run = run_shell(p, &s, &mut |_| {}).expect("a valid clamped cap");
-    let snap = run.snap.as_ref().map(|sn| sn.kappa_c / pcl);
+    let snap = run.snap.as_ref().map(|sn| sn.value / pcl);
     let b = (modes >= 2)
-        .then(|| first_bifurcation(&run.problem, &run.path, modes, &s))
+        .then(|| first_bifurcation(&run.model, &run.path, modes, &s))
         .flatten();
     let one = |n: usize| {
-        first_bifurcation_among(&run.problem, &run.path, vec![n], &s).map(|b| b.value / pcl)
+        first_bifurcation_among(&run.model, &run.path, vec![n], &s).map(|b| b.value / pcl)
     };
     let neighbours = match &b {
         Some(b) if b.n > 2 => (one(b.n - 1), one(b.n + 1)),

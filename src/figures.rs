@@ -6,7 +6,10 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use serde_json::{Value, json};
+use serde_json::json;
+
+use crate::case::ActiveConfig;
+use crate::record::{CaseRecord, Model};
 
 /// One data series of a figure.
 #[derive(Clone, Debug)]
@@ -135,37 +138,16 @@ pub fn write_figure(dir: &Path, fig: &Figure) -> Result<(), String> {
 /// (theta_a/theta, theta_a/sqrt(h/R), kappa_c/kappa_c^full, dbeta_out at the fold).
 type CurvePoint = (f64, f64, f64, f64);
 
-/// Accessors on a record.
-fn case_f(r: &Value, path: &[&str]) -> Option<f64> {
-    let mut v = &r["case"];
-    for p in path {
-        v = &v[*p];
-    }
-    v.as_f64()
-}
-
-fn geometry(r: &Value) -> Option<(f64, f64, f64, f64, String)> {
-    let (radius, h, theta) = (
-        case_f(r, &["cap", "R"])?,
-        case_f(r, &["cap", "h"])?,
-        case_f(r, &["cap", "theta"])?,
-    );
-    let config = r["case"]["active"]["config"].as_str()?.to_string();
-    let ta = match (
-        case_f(r, &["active", "theta_a"]),
-        case_f(r, &["active", "fraction"]),
-    ) {
-        (Some(t), _) => t,
-        (None, Some(f)) => f * theta,
-        _ => theta,
-    };
-    Some((
-        radius,
-        h,
-        theta,
-        if config == "full" { theta } else { ta },
-        config,
-    ))
+/// (R, h, theta, theta_a, config) of a record's cap.
+fn geometry(r: &CaseRecord) -> (f64, f64, f64, f64, ActiveConfig) {
+    let c = &r.case.cap;
+    (
+        c.radius,
+        c.h,
+        c.theta,
+        r.case.theta_a_eff(),
+        r.case.active.config,
+    )
 }
 
 /// The depth label of a cap, rounded for grouping.
@@ -175,28 +157,29 @@ fn depth_key(radius: f64, h: f64, theta: f64) -> String {
 
 /// All figures and tables; returns the figures written, those skipped (with why), and a
 /// summary of the findings read off the data.
-pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>, Value), String> {
+pub fn report(
+    records: &[CaseRecord],
+    dir: &Path,
+) -> Result<(Vec<String>, Vec<String>, serde_json::Value), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut written = Vec::new();
     let mut skipped = Vec::new();
-    let shell = |r: &Value| -> Option<Value> {
-        r.get("shell").filter(|s| s.get("error").is_none()).cloned()
-    };
     // (a) and (b), (c), (d) from the shell records.
     let mut by_cfg_depth: BTreeMap<(String, String), Vec<CurvePoint>> = BTreeMap::new();
     for r in records {
-        let (Some((radius, h, theta, ta, config)), Some(s)) = (geometry(r), shell(r)) else {
+        let (radius, h, theta, ta, config) = geometry(r);
+        let Some(s) = r.result(Model::Shell) else {
             continue;
         };
-        let Some(ratio) = s["kappa_c_over_full"].as_f64() else {
+        let Some(ratio) = s.kappa_c_over_full else {
             continue;
         };
         let sq = (h / radius).sqrt();
-        let db = s["dbeta_out"].as_f64().unwrap_or(f64::NAN);
-        let cfgs: Vec<String> = if config == "full" {
+        let db = s.dbeta_out.unwrap_or(f64::NAN);
+        let cfgs: Vec<String> = if config == ActiveConfig::Full {
             vec!["edge".into(), "bulk".into()]
         } else {
-            vec![config]
+            vec![config.to_string()]
         };
         // Rounded so that fractions read back as the values the sweep set.
         let round = |x: f64| (x * 1e9).round() / 1e9;
@@ -341,15 +324,14 @@ pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>
     // (e) the thin-shell map.
     let mut map: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for r in records {
-        let (Some((radius, h, theta, _, config)), Some(ratio)) =
-            (geometry(r), r["ratio_solid_shell"].as_f64())
-        else {
+        let (radius, h, theta, _, config) = geometry(r);
+        let Some(ratio) = r.ratio_solid_shell() else {
             continue;
         };
-        if config != "full" {
+        if config != ActiveConfig::Full {
             continue;
         }
-        let kind = r["case"]["stimulus"]["kind"].as_str().unwrap_or("gradient");
+        let kind = r.case.stimulus.kind;
         map.entry(format!("{kind}, depth {}", depth_key(radius, h, theta)))
             .or_default()
             .push((h / radius, ratio));
@@ -391,23 +373,25 @@ pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>
     // (f) paths of records that kept them.
     let mut paths = Vec::new();
     for r in records {
-        let Some((radius, h, theta, ta, config)) = geometry(r) else {
-            continue;
-        };
-        for m in ["shell", "solid"] {
-            let p = &r[m]["path"];
-            let (Some(k), Some(d)) = (p["kappa"].as_array(), p["dbeta_out"].as_array()) else {
+        let (radius, h, theta, ta, config) = geometry(r);
+        for m in [Model::Shell, Model::Solid] {
+            let Some(res) = r.result(m) else {
                 continue;
             };
-            let pts: Vec<(f64, f64)> = d
+            let Some(p) = &res.path else {
+                continue;
+            };
+            let pts: Vec<(f64, f64)> = p
+                .dbeta_out
                 .iter()
-                .zip(k)
-                .filter_map(|(d, k)| Some((d.as_f64()?, k.as_f64()? * radius)))
+                .zip(&p.kappa)
+                .map(|(d, k)| (*d, k * radius))
                 .collect();
-            let marks = match (r[m]["dbeta_out"].as_f64(), r[m]["kappa_c"].as_f64()) {
+            let marks = match (res.dbeta_out, res.kappa_c) {
                 (Some(d), Some(k)) => vec![(d, k * radius)],
                 _ => vec![],
             };
+            let m = m.name();
             paths.push(Series {
                 name: format!(
                     "{m}: R {radius}, h {h}, theta {theta}, {config} {:.2}",
@@ -442,7 +426,7 @@ pub fn report(records: &[Value], dir: &Path) -> Result<(Vec<String>, Vec<String>
 }
 
 /// The per-case table as CSV and Markdown.
-fn write_tables(records: &[Value], dir: &Path) -> Result<(), String> {
+fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
     let header = [
         "case_id",
         "values",
@@ -465,35 +449,36 @@ fn write_tables(records: &[Value], dir: &Path) -> Result<(), String> {
     ];
     let mut rows = Vec::new();
     for r in records {
-        let g = geometry(r);
-        let f = |v: &Value| v.as_f64().map(|x| format!("{x:.8}")).unwrap_or_default();
-        let err: Vec<String> = ["shell", "solid"]
+        let (radius, h, theta, ta, config) = geometry(r);
+        let f = |v: Option<f64>| v.map(|x| format!("{x:.8}")).unwrap_or_default();
+        let err: Vec<String> = [Model::Shell, Model::Solid]
             .iter()
-            .filter_map(|m| r[*m]["error"].as_str().map(|e| format!("{m}: {e}")))
+            .filter_map(|&m| {
+                r.outcome(m)
+                    .and_then(|o| o.error())
+                    .map(|e| format!("{}: {e}", m.name()))
+            })
             .collect();
+        let sh = r.result(Model::Shell);
+        let so = r.result(Model::Solid);
         rows.push(vec![
-            r["case_id"].as_str().unwrap_or("").to_string(),
-            r["values"].as_str().unwrap_or("").to_string(),
-            g.as_ref().map(|g| g.0.to_string()).unwrap_or_default(),
-            g.as_ref().map(|g| g.1.to_string()).unwrap_or_default(),
-            g.as_ref().map(|g| g.2.to_string()).unwrap_or_default(),
-            g.as_ref().map(|g| g.4.clone()).unwrap_or_default(),
-            g.as_ref()
-                .map(|g| format!("{:.6}", g.3))
-                .unwrap_or_default(),
-            r["case"]["stimulus"]["kind"]
-                .as_str()
-                .unwrap_or("")
-                .to_string(),
-            f(&r["shell"]["kappa_c"]),
-            f(&r["solid"]["kappa_c"]),
-            f(&r["ratio_solid_shell"]),
-            f(&r["ratio_uncertainty"]),
-            f(&r["shell"]["kappa_c_over_full"]),
-            f(&r["shell"]["prefactor"]),
-            f(&r["shell"]["depth"]),
-            f(&r["shell"]["dbeta_out"]),
-            f(&r["solid"]["dbeta_out"]),
+            r.case_id.clone(),
+            r.values.clone().unwrap_or_default(),
+            radius.to_string(),
+            h.to_string(),
+            theta.to_string(),
+            config.to_string(),
+            format!("{ta:.6}"),
+            r.case.stimulus.kind.to_string(),
+            f(sh.and_then(|x| x.kappa_c)),
+            f(so.and_then(|x| x.kappa_c)),
+            f(r.ratio_solid_shell()),
+            f(r.ratio.and_then(|x| x.ratio_uncertainty)),
+            f(sh.and_then(|x| x.kappa_c_over_full)),
+            f(sh.and_then(|x| x.prefactor)),
+            f(sh.map(|x| x.depth)),
+            f(sh.and_then(|x| x.dbeta_out)),
+            f(so.and_then(|x| x.dbeta_out)),
             err.join("; "),
         ]);
     }

@@ -1,14 +1,22 @@
-//! The snapcap command line: `snapcap shell CASE.toml`, `snapcap demo`.
+//! The snapcap command line: a thin layer over the harness. Each command reads its input
+//! (a case with dotted-key overrides, a sweep or results file), calls the harness, writes
+//! what the user asked for from the records, and ends with one exit status
+//! ([`snapcap::exit::Failure`]: 0 success, 2 bad input, 3 a failed solve).
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use snapcap::case::{Case, CaseError};
-use snapcap::report::{ShellResult, write_path_csv, write_profile_csv};
-use snapcap::shell::{default_settings, fully_active, run_shell};
+use snapcap::case::{Case, parse_value};
+use snapcap::exit::{Failure, exit_code};
+use snapcap::harness::{self, Solved};
+use snapcap::output;
+use snapcap::record::Model;
+use snapcap::run::{CapRun, RunOptions};
+use snapcap::shell::ShellProblem;
+use snapcap::solid::SolidProblem;
 
 #[derive(Parser)]
 #[command(
@@ -35,6 +43,8 @@ enum Command {
     Compare {
         #[command(flatten)]
         case: CaseArgs,
+        #[command(flatten)]
+        solid: SolidFlags,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -50,8 +60,8 @@ enum Command {
         #[arg(long)]
         resume: bool,
         /// Run only shard i of n (1-based), e.g. --shard 2/8 (a Slurm array task).
-        #[arg(long)]
-        shard: Option<String>,
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
         /// Parallel jobs (default: all cores).
         #[arg(long)]
         jobs: Option<usize>,
@@ -81,9 +91,9 @@ enum Command {
     Optimize {
         #[command(flatten)]
         case: CaseArgs,
-        /// The model: shell | solid.
-        #[arg(long, default_value = "shell")]
-        model: String,
+        /// The model.
+        #[arg(long, value_enum, default_value_t = Model::Shell)]
+        model: Model,
         /// kappa_c may exceed kappa_c^full by this fraction (0 = not at all).
         #[arg(long, default_value_t = 0.0)]
         tolerance: f64,
@@ -105,7 +115,24 @@ enum Command {
     },
 }
 
-/// Every case key as a flag of the same name; a flag overrides the case file.
+/// `--shard i/n` with 1 <= i <= n.
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("\"{s}\": --shard takes i/n with 1 <= i <= n, e.g. --shard 2/8");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if i >= 1 && i <= n {
+        Ok((i, n))
+    } else {
+        Err(bad())
+    }
+}
+
+/// The case keys every command takes as flags of the same name; a flag overrides the case
+/// file (through the dotted-key overrides a sweep uses), and `--set KEY=VALUE` reaches any
+/// key.
 #[derive(Args, Clone, Debug, Default)]
 struct CaseArgs {
     /// Case file (TOML); without it the source paper's reference cap.
@@ -152,6 +179,30 @@ struct CaseArgs {
     /// [path] kappa_max_R: largest |kappa R| followed.
     #[arg(long = "kappa_max_R")]
     kappa_max_r: Option<f64>,
+    /// Any case key as a dotted key and a TOML value, e.g. --set load.pressure=0.01
+    /// --set edge.support=clamped (repeatable, applied after the named flags).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+/// The solid's keys as flags (of `solid` and `compare`).
+#[derive(Args, Clone, Debug, Default)]
+struct SolidFlags {
+    /// [solid] n_thick: elements through the thickness.
+    #[arg(long = "n_thick")]
+    n_thick: Option<usize>,
+    /// [solid] n_merid: elements along the meridian.
+    #[arg(long = "n_merid")]
+    n_merid: Option<usize>,
+    /// [stimulus] kind: gradient | bilayer.
+    #[arg(long)]
+    stimulus: Option<String>,
+    /// [solid] mesher: builtin | gmsh.
+    #[arg(long)]
+    mesher: Option<String>,
+    /// [solid] mesh: a MSH 4.1 file of the cap section (overrides the mesher).
+    #[arg(long)]
+    mesh: Option<String>,
 }
 
 #[derive(Args)]
@@ -182,21 +233,8 @@ struct ShellArgs {
 struct SolidArgs {
     #[command(flatten)]
     case: CaseArgs,
-    /// [solid] n_thick: elements through the thickness.
-    #[arg(long = "n_thick")]
-    n_thick: Option<usize>,
-    /// [solid] n_merid: elements along the meridian.
-    #[arg(long = "n_merid")]
-    n_merid: Option<usize>,
-    /// [stimulus] kind: gradient | bilayer.
-    #[arg(long)]
-    stimulus: Option<String>,
-    /// [solid] mesher: builtin | gmsh.
-    #[arg(long)]
-    mesher: Option<String>,
-    /// [solid] mesh: a MSH 4.1 file of the cap section (overrides the mesher).
-    #[arg(long)]
-    mesh: Option<String>,
+    #[command(flatten)]
+    solid: SolidFlags,
     /// Write VTU files of the reference state, the fold and every path point, with .pvd
     /// series (kappa as time; arclength as time) into this directory.
     #[arg(long)]
@@ -206,79 +244,93 @@ struct SolidArgs {
     json: bool,
 }
 
+type Overrides = Vec<(String, toml::Value)>;
+
 impl CaseArgs {
-    fn load(&self) -> Result<Case, CaseError> {
-        let mut case = match &self.case {
-            Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|source| CaseError::Io {
-                    path: p.display().to_string(),
-                    source,
-                })?;
-                let case: Case = toml::from_str(&text).map_err(|e| CaseError::Parse {
-                    path: p.display().to_string(),
-                    message: e.to_string(),
-                })?;
-                case
+    /// The named flags and `--set` as dotted-key overrides, in that order.
+    fn overrides(&self) -> Result<Overrides, Failure> {
+        if self.theta_a.is_some() && self.fraction.is_some() {
+            return Err(Failure::BadInput(
+                "active.theta_a: give either --theta_a or --fraction, not both".into(),
+            ));
+        }
+        let mut o: Overrides = Vec::new();
+        let mut float = |key: &str, v: Option<f64>| {
+            if let Some(v) = v {
+                o.push((key.into(), toml::Value::Float(v)));
             }
-            None => Case::default(),
         };
-        if let Some(v) = self.radius {
-            case.cap.radius = v;
-        }
-        if let Some(v) = self.h {
-            case.cap.h = v;
-        }
-        if let Some(v) = self.theta {
-            case.cap.theta = v;
-        }
+        float("cap.R", self.radius);
+        float("cap.h", self.h);
+        float("cap.theta", self.theta);
+        float("active.theta_a", self.theta_a);
+        float("active.fraction", self.fraction);
+        float("material.nu", self.nu);
+        float("material.E_active", self.e_active);
+        float("material.E_passive", self.e_passive);
+        float("shell.grading", self.grading);
+        float("path.kappa_max_R", self.kappa_max_r);
         if let Some(v) = &self.config {
-            case.active.config = v.clone();
+            o.push(("active.config".into(), toml::Value::String(v.clone())));
         }
-        if let Some(v) = self.theta_a {
-            case.active.theta_a = Some(v);
-            case.active.fraction = None;
+        for (key, v) in [
+            ("shell.elements", self.elements),
+            ("shell.gauss_points", self.gauss_points),
+            ("path.max_steps", self.max_steps),
+        ] {
+            if let Some(v) = v {
+                o.push((key.into(), integer(v)));
+            }
         }
-        if let Some(v) = self.fraction {
-            case.active.fraction = Some(v);
-            case.active.theta_a = None;
+        for s in &self.set {
+            let (k, v) = s.split_once('=').ok_or_else(|| {
+                Failure::BadInput(format!(
+                    "--set \"{s}\": use --set KEY=VALUE with a dotted case key, e.g. --set cap.h=0.5"
+                ))
+            })?;
+            o.push((k.trim().into(), parse_value(v.trim())));
         }
-        if let Some(v) = self.nu {
-            case.material.nu = v;
-        }
-        if let Some(v) = self.e_active {
-            case.material.e_active = v;
-        }
-        if let Some(v) = self.e_passive {
-            case.material.e_passive = v;
-        }
-        if let Some(v) = self.elements {
-            case.shell.elements = Some(v);
-        }
-        if let Some(v) = self.grading {
-            case.shell.grading = v;
-        }
-        if let Some(v) = self.gauss_points {
-            case.shell.gauss_points = v;
-        }
-        if let Some(v) = self.max_steps {
-            case.path.max_steps = v;
-        }
-        if let Some(v) = self.kappa_max_r {
-            case.path.kappa_max_r = v;
-        }
-        case.validate()?;
-        Ok(case)
+        Ok(o)
+    }
+
+    /// The case: the file (or the reference cap) with every override, validated.
+    fn load(&self, extra: Overrides) -> Result<Case, Failure> {
+        let mut o = self.overrides()?;
+        o.extend(extra);
+        let file = self.case.as_ref().map(|p| p.display().to_string());
+        Ok(Case::load(file.as_deref(), &o)?)
     }
 }
 
-/// Reports bad input (exit status 2, DESIGN.md).
-fn bad_input(e: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(2)
+fn integer(v: usize) -> toml::Value {
+    toml::Value::Integer(i64::try_from(v).unwrap_or(i64::MAX))
 }
 
-fn spinner(show: bool) -> ProgressBar {
-    if !show || !std::io::stderr().is_terminal() {
+impl SolidFlags {
+    fn overrides(&self) -> Overrides {
+        let mut o: Overrides = Vec::new();
+        if let Some(v) = self.n_thick {
+            o.push(("solid.n_thick".into(), integer(v)));
+        }
+        if let Some(v) = self.n_merid {
+            o.push(("solid.n_merid".into(), integer(v)));
+        }
+        for (key, v) in [
+            ("stimulus.kind", &self.stimulus),
+            ("solid.mesher", &self.mesher),
+            ("solid.mesh", &self.mesh),
+        ] {
+            if let Some(v) = v {
+                o.push((key.into(), toml::Value::String(v.clone())));
+            }
+        }
+        o
+    }
+}
+
+/// A spinner on a terminal's stderr (hidden otherwise: output stays clean in pipes).
+fn spinner() -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
     let pb = ProgressBar::new_spinner();
@@ -288,208 +340,269 @@ fn spinner(show: bool) -> ProgressBar {
     pb
 }
 
-fn shell(args: ShellArgs) -> ExitCode {
-    let case = match args.case.load() {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    let params = case.shell_params();
-    let mut settings = default_settings(&params);
-    if params.parameter == shell1d::LoadParameter::Kappa {
-        settings.lambda_max = case.path.kappa_max_r / params.radius;
-        settings.lambda_min = -settings.lambda_max;
-    }
-    settings.max_steps = case.path.max_steps;
-    let pb = spinner(true);
-    let radius = params.radius;
-    let run = match run_shell(params.clone(), &settings, &mut |q| {
+/// Solves `case` with model `M`, showing the path's progress.
+fn solve_with_progress<M: snapcap::model::CapModel>(
+    case: &Case,
+    options: &RunOptions,
+) -> Result<Solved<M>, Failure> {
+    let pb = spinner();
+    let radius = case.cap.radius;
+    let solved = harness::solve::<M>(case, options, &mut |q| {
         pb.set_message(format!(
-            "shell: kappa R = {:.4}, s = {:.3}",
+            "{}: lambda R = {:.4}, s = {:.3}",
+            M::NAME,
             q.lambda * radius,
             q.s
         ));
         pb.tick();
-    }) {
-        Ok(r) => r,
-        Err(e) => return bad_input(e),
-    };
+    });
     pb.finish_and_clear();
-    let kappa_full = if params.config == shell1d::Config::Full {
-        run.snap.as_ref().map(|s| s.kappa_c)
+    solved
+}
+
+/// Prints a record as JSON or text, then says whether the solve failed.
+fn finish<M: snapcap::model::CapModel>(
+    case: &Case,
+    solved: &Solved<M>,
+    json: bool,
+) -> Result<(), Failure> {
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string(&solved.result).expect("serialisable")
+        );
     } else {
-        let p = fully_active(&params);
-        let mut s = default_settings(&p);
-        s.stop_at_first_fold = true;
-        run_shell(p, &s, &mut |_| {})
-            .ok()
-            .and_then(|r| r.snap.map(|s| s.kappa_c))
+        println!("{}", output::text::single(case, &solved.result));
+    }
+    match solved.failed() {
+        Some(why) => Err(Failure::Solve(why)),
+        None => Ok(()),
+    }
+}
+
+fn shell(args: ShellArgs) -> Result<(), Failure> {
+    let case = args.case.load(Vec::new())?;
+    let options = RunOptions {
+        modes: args.modes,
+        ..RunOptions::single()
     };
-    let mut result = ShellResult::new(&run, kappa_full);
-    if args.modes >= 2 {
-        result.bifurcation =
-            snapcap::stability::first_bifurcation(&run.problem, &run.path, args.modes, &settings);
-        result.modes_checked = args.modes;
-    }
-    if let (Some(file), Some(b)) = (&args.mode, &result.bifurcation) {
-        let written = snapcap::stability::bifurcation_mode(&run.problem, b)
-            .ok_or_else(|| "the mode's inverse iteration failed".to_string())
-            .and_then(|local| {
-                let kappa = if params.parameter == shell1d::LoadParameter::Kappa {
-                    b.value
-                } else {
-                    0.0
-                };
-                snapcap::shell_vtk::write_mode(
-                    file,
-                    &run.problem.model,
-                    &b.state,
-                    kappa,
-                    b.n,
-                    &local,
-                )
-            });
-        if let Err(e) = written {
-            eprintln!("error: writing the mode to {}: {e}", file.display());
-            return ExitCode::from(3);
-        }
-    }
-    if let Some(p) = &args.path
-        && let Err(e) = snapcap::report::write_path_csv_with_modes(&run, p, args.modes)
+    let solved = solve_with_progress::<ShellProblem>(&case, &options)?;
+    let (run, result) = (&solved.run, &solved.result);
+    if let Some(file) = &args.mode
+        && let Some(b) = result.shell().and_then(|s| s.bifurcation.as_ref())
     {
-        eprintln!("error: writing {}: {e}", p.display());
-        return ExitCode::from(2);
+        let local = snapcap::stability::bifurcation_mode(&run.model, b)
+            .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
+        let kappa = run.model.loads_at(b.value).0;
+        output::shell_vtk::write_mode(file, &run.model.model, &b.state, kappa, b.n, &local)
+            .map_err(|e| Failure::write(file, e))?;
     }
-    if let Some(d) = &args.vtk
-        && let Err(e) = snapcap::shell_vtk::write_shell_vtk(&run, d)
-    {
-        eprintln!("error: writing VTK files to {}: {e}", d.display());
-        return ExitCode::from(2);
+    if let Some(p) = &args.path {
+        output::csv::write_path(&snapcap::shell::path_table(run, args.modes), p)
+            .map_err(|e| Failure::write(p, e))?;
     }
-    if let Some(p) = &args.profile
-        && let Err(e) = write_profile_csv(&run, p)
-    {
-        eprintln!("error: writing {}: {e}", p.display());
-        return ExitCode::from(2);
+    if let Some(d) = &args.vtk {
+        output::shell_vtk::write_shell_vtk(run, d).map_err(|e| Failure::write(d, e))?;
     }
-    if args.json {
-        println!("{}", serde_json::to_string(&result).expect("serialisable"));
+    if let Some(p) = &args.profile {
+        output::csv::write_profile(&snapcap::shell::profile_table(run), p)
+            .map_err(|e| Failure::write(p, e))?;
+    }
+    finish(&case, &solved, args.json)
+}
+
+fn solid(args: SolidArgs) -> Result<(), Failure> {
+    let case = args.case.load(args.solid.overrides())?;
+    let solved = solve_with_progress::<SolidProblem>(&case, &RunOptions::single())?;
+    if let Some(dir) = &args.vtk {
+        output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
+    }
+    finish(&case, &solved, args.json)
+}
+
+fn compare(args: CaseArgs, solid: SolidFlags, json: bool) -> Result<(), Failure> {
+    let case = args.load(solid.overrides())?;
+    let pb = spinner();
+    pb.set_message("compare: shell and solid, with refinement pairs");
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    let r = harness::compare(&case, RunOptions::single());
+    pb.finish_and_clear();
+    if json {
+        println!("{}", serde_json::to_string(&r).expect("serialisable"));
     } else {
-        print_result(&case, &result, &run);
+        println!("{}", output::text::compare(&case, &r));
     }
-    if run.failed().is_some() {
-        eprintln!("error: {}", run.outcome());
-        return ExitCode::from(3);
+    match [&r.shell, &r.solid].iter().find_map(|o| o.error()) {
+        Some(e) => Err(Failure::Solve(e.to_string())),
+        None => Ok(()),
     }
-    ExitCode::SUCCESS
 }
 
-fn fmt(v: Option<f64>, prec: usize) -> String {
-    v.map(|x| format!("{x:.prec$}"))
-        .unwrap_or_else(|| "-".into())
+fn sweep_cmd(
+    sweep: &Path,
+    out: &Path,
+    resume: bool,
+    shard: Option<(usize, usize)>,
+    jobs: Option<usize>,
+) -> Result<(), Failure> {
+    let spec = snapcap::sweep::SweepSpec::from_file(sweep).map_err(Failure::bad)?;
+    let s = snapcap::sweep::run_sweep(
+        &spec,
+        out,
+        resume,
+        shard,
+        jobs,
+        std::io::stderr().is_terminal(),
+    )
+    .map_err(|e| match e {
+        snapcap::sweep::SweepError::Io { .. } => Failure::solve(e),
+        _ => Failure::bad(e),
+    })?;
+    eprintln!(
+        "sweep: {} cases, {} in this shard, {} already done, {} run ({} with a failed model) -> {}",
+        s.total,
+        s.in_shard,
+        s.skipped,
+        s.ran,
+        s.failed,
+        out.display()
+    );
+    Ok(())
 }
 
-fn print_result(case: &Case, r: &ShellResult, run: &snapcap::shell::ShellRun) {
-    let p = &run.problem.model.params;
-    println!(
-        "shell: R = {} mm, h = {} mm, theta = {} rad, {} (theta_a = {:.4} rad = {:.3} theta), nu = {}, E_a = {} MPa, E_p = {} MPa",
-        p.radius,
-        p.h,
-        p.theta,
-        case.active.config,
-        p.theta_a_eff(),
-        p.theta_a_eff() / p.theta,
-        p.nu,
-        p.e_active,
-        p.e_passive
+fn merge_cmd(sweep: &Path, out: &Path, inputs: &[PathBuf]) -> Result<(), Failure> {
+    let spec = snapcap::sweep::SweepSpec::from_file(sweep).map_err(Failure::bad)?;
+    let paths: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
+    let s = snapcap::sweep::merge(&spec, &paths, out).map_err(Failure::bad)?;
+    for (f, l, e) in &s.bad_lines {
+        eprintln!("warning: {f} line {l} is not a valid record ({e}); skipped");
+    }
+    eprintln!(
+        "merge: {} of {} cases written to {}",
+        s.written,
+        s.cases,
+        out.display()
     );
-    println!(
-        "       {} elements, {} unknowns, {} path points, {:.1} ms",
-        r.elements,
-        r.dofs,
-        r.path_points,
-        r.seconds * 1e3
+    if s.missing.is_empty() {
+        return Ok(());
+    }
+    for (i, v) in &s.missing {
+        eprintln!("missing case {i}: {v}");
+    }
+    Err(Failure::Solve(format!(
+        "{} cases are missing",
+        s.missing.len()
+    )))
+}
+
+fn report_cmd(results: &Path, out: &Path) -> Result<(), Failure> {
+    if !results.exists() {
+        return Err(Failure::BadInput(format!(
+            "results file {} does not exist",
+            results.display()
+        )));
+    }
+    let r = snapcap::sweep::read_results(results).map_err(Failure::bad)?;
+    for (l, e) in &r.bad_lines {
+        eprintln!(
+            "warning: {} line {l} is not a valid record ({e}); the rest is used",
+            results.display()
+        );
+    }
+    let (written, skipped, _) =
+        snapcap::figures::report(&r.records, out).map_err(|e| Failure::write(out, e))?;
+    for s in &skipped {
+        eprintln!("skipped {s}");
+    }
+    eprintln!(
+        "report: {} records -> {}: figures {} (PNG and SVG), cases.csv, cases.md, summary.json",
+        r.records.len(),
+        out.display(),
+        written.join(", ")
     );
-    println!("{}", r.outcome);
-    println!(
-        "  kappa_c              {} 1/mm{}",
-        fmt(r.kappa_c, 8),
-        r.kappa_c_error
-            .map(|e| format!("  (discretisation error ~ {e:.1e}, from N/2)"))
-            .unwrap_or_default()
-    );
-    println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
-    println!(
-        "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",
-        fmt(r.prefactor, 5)
-    );
-    println!(
-        "  depth                {:.4}   (theta / sqrt(h/R))",
-        r.depth
-    );
-    println!("  theta_a/sqrt(h/R)    {:.4}", r.theta_a_over_sqrt_h_r);
-    println!("  kappa_c/kappa_c^full {}", fmt(r.kappa_c_over_full, 5));
-    println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
-    println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
-    println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
-    let (name, unit) = snapcap::shell::parameter_label(p.parameter);
-    // The parameter's value with its customary normalisation.
-    let value = |v: f64| match p.parameter {
-        shell1d::LoadParameter::Kappa => {
-            format!("{name} = {v:.6e} {unit}, kappa R = {:.5}", v * p.radius)
-        }
-        shell1d::LoadParameter::Pressure => format!(
-            "{name} = {v:.6e} {unit}, p/p_cl = {:.5}",
-            v / snapcap::shell::classical_pressure(p)
+    Ok(())
+}
+
+struct OptimizeArgs {
+    model: Model,
+    tolerance: f64,
+    precision: f64,
+    min_fraction: f64,
+    json: bool,
+}
+
+fn optimize_cmd(args: CaseArgs, o: OptimizeArgs) -> Result<(), Failure> {
+    let case = args.load(Vec::new())?;
+    for (flag, ok, allowed) in [
+        (
+            "--precision",
+            o.precision > 0.0 && o.precision < 0.05,
+            "in (0, 0.05)",
         ),
-        shell1d::LoadParameter::EdgeMoment => format!("{name} = {v:.6e} {unit}"),
-    };
-    if p.parameter != shell1d::LoadParameter::Kappa
-        && let Some(l) = r.load_c
-    {
-        println!("  {:<20} {}", format!("{name}_c at the fold"), value(l));
-    }
-    if r.modes_checked >= 2 {
-        match &r.bifurcation {
-            Some(b) if b.before_fold => println!(
-                "  symmetry breaking BEFORE the fold: harmonic n = {} at {}; the axisymmetric {name}_c is not the snap",
-                b.n,
-                value(b.value)
-            ),
-            Some(b) => println!(
-                "  harmonic n = {} goes unstable at the fold ({})",
-                b.n,
-                value(b.value)
-            ),
-            None => println!(
-                "  no harmonic n = 2..{} goes unstable before the fold: the cap stays axisymmetric up to {name}_c",
-                r.modes_checked
-            ),
+        (
+            "--min-fraction",
+            o.min_fraction > 0.0 && o.min_fraction < 0.95,
+            "in (0, 0.95)",
+        ),
+        ("--tolerance", o.tolerance >= 0.0, ">= 0"),
+    ] {
+        if !ok {
+            return Err(Failure::BadInput(format!("{flag} must be {allowed}")));
         }
     }
-    if r.folds.len() > 1 {
-        let list: Vec<String> = r
-            .folds
-            .iter()
-            .map(|k| format!("{:.5}", k * p.radius))
-            .collect();
-        println!("  folds along the path (kappa R): {}", list.join(", "));
+    let kc = |c: &Case| -> Option<f64> {
+        match o.model {
+            Model::Shell => CapRun::<ShellProblem>::kappa_c(c).ok().flatten(),
+            Model::Solid => CapRun::<SolidProblem>::kappa_c(c).ok().flatten(),
+        }
+    };
+    let Some(k_full) = kc(&case.fully_active()) else {
+        return Err(Failure::Solve(
+            "the fully active cap has no fold: there is no kappa_c^full to compare with".into(),
+        ));
+    };
+    let pb = spinner();
+    let model = o.model.name();
+    let ratio = |f: f64| {
+        let mut c = case.clone();
+        c.active.config = snapcap::case::ActiveConfig::Edge;
+        c.active.theta_a = None;
+        c.active.fraction = Some(f);
+        pb.set_message(format!("optimize ({model}): theta_a/theta = {f:.4}"));
+        pb.tick();
+        kc(&c).map(|k| k / k_full)
+    };
+    let search = snapcap::optimize::optimize(&ratio, o.min_fraction, o.tolerance, o.precision);
+    pb.finish_and_clear();
+    let opt = snapcap::optimize::Optimum::of(&case, k_full, search, o.tolerance, o.precision);
+    if o.json {
+        println!("{}", serde_json::to_string(&opt).expect("serialisable"));
+    } else {
+        println!(
+            "{}",
+            output::text::optimum(&case, model, &opt, o.min_fraction)
+        );
     }
+    Ok(())
 }
 
-fn demo(out: PathBuf) -> ExitCode {
-    use rayon::prelude::*;
-    use snapcap::harness::{Model, RunOptions, evaluate_case};
-    let t0 = std::time::Instant::now();
+/// The demo's caps: (name, case) solved by both models, then the shell alone over
+/// theta_a/theta for the source paper's curves.
+fn demo_caps() -> (Vec<(&'static str, Case)>, Vec<Case>) {
     let cap = |radius: f64, h: f64, theta: f64, config: &str, fraction: Option<f64>| {
-        let mut c = Case::default();
-        c.cap.radius = radius;
-        c.cap.h = h;
-        c.cap.theta = theta;
-        c.active.config = config.into();
-        c.active.fraction = fraction;
-        c
+        let mut o: Overrides = vec![
+            ("cap.R".into(), toml::Value::Float(radius)),
+            ("cap.h".into(), toml::Value::Float(h)),
+            ("cap.theta".into(), toml::Value::Float(theta)),
+            ("active.config".into(), toml::Value::String(config.into())),
+        ];
+        if let Some(f) = fraction {
+            o.push(("active.fraction".into(), toml::Value::Float(f)));
+        }
+        Case::default()
+            .with_overrides(&o)
+            .expect("the demo's caps are valid")
     };
-    // Both models on a handful of caps of the source paper's range.
     let both = vec![
         ("reference, full", cap(25.0, 1.0, 0.8, "full", None)),
         (
@@ -509,7 +622,6 @@ fn demo(out: PathBuf) -> ExitCode {
             cap(9.65, 1.3, 1.14, "full", None),
         ),
     ];
-    // The shell alone over theta_a/theta for the source paper's curves.
     let mut shell_only = Vec::new();
     for config in ["edge", "bulk"] {
         for k in 0..=12 {
@@ -519,555 +631,100 @@ fn demo(out: PathBuf) -> ExitCode {
             }
         }
     }
+    (both, shell_only)
+}
+
+fn demo(out: &Path) -> Result<(), Failure> {
+    use rayon::prelude::*;
+    let t0 = std::time::Instant::now();
+    let (both, shell_only) = demo_caps();
     eprintln!(
         "snapcap demo: {} caps with shell and solid, {} with the shell alone ...",
         both.len(),
         shell_only.len()
     );
-    let opt = RunOptions {
-        error_estimates: true,
+    let full = RunOptions {
         keep_path: true,
+        ..RunOptions::single()
     };
-    let pb = spinner(true);
-    pb.set_message("demo: solving");
-    pb.enable_steady_tick(std::time::Duration::from_millis(200));
-    let mut records: Vec<serde_json::Value> = both
-        .par_iter()
-        .map(|(_, c)| evaluate_case(c, &[Model::Shell, Model::Solid], opt))
-        .collect();
     let quick = RunOptions {
         error_estimates: false,
-        keep_path: false,
+        ..RunOptions::single()
     };
+    let pb = spinner();
+    pb.set_message("demo: solving");
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    // The reference cap is solved once, its runs kept for ParaView.
+    let reference = &both[0].1;
+    let (ref_shell, ref_solid) = rayon::join(
+        || harness::solve::<ShellProblem>(reference, &full, &mut |_| {}),
+        || harness::solve::<SolidProblem>(reference, &full, &mut |_| {}),
+    );
+    let (ref_shell, ref_solid) = (ref_shell?, ref_solid?);
+    let mut records = vec![harness::record(
+        reference,
+        &[Model::Shell, Model::Solid],
+        Some(snapcap::record::ModelOutcome::Solved(Box::new(
+            ref_shell.result.clone(),
+        ))),
+        Some(snapcap::record::ModelOutcome::Solved(Box::new(
+            ref_solid.result.clone(),
+        ))),
+    )];
+    records.extend(
+        both[1..]
+            .par_iter()
+            .map(|(_, c)| harness::evaluate_case(c, &[Model::Shell, Model::Solid], full))
+            .collect::<Vec<_>>(),
+    );
     records.extend(
         shell_only
             .par_iter()
-            .map(|c| evaluate_case(c, &[Model::Shell], quick))
+            .map(|c| harness::evaluate_case(c, &[Model::Shell], quick))
             .collect::<Vec<_>>(),
     );
     pb.finish_and_clear();
-    println!(
-        "snapcap demo: caps of the source paper solved by the shell and the solid (nu = 0.5, gradient stimulus)"
-    );
-    println!(
-        "{:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
-        "cap",
-        "kc R shell",
-        "+-",
-        "kc R solid",
-        "+-",
-        "solid/sh",
-        "C shell",
-        "kc/kc_full",
-        "dbeta_out"
-    );
-    for ((name, c), r) in both.iter().zip(&records) {
-        let rad = c.cap.radius;
-        let f = |v: &serde_json::Value, k: &str, p: usize, scale: f64| {
-            v[k].as_f64()
-                .map(|x| format!("{:.p$}", x * scale))
-                .unwrap_or_else(|| "-".into())
-        };
-        let e = |v: &serde_json::Value| {
-            v["kappa_c_error"]
-                .as_f64()
-                .map(|x| format!("{:.1e}", x * rad))
-                .unwrap_or_else(|| "-".into())
-        };
-        println!(
-            "{name:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
-            f(&r["shell"], "kappa_c", 5, rad),
-            e(&r["shell"]),
-            f(&r["solid"], "kappa_c", 5, rad),
-            e(&r["solid"]),
-            f(r, "ratio_solid_shell", 5, 1.0),
-            f(&r["shell"], "prefactor", 4, 1.0),
-            f(&r["shell"], "kappa_c_over_full", 4, 1.0),
-            f(&r["shell"], "dbeta_out", 4, 1.0)
-        );
-    }
-    let write = || -> Result<(), String> {
-        std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
-        let lines: Vec<String> = records
-            .iter()
-            .map(|r| serde_json::to_string(r).expect("serialisable"))
-            .collect();
-        std::fs::write(out.join("demo.jsonl"), lines.join("\n") + "\n")
-            .map_err(|e| e.to_string())?;
-        snapcap::figures::report(&records, &out.join("figures"))?;
-        // ParaView: the reference cap by both models, one scene.
-        let params = both[0].1.shell_params();
-        let run = run_shell(params.clone(), &default_settings(&params), &mut |_| {})
-            .map_err(|e| e.to_string())?;
-        snapcap::shell_vtk::write_shell_vtk(&run, &out.join("vtk")).map_err(|e| e.to_string())?;
-        write_path_csv(&run, &out.join("reference_shell_path.csv")).map_err(|e| e.to_string())?;
-        let sp = both[0].1.solid_params();
-        let srun = snapcap::solid::run_solid(
-            sp.clone(),
-            &snapcap::solid::default_settings(&sp),
-            &mut |_| {},
-        )
-        .map_err(|e| e.to_string())?;
-        snapcap::solid::write_vtk(&srun, &out.join("vtk"))?;
-        Ok(())
-    };
-    if let Err(e) = write() {
-        eprintln!("error: writing results to {}: {e}", out.display());
-        return ExitCode::from(2);
-    }
+    let names: Vec<&str> = both.iter().map(|(n, _)| *n).collect();
+    println!("{}", output::text::demo(&names, &records));
+    std::fs::create_dir_all(out).map_err(|e| Failure::write(out, e))?;
+    let lines: String = records
+        .iter()
+        .map(|r| serde_json::to_string(r).expect("serialisable") + "\n")
+        .collect();
+    let jsonl = out.join("demo.jsonl");
+    std::fs::write(&jsonl, lines).map_err(|e| Failure::write(&jsonl, e))?;
+    let figures = out.join("figures");
+    snapcap::figures::report(&records, &figures).map_err(|e| Failure::write(&figures, e))?;
+    let vtk = out.join("vtk");
+    output::shell_vtk::write_shell_vtk(&ref_shell.run, &vtk)
+        .map_err(|e| Failure::write(&vtk, e))?;
+    let csv = out.join("reference_shell_path.csv");
+    output::csv::write_path(&snapcap::shell::path_table(&ref_shell.run, 0), &csv)
+        .map_err(|e| Failure::write(&csv, e))?;
+    output::solid_vtk::write_vtk(&ref_solid.run, &vtk).map_err(|e| Failure::write(&vtk, e))?;
     println!(
         "results in {}: demo.jsonl (JSON lines), figures/ (PNG, SVG, cases.csv, cases.md), vtk/ (ParaView: path.pvd, shell_surface.pvd), reference_shell_path.csv; {:.1} s",
         out.display(),
         t0.elapsed().as_secs_f64()
     );
-    ExitCode::SUCCESS
-}
-
-fn solid(args: SolidArgs) -> ExitCode {
-    let mut case = match args.case.load() {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    if let Some(v) = args.n_thick {
-        case.solid.n_thick = Some(v);
-    }
-    if let Some(v) = args.n_merid {
-        case.solid.n_merid = Some(v);
-    }
-    if let Some(v) = &args.stimulus {
-        case.stimulus.kind = v.clone();
-    }
-    if let Some(v) = &args.mesher {
-        case.solid.mesher = v.clone();
-    }
-    if let Some(v) = &args.mesh {
-        case.solid.mesh = Some(v.clone());
-    }
-    if let Err(e) = case.validate() {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
-    }
-    let params = case.solid_params();
-    let settings = snapcap::solid::default_settings(&params);
-    let pb = spinner(true);
-    let radius = params.radius;
-    let k_per = params.kappa_per_parameter();
-    let cap = match snapcap::solid::build_cap(&case, &params) {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    let run = snapcap::solid::run_solid_cap(cap, &settings, &mut |q| {
-        pb.set_message(format!(
-            "solid: kappa R = {:.4}, s = {:.3}",
-            q.lambda * k_per * radius,
-            q.s
-        ));
-        pb.tick();
-    });
-    pb.finish_and_clear();
-    let kappa_full = if params.config == solid2d::cap::ActiveRegion::Full {
-        run.snap.as_ref().map(|s| s.kappa_c)
-    } else {
-        let full = solid2d::cap::SolidCapParams {
-            config: solid2d::cap::ActiveRegion::Full,
-            theta_a: params.theta,
-            ..params.clone()
-        };
-        snapcap::solid::kappa_c(full).ok().flatten()
-    };
-    let error = run
-        .snap
-        .as_ref()
-        .and_then(|s| snapcap::solid::kappa_c_error(&params, s.kappa_c));
-    if let Some(dir) = &args.vtk
-        && let Err(e) = snapcap::solid::write_vtk(&run, dir)
-    {
-        eprintln!("error: writing VTK files to {}: {e}", dir.display());
-        return ExitCode::from(2);
-    }
-    let r = run.result(kappa_full, error);
-    if args.json {
-        println!("{}", serde_json::to_string(&r).expect("serialisable"));
-    } else {
-        println!(
-            "solid: R = {} mm, h = {} mm, theta = {} rad, {} (theta_a = {:.4} rad), nu = {}, stimulus {}",
-            params.radius, params.h, params.theta, r.config, params.theta_a, params.nu, r.stimulus
-        );
-        println!(
-            "       {} x {} Qua9/P1 elements, {} unknowns ({} pressure), {} path points, {:.0} ms",
-            params.n_thick,
-            params.n_merid,
-            r.dofs,
-            r.pressure_dofs,
-            r.path_points,
-            r.seconds * 1e3
-        );
-        println!("{}", r.outcome);
-        println!(
-            "  kappa_c              {} 1/mm{}",
-            fmt(r.kappa_c, 8),
-            r.kappa_c_error
-                .map(|e| format!("  (discretisation error ~ {e:.1e}, from N/2)"))
-                .unwrap_or_default()
-        );
-        if let Some(e) = r.eps_c {
-            println!("  eps_c                {e:.6e}   (bilayer mismatch at the fold)");
-        }
-        println!("  kappa_c R            {}", fmt(r.kappa_c_r, 6));
-        println!("  prefactor C          {}", fmt(r.prefactor, 5));
-        println!("  depth                {:.4}", r.depth);
-        println!("  kappa_c/kappa_c^full {}", fmt(r.kappa_c_over_full, 5));
-        println!("  dbeta_out at fold    {} rad", fmt(r.dbeta_out, 5));
-        println!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5));
-        println!("  apex deflection      {} mm", fmt(r.apex_deflection, 5));
-    }
-    if run.failed() {
-        eprintln!("error: {}", run.outcome());
-        return ExitCode::from(3);
-    }
-    ExitCode::SUCCESS
-}
-
-fn compare(args: CaseArgs, json: bool) -> ExitCode {
-    let case = match args.load() {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    let pb = spinner(true);
-    pb.set_message("compare: shell and solid, with refinement pairs");
-    pb.enable_steady_tick(std::time::Duration::from_millis(200));
-    let opt = snapcap::harness::RunOptions {
-        error_estimates: true,
-        keep_path: false,
-    };
-    let r = snapcap::harness::compare(&case, opt);
-    pb.finish_and_clear();
-    if json {
-        println!("{}", serde_json::to_string(&r).expect("serialisable"));
-    } else {
-        let p = case.shell_params();
-        println!(
-            "compare: R = {} mm, h = {} mm (h/R = {:.4}), theta = {} rad, {} theta_a = {:.4} rad, nu = {}",
-            p.radius,
-            p.h,
-            p.h / p.radius,
-            p.theta,
-            case.active.config,
-            p.theta_a_eff(),
-            p.nu
-        );
-        println!(
-            "{:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
-            "model",
-            "kappa_c",
-            "+-",
-            "kappa_c R",
-            "C",
-            "kc/kc_full",
-            "dbeta_out",
-            "dofs",
-            "seconds"
-        );
-        let mut rows = vec![("shell", &r["shell"]), ("solid (gradient)", &r["solid"])];
-        if case.stimulus.kind == "bilayer" {
-            rows.push(("shell (bilayer E_eq)", &r["shell_bilayer_equivalent"]));
-            rows.push(("solid (bilayer)", &r["solid_bilayer"]));
-        }
-        for (name, v) in rows {
-            if let Some(e) = v["error"].as_str() {
-                println!("{name:<26} error: {e}");
-                continue;
-            }
-            let f = |k: &str, p: usize| {
-                v[k].as_f64()
-                    .map(|x| format!("{x:.p$}"))
-                    .unwrap_or_else(|| "-".into())
-            };
-            let e = v["kappa_c_error"]
-                .as_f64()
-                .map(|x| format!("{x:.1e}"))
-                .unwrap_or_else(|| "-".into());
-            println!(
-                "{name:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
-                f("kappa_c", 8),
-                e,
-                f("kappa_c_R", 5),
-                f("prefactor", 4),
-                f("kappa_c_over_full", 4),
-                f("dbeta_out", 4),
-                v["dofs"],
-                f("seconds", 3)
-            );
-        }
-        let show = |k: &str, u: &str| match (r[k].as_f64(), r[u].as_f64()) {
-            (Some(x), Some(e)) => format!("{x:.5} +- {e:.1e}"),
-            (Some(x), None) => format!("{x:.5}"),
-            _ => "-".into(),
-        };
-        println!(
-            "kappa_c(solid) / kappa_c(shell) = {}",
-            show("ratio_solid_shell", "ratio_uncertainty")
-        );
-        if case.stimulus.kind == "bilayer" {
-            println!(
-                "kappa_c(solid bilayer) / kappa_c(shell, E_eq) = {}",
-                show("ratio_bilayer_shell", "ratio_bilayer_uncertainty")
-            );
-        }
-    }
-    let failed = ["shell", "solid"]
-        .iter()
-        .any(|m| r[*m].get("error").is_some());
-    if failed {
-        ExitCode::from(3)
-    } else {
-        ExitCode::SUCCESS
-    }
-}
-
-fn sweep_cmd(
-    sweep: &std::path::Path,
-    out: &std::path::Path,
-    resume: bool,
-    shard: Option<&str>,
-    jobs: Option<usize>,
-) -> ExitCode {
-    let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
-        Ok(s) => s,
-        Err(e) => return bad_input(e),
-    };
-    let shard = match shard.map(|s| {
-        let (i, n) = s.split_once('/').ok_or(())?;
-        let (i, n): (usize, usize) = (i.parse().map_err(|_| ())?, n.parse().map_err(|_| ())?);
-        if i >= 1 && i <= n {
-            Ok((i, n))
-        } else {
-            Err(())
-        }
-    }) {
-        None => None,
-        Some(Ok(s)) => Some(s),
-        Some(Err(())) => {
-            eprintln!("error: --shard takes i/n with 1 <= i <= n, e.g. --shard 2/8");
-            return ExitCode::from(2);
-        }
-    };
-    match snapcap::sweep::run_sweep(
-        &spec,
-        out,
-        resume,
-        shard,
-        jobs,
-        std::io::stderr().is_terminal(),
-    ) {
-        Ok(s) => {
-            eprintln!(
-                "sweep: {} cases, {} in this shard, {} already done, {} run ({} with a failed model) -> {}",
-                s.total,
-                s.in_shard,
-                s.skipped,
-                s.ran,
-                s.failed,
-                out.display()
-            );
-            ExitCode::SUCCESS
-        }
-        Err(e @ snapcap::sweep::SweepError::Io { .. }) => {
-            eprintln!("error: {e}");
-            ExitCode::from(3)
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-fn merge_cmd(sweep: &std::path::Path, out: &std::path::Path, inputs: &[PathBuf]) -> ExitCode {
-    let spec = match snapcap::sweep::SweepSpec::from_file(sweep) {
-        Ok(s) => s,
-        Err(e) => return bad_input(e),
-    };
-    let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
-    match snapcap::sweep::merge(&spec, &paths, out) {
-        Ok(s) => {
-            for (f, l, e) in &s.bad_lines {
-                eprintln!("warning: {f} line {l} is not a valid record ({e}); skipped");
-            }
-            eprintln!(
-                "merge: {} of {} cases written to {}",
-                s.written,
-                s.cases,
-                out.display()
-            );
-            if !s.missing.is_empty() {
-                for (i, v) in &s.missing {
-                    eprintln!("missing case {i}: {v}");
-                }
-                eprintln!("error: {} cases are missing", s.missing.len());
-                return ExitCode::from(3);
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-fn report_cmd(results: &std::path::Path, out: &std::path::Path) -> ExitCode {
-    if !results.exists() {
-        eprintln!("error: results file {} does not exist", results.display());
-        return ExitCode::from(2);
-    }
-    let r = match snapcap::sweep::read_results(results) {
-        Ok(r) => r,
-        Err(e) => return bad_input(e),
-    };
-    for (l, e) in &r.bad_lines {
-        eprintln!(
-            "warning: {} line {l} is not a valid record ({e}); the rest is used",
-            results.display()
-        );
-    }
-    match snapcap::figures::report(&r.records, out) {
-        Ok((written, skipped, _)) => {
-            for s in &skipped {
-                eprintln!("skipped {s}");
-            }
-            eprintln!(
-                "report: {} records -> {}: figures {} (PNG and SVG), cases.csv, cases.md, summary.json",
-                r.records.len(),
-                out.display(),
-                written.join(", ")
-            );
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(3)
-        }
-    }
-}
-
-fn optimize_cmd(
-    args: CaseArgs,
-    model: &str,
-    tolerance: f64,
-    precision: f64,
-    min_fraction: f64,
-    json: bool,
-) -> ExitCode {
-    let mut case = match args.load() {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    if model != "shell" && model != "solid" {
-        eprintln!("error: --model \"{model}\" is not allowed: use shell or solid");
-        return ExitCode::from(2);
-    }
-    let in_range = precision > 0.0 && precision < 0.05 && min_fraction > 0.0 && min_fraction < 0.95;
-    if !in_range || tolerance.is_nan() || tolerance < 0.0 {
-        eprintln!(
-            "error: --precision must be in (0, 0.05), --min-fraction in (0, 0.95), --tolerance >= 0"
-        );
-        return ExitCode::from(2);
-    }
-    case.active.config = "edge".into();
-    case.active.theta_a = None;
-    let kc = |c: &Case| -> Option<f64> {
-        if model == "shell" {
-            snapcap::shell::kappa_c(c.shell_params()).ok().flatten()
-        } else {
-            snapcap::solid::kappa_c(c.solid_params()).ok().flatten()
-        }
-    };
-    let mut full = case.clone();
-    full.active.config = "full".into();
-    full.active.fraction = None;
-    let Some(k_full) = kc(&full) else {
-        eprintln!(
-            "error: the fully active cap has no fold: there is no kappa_c^full to compare with"
-        );
-        return ExitCode::from(3);
-    };
-    let pb = spinner(true);
-    let ratio = |f: f64| {
-        let mut c = case.clone();
-        c.active.fraction = Some(f);
-        pb.set_message(format!("optimize ({model}): theta_a/theta = {f:.4}"));
-        pb.tick();
-        kc(&c).map(|k| k / k_full)
-    };
-    let snapcap::optimize::Search {
-        scan,
-        star,
-        best,
-        ratio_min: rmin,
-        smallest,
-        evaluations: evals,
-    } = snapcap::optimize::optimize(&ratio, min_fraction, tolerance, precision);
-    pb.finish_and_clear();
-    let p = case.shell_params();
-    let sq = (p.h / p.radius).sqrt();
-    let o = snapcap::optimize::Optimum {
-        kappa_c_full: k_full,
-        fraction_star: star,
-        fraction_best: best,
-        theta_a_star: best * p.theta,
-        theta_a_star_over_sqrt_h_r: best * p.theta / sq,
-        ratio_min: rmin,
-        fraction_smallest: smallest,
-        tolerance,
-        precision,
-        evaluations: evals,
-        scan,
-    };
-    if json {
-        println!("{}", serde_json::to_string(&o).expect("serialisable"));
-    } else {
-        println!(
-            "optimize ({model}, active edge): R = {} mm, h = {} mm, theta = {} rad (depth {:.3}); kappa_c^full = {:.8} 1/mm",
-            p.radius,
-            p.h,
-            p.theta,
-            p.theta / sq,
-            k_full
-        );
-        println!(
-            "  theta_a* / theta in [{:.4}, {:.4}] (best {:.4}): theta_a* = {:.4} rad = {:.3} sqrt(h/R); kappa_c / kappa_c^full = {:.5}",
-            star[0], star[1], best, o.theta_a_star, o.theta_a_star_over_sqrt_h_r, rmin
-        );
-        match smallest {
-            Some([lo, hi]) => println!(
-                "  smallest theta_a / theta with kappa_c <= (1 + {tolerance}) kappa_c^full in [{lo:.4}, {hi:.4}] ({:.4} to {:.4} sqrt(h/R))",
-                lo * p.theta / sq,
-                hi * p.theta / sq
-            ),
-            None => println!(
-                "  kappa_c stays within (1 + {tolerance}) kappa_c^full down to theta_a / theta = {min_fraction}"
-            ),
-        }
-        println!("  {evals} evaluations");
-    }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
 fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::new().filter("SNAPCAP_LOG")).init();
     let cli = Cli::parse();
-    match cli.command {
+    exit_code(match cli.command {
         Command::Shell(a) => shell(*a),
         Command::Solid(a) => solid(*a),
-        Command::Demo { out } => demo(out),
-        Command::Compare { case, json } => compare(case, json),
+        Command::Demo { out } => demo(&out),
+        Command::Compare { case, solid, json } => compare(case, solid, json),
         Command::Sweep {
             sweep,
             out,
             resume,
             shard,
             jobs,
-        } => sweep_cmd(&sweep, &out, resume, shard.as_deref(), jobs),
+        } => sweep_cmd(&sweep, &out, resume, shard, jobs),
         Command::Merge { sweep, out, inputs } => merge_cmd(&sweep, &out, &inputs),
         Command::Report { results, out } => report_cmd(&results, &out),
         Command::Optimize {
@@ -1077,6 +734,15 @@ fn main() -> ExitCode {
             precision,
             min_fraction,
             json,
-        } => optimize_cmd(case, &model, tolerance, precision, min_fraction, json),
-    }
+        } => optimize_cmd(
+            case,
+            OptimizeArgs {
+                model,
+                tolerance,
+                precision,
+                min_fraction,
+                json,
+            },
+        ),
+    })
 }

@@ -113,3 +113,30 @@ pub fn optimize(
         evaluations: evals,
     }
 }
+
+impl Optimum {
+    /// The record of a search on `case`'s cap.
+    pub fn of(
+        case: &crate::case::Case,
+        kappa_c_full: f64,
+        s: Search,
+        tolerance: f64,
+        precision: f64,
+    ) -> Self {
+        let theta = case.cap.theta;
+        let sq = (case.cap.h / case.cap.radius).sqrt();
+        Optimum {
+            kappa_c_full,
+            fraction_star: s.star,
+            fraction_best: s.best,
+            theta_a_star: s.best * theta,
+            theta_a_star_over_sqrt_h_r: s.best * theta / sq,
+            ratio_min: s.ratio_min,
+            fraction_smallest: s.smallest,
+            tolerance,
+            precision,
+            evaluations: s.evaluations,
+            scan: s.scan,
+        }
+    }
+}

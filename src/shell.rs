@@ -1,27 +1,28 @@
-//! The shell model behind the path follower, and the driver that turns a path into a
-//! snap-through result.
+//! The shell model (shell1d) behind the driver: the case mapped to its parameters, the
+//! path parameter (kappa, a pressure or an edge moment) and its scale, and the shell's own
+//! record fields (every fold, the load at the fold, the symmetry check).
 
-use shell1d::{Assembly, Config, LoadParameter, Loads, Observables, ShellModel, ShellParams};
+use shell1d::{Assembly, Config, LoadParameter, Loads, ShellModel, ShellParams};
 
-use crate::continuation::{self, Equilibrium, Path, PathPoint, Settings, Termination, Verdict};
+use crate::case::{self, Case, StimulusKind};
+use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
+use crate::exit::Failure;
+use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
+use crate::record::{ModelExtras, ShellExtras};
+use crate::run::{CapRun, STIMULUS_SCALE};
 
-/// The cap as an [`Equilibrium`] with lambda = kappa (1/mm).
-///
-/// End of the path (the "no fold" criterion): the edge has rotated past the mirrored,
-/// inverted orientation by a margin, `dbeta_out > (2 + EVERSION_MARGIN) theta`, with the
-/// state stable; a cap that gets there without a fold everts smoothly. A state whose
-/// meridian touches the axis or crosses itself is inadmissible, and nothing beyond it is
-/// reported.
+/// The cap as an [`Equilibrium`]: lambda is kappa (1/mm), a pressure (MPa) or an edge
+/// moment (N mm/mm), as `[load] parameter` says. The path ends by the driver's rule
+/// ([`crate::run::end_of_path`]).
 #[derive(Clone, Debug)]
 pub struct ShellProblem {
     pub model: ShellModel,
+    /// For a bilayer case: what the one-modulus shell stands in with.
+    pub modulus_note: Option<String>,
 }
 
-/// kappa R that serves as the stimulus' scale in the arclength.
-pub const STIMULUS_SCALE: f64 = 10.0;
-
-/// Margin past the mirrored edge orientation (in units of theta) that ends a path.
-pub const EVERSION_MARGIN: f64 = 0.25;
+/// One followed shell path.
+pub type ShellRun = CapRun<ShellProblem>;
 
 impl Equilibrium for ShellProblem {
     fn dim(&self) -> usize {
@@ -33,14 +34,9 @@ impl Equilibrium for ShellProblem {
     fn unknown_scales(&self) -> &[f64] {
         self.model.unknown_scales()
     }
-    /// kappa is scaled by 10/R, the size of stimulus that everts a cap (kappa_c R is 1 to
-    /// 10 over the ranges of MODEL.md), so that kappa and the displacements (over R) weigh
-    /// alike in the arclength. Weighting kappa more makes the fold a sharp corner of the
-    /// scaled path and costs 2-3 times the steps, for the same kappa_c.
-    ///
-    /// A pressure is scaled by the classical buckling pressure
-    /// p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2)), an edge moment by D (1 + nu) 10/R (the edge
-    /// moment equivalent of the stimulus scale).
+    /// kappa is scaled by [`STIMULUS_SCALE`]/R; a pressure by the classical buckling
+    /// pressure p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2)), an edge moment by
+    /// D (1 + nu) 10/R (the edge moment equivalent of the stimulus scale).
     fn lambda_scale(&self) -> f64 {
         parameter_scale(&self.model.params)
     }
@@ -79,31 +75,20 @@ impl Equilibrium for ShellProblem {
             rl.copy_from_slice(&force);
         }
     }
-    fn check(&self, u: &[f64], _kappa: f64) -> Verdict {
-        if let Some(why) = self.model.self_contact(u) {
-            return Verdict::Inadmissible(why);
-        }
-        let theta = self.model.params.theta;
-        let o = self.model.observe(u);
-        let h0 = self.model.params.radius * (1.0 - theta.cos());
-        if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
-            return Verdict::Finished(format!(
-                "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
-                o.apex_deflection, h0
-            ));
-        }
-        if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
-            return Verdict::Finished(format!(
-                "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
-                o.dbeta_out,
-                2.0 * theta
-            ));
-        }
-        Verdict::Continue
+    fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
+        let p = &self.model.params;
+        crate::run::end_of_path(self, u, p.radius, p.theta)
     }
 }
 
 impl ShellProblem {
+    pub fn new(params: ShellParams) -> Result<Self, shell1d::ParamError> {
+        Ok(ShellProblem {
+            model: ShellModel::new(params)?,
+            modulus_note: None,
+        })
+    }
+
     /// The stimulus (1/mm) and the loads at path parameter `lambda`: the model's held
     /// loads with the followed one (pressure or edge moment) set to `lambda`.
     pub fn loads_at(&self, lambda: f64) -> (f64, Loads) {
@@ -128,6 +113,192 @@ impl ShellProblem {
     }
 }
 
+impl CapModel for ShellProblem {
+    const NAME: &'static str = "shell";
+
+    /// Every key of the case is the shell's except `[solid]` (the solid's discretisation).
+    /// A bilayer stimulus is stood in for by the one-modulus shell of MODEL.md section 4:
+    /// the active modulus matching the bilayer's bending stiffness about its neutral axis.
+    /// A load held at a non-zero value while another parameter is followed is refused: the
+    /// shell's path starts from the stress-free state, which is then not an equilibrium.
+    fn from_case(case: &Case) -> Result<Self, Failure> {
+        let held = [
+            (
+                "load.pressure",
+                case.load.pressure,
+                case::LoadParameter::Pressure,
+            ),
+            (
+                "load.edge_moment",
+                case.load.edge_moment,
+                case::LoadParameter::EdgeMoment,
+            ),
+        ];
+        for (key, value, parameter) in held {
+            if value != 0.0 && case.load.parameter != parameter {
+                return Err(Failure::BadInput(format!(
+                    "{key} = {value}: the shell cannot hold a load while following {}: its path starts from the stress-free state, which is then no equilibrium (a preload path is not built yet); set {key} = 0 or load.parameter = \"{}\"",
+                    case.load.parameter, parameter
+                )));
+            }
+        }
+        let mut params = shell_params(case);
+        let mut note = None;
+        if case.stimulus.kind == StimulusKind::Bilayer {
+            let (f, eo, ei) = bilayer_layers(case);
+            let e_eq = bilayer_equivalent_modulus(params.h, f, eo, ei);
+            params.e_active = e_eq;
+            note = Some(format!(
+                "active modulus E_eq = {e_eq:.6} MPa: the bilayer's bending stiffness about its neutral axis"
+            ));
+        }
+        let model = ShellModel::new(params).map_err(Failure::bad)?;
+        Ok(ShellProblem {
+            model,
+            modulus_note: note,
+        })
+    }
+
+    fn observe(&self, u: &[f64]) -> CapObservables {
+        let o = self.model.observe(u);
+        CapObservables {
+            dbeta_out: o.dbeta_out,
+            dbeta_in: o.dbeta_in,
+            apex_deflection: o.apex_deflection,
+        }
+    }
+
+    fn self_contact(&self, u: &[f64]) -> Option<String> {
+        self.model.self_contact(u)
+    }
+
+    fn kappa_per_parameter(&self) -> Option<f64> {
+        (self.model.params.parameter == LoadParameter::Kappa).then_some(1.0)
+    }
+
+    fn parameter_label(&self) -> (&'static str, &'static str) {
+        parameter_label(self.model.params.parameter)
+    }
+
+    /// kappa_max_R / R for the stimulus; 4 p_cl for a pressure, 4 times the scale of an
+    /// edge moment.
+    fn lambda_max(&self, case: &Case) -> f64 {
+        let p = &self.model.params;
+        match p.parameter {
+            LoadParameter::Kappa => case.path.kappa_max_r / p.radius,
+            _ => 4.0 * parameter_scale(p),
+        }
+    }
+
+    /// Half the elements, fourth order (Richardson: |k(N) - k(N/2)| / 15), as the mesh
+    /// studies show (tests/shell_convergence.rs).
+    fn refinements(&self, case: &Case) -> Vec<Refinement> {
+        let mut coarse = case.clone();
+        coarse.shell.elements = Some((self.model.params.elements / 2).max(4));
+        vec![Refinement {
+            case: coarse,
+            order: Some(4),
+        }]
+    }
+
+    fn size(&self) -> ModelSize {
+        ModelSize {
+            dofs: self.model.ndof(),
+            elements: self.model.n_elements(),
+            pressure_dofs: 0,
+        }
+    }
+
+    fn extras(&self, _case: &Case, path: &Path, settings: &Settings, modes: usize) -> ModelExtras {
+        let bifurcation = (modes >= 2 && !path.points.is_empty())
+            .then(|| crate::stability::first_bifurcation(self, path, modes, settings))
+            .flatten();
+        ModelExtras::Shell(ShellExtras {
+            folds: path.folds.iter().map(|f| f.lambda).collect(),
+            load_parameter: match self.model.params.parameter {
+                LoadParameter::Kappa => case::LoadParameter::Kappa,
+                LoadParameter::Pressure => case::LoadParameter::Pressure,
+                LoadParameter::EdgeMoment => case::LoadParameter::EdgeMoment,
+            },
+            load_c: path.first_fold().map(|f| f.lambda),
+            bifurcation,
+            modes_checked: if modes >= 2 { modes } else { 0 },
+            shell_modulus: self.modulus_note.clone(),
+        })
+    }
+}
+
+/// The shell's parameters of a case (its `[cap]`, `[active]`, `[material]`, `[shell]`,
+/// `[edge]` and `[load]`), before the bilayer stand-in of [`CapModel::from_case`].
+pub fn shell_params(case: &Case) -> ShellParams {
+    ShellParams {
+        radius: case.cap.radius,
+        h: case.cap.h,
+        theta: case.cap.theta,
+        config: match case.active.config {
+            case::ActiveConfig::Edge => Config::Edge,
+            case::ActiveConfig::Bulk => Config::Bulk,
+            case::ActiveConfig::Full => Config::Full,
+        },
+        theta_a: case.theta_a_eff(),
+        nu: case.material.nu,
+        e_active: case.material.e_active,
+        e_passive: case.material.e_passive,
+        profile: case.active.profile.as_ref().map(|p| {
+            p.psi
+                .iter()
+                .copied()
+                .zip(p.factor.iter().copied())
+                .collect()
+        }),
+        elements: case.shell.elements.unwrap_or_else(|| {
+            shell1d::default_elements(case.cap.radius, case.cap.h, case.cap.theta)
+        }),
+        grading: case.shell.grading,
+        gauss_points: case.shell.gauss_points,
+        support: match case.edge.support {
+            case::Support::Free => shell1d::Support::Free,
+            case::Support::Hinged => shell1d::Support::Hinged,
+            case::Support::Clamped => shell1d::Support::Clamped,
+        },
+        pressure: case.load.pressure,
+        pressure_kind: match case.load.pressure_kind {
+            case::PressureKind::Follower => shell1d::PressureKind::Follower,
+            case::PressureKind::Dead => shell1d::PressureKind::Dead,
+        },
+        edge_moment: case.load.edge_moment,
+        parameter: match case.load.parameter {
+            case::LoadParameter::Kappa => LoadParameter::Kappa,
+            case::LoadParameter::Pressure => LoadParameter::Pressure,
+            case::LoadParameter::EdgeMoment => LoadParameter::EdgeMoment,
+        },
+        continuous_stretch: false,
+    }
+}
+
+/// The bilayer of a case: (outer thickness fraction, E_outer, E_inner), defaulting to the
+/// source paper's pair (pink E = 0.23 MPa outside, green E = 0.96 MPa inside, halves).
+pub fn bilayer_layers(case: &Case) -> (f64, f64, f64) {
+    let s = &case.stimulus;
+    (
+        s.outer_fraction.unwrap_or(0.5),
+        s.e_outer.unwrap_or(0.23),
+        s.e_inner.unwrap_or(0.96),
+    )
+}
+
+/// The bending-equivalent modulus of a bilayer (MPa): E_eq = (12/h^3) Int E (zeta - zeta_n)^2
+/// dzeta with zeta_n = Int E zeta / Int E, for layers outer (zeta > zeta_s, E_o) and inner.
+pub fn bilayer_equivalent_modulus(h: f64, outer_fraction: f64, e_outer: f64, e_inner: f64) -> f64 {
+    let zs = 0.5 * h - outer_fraction * h;
+    let (a, b) = (-0.5 * h, 0.5 * h);
+    let m0 = e_inner * (zs - a) + e_outer * (b - zs);
+    let m1 = 0.5 * (e_inner * (zs * zs - a * a) + e_outer * (b * b - zs * zs));
+    let zn = m1 / m0;
+    let cube = |x: f64| (x - zn).powi(3) / 3.0;
+    12.0 / h.powi(3) * (e_inner * (cube(zs) - cube(a)) + e_outer * (cube(b) - cube(zs)))
+}
+
 /// The scale of the path parameter in the arclength (see [`ShellProblem`]).
 pub fn parameter_scale(p: &ShellParams) -> f64 {
     match p.parameter {
@@ -146,8 +317,18 @@ pub fn classical_pressure(p: &ShellParams) -> f64 {
     2.0 * p.e_passive * (p.h / p.radius).powi(2) / (3.0 * (1.0 - p.nu * p.nu)).sqrt()
 }
 
-/// Default path-following settings: kappa R up to 40, a pressure up to 4 p_cl, an edge
-/// moment up to 4 times its scale.
+/// The path parameter's symbol and units: kappa (1/mm), p (MPa), M (N mm/mm).
+pub fn parameter_label(parameter: LoadParameter) -> (&'static str, &'static str) {
+    match parameter {
+        LoadParameter::Kappa => ("kappa", "1/mm"),
+        LoadParameter::Pressure => ("p", "MPa"),
+        LoadParameter::EdgeMoment => ("M", "N mm/mm"),
+    }
+}
+
+/// Default path-following settings of shell parameters (for studies that build
+/// [`ShellParams`] directly): kappa R up to 40, a pressure up to 4 p_cl, an edge moment up
+/// to 4 times its scale.
 pub fn default_settings(params: &ShellParams) -> Settings {
     let max = match params.parameter {
         LoadParameter::Kappa => 40.0 / params.radius,
@@ -160,120 +341,25 @@ pub fn default_settings(params: &ShellParams) -> Settings {
     }
 }
 
-/// The state at the first fold.
-#[derive(Clone, Debug)]
-pub struct SnapPoint {
-    /// kappa_c (1/mm).
-    pub kappa_c: f64,
-    pub observables: Observables,
-    pub u: Vec<f64>,
-    /// Whether the minimally augmented system converged (else: cubic estimate).
-    pub located: bool,
-}
-
-/// The outcome of one shell computation.
-#[derive(Clone, Debug)]
-pub struct ShellRun {
-    pub problem: ShellProblem,
-    pub path: Path,
-    pub snap: Option<SnapPoint>,
-    pub seconds: f64,
-}
-
-impl ShellRun {
-    /// The observables at every path point.
-    pub fn observables(&self) -> Vec<Observables> {
-        self.path
-            .points
-            .iter()
-            .map(|p| self.problem.model.observe(&p.u))
-            .collect()
-    }
-
-    /// A plain statement of the outcome, in the path parameter's name and units.
-    pub fn outcome(&self) -> String {
-        let (name, unit) = parameter_label(self.problem.model.params.parameter);
-        outcome_text_in(
-            self.snap.as_ref().map(|s| s.kappa_c),
-            &self.path.termination,
-            name,
-            unit,
-        )
-    }
-
-    pub fn failed(&self) -> Option<&str> {
-        match &self.path.termination {
-            Termination::Failed(why) if self.snap.is_none() => Some(why),
-            _ => None,
-        }
-    }
-}
-
-/// The path parameter's symbol and units: kappa (1/mm), p (MPa), M (N mm/mm).
-pub fn parameter_label(parameter: LoadParameter) -> (&'static str, &'static str) {
-    match parameter {
-        LoadParameter::Kappa => ("kappa", "1/mm"),
-        LoadParameter::Pressure => ("p", "MPa"),
-        LoadParameter::EdgeMoment => ("M", "N mm/mm"),
-    }
-}
-
-/// A plain statement of a path's outcome (both models): the fold, or why there is none.
-pub fn outcome_text(kappa_c: Option<f64>, termination: &Termination) -> String {
-    outcome_text_in(kappa_c, termination, "kappa", "1/mm")
-}
-
-/// As [`outcome_text`] for a path parameter `name` in `unit`.
-pub fn outcome_text_in(
-    value_c: Option<f64>,
-    termination: &Termination,
-    name: &str,
-    unit: &str,
-) -> String {
-    match (value_c, termination) {
-        (Some(k), _) => format!("snap-through at {name}_c = {k:.6e} {unit}"),
-        (None, Termination::Finished(why)) => format!("no fold: the cap everts smoothly ({why})"),
-        (None, Termination::Inadmissible(why)) => {
-            format!("no physical fold: {why} before any fold")
-        }
-        (None, Termination::LambdaRange) => {
-            format!("no fold up to the largest {name} followed")
-        }
-        (None, Termination::MaxSteps) => "no fold within the step limit".into(),
-        (None, Termination::StoppedAtFold) => "stopped at a fold that was not located".into(),
-        (None, Termination::Failed(why)) => format!("solve failed: {why}"),
-    }
-}
-
-/// Follows the path of the cap `params` and extracts its snap-through point.
+/// Follows the path of the cap `params`.
 pub fn run_shell(
     params: ShellParams,
     settings: &Settings,
     progress: &mut dyn FnMut(&PathPoint),
 ) -> Result<ShellRun, shell1d::ParamError> {
     let t0 = std::time::Instant::now();
-    let model = ShellModel::new(params)?;
-    let problem = ShellProblem { model };
-    let path = continuation::follow(&problem, settings, progress);
-    let snap = path.first_fold().map(|f| SnapPoint {
-        kappa_c: f.lambda,
-        observables: problem.model.observe(&f.u),
-        u: f.u.clone(),
-        located: f.located,
-    });
-    Ok(ShellRun {
-        problem,
-        path,
-        snap,
-        seconds: t0.elapsed().as_secs_f64(),
-    })
+    let problem = ShellProblem::new(params)?;
+    let mut run = CapRun::follow(problem, settings.clone(), progress);
+    run.seconds = t0.elapsed().as_secs_f64();
+    Ok(run)
 }
 
-/// kappa_c of a cap (None when it has no fold), stopping at the fold.
+/// The path parameter at the first fold of a cap (kappa_c for a stimulus path; None when
+/// it has no fold), stopping at the fold.
 pub fn kappa_c(params: ShellParams) -> Result<Option<f64>, shell1d::ParamError> {
     let mut s = default_settings(&params);
     s.stop_at_first_fold = true;
-    Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.kappa_c))
+    Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.value))
 }
 
 /// The same cap with the whole cap active.
@@ -286,15 +372,113 @@ pub fn fully_active(params: &ShellParams) -> ShellParams {
     }
 }
 
-/// Richardson estimate of the discretisation error of `kappa_c` (1/mm): the same cap on
-/// half the elements, |kappa_c(N) - kappa_c(N/2)| / (2^4 - 1), for the fourth-order
-/// convergence the mesh studies show (tests/shell_convergence.rs). None when the coarse
-/// mesh finds no fold.
-pub fn kappa_c_error(params: &ShellParams, kappa_c: f64) -> Option<f64> {
-    let coarse = ShellParams {
-        elements: (params.elements / 2).max(4),
-        ..params.clone()
-    };
-    let k_half = self::kappa_c(coarse).ok()??;
-    Some((kappa_c - k_half).abs() / 15.0)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_layers_have_the_homogeneous_modulus() {
+        assert!((bilayer_equivalent_modulus(1.0, 0.5, 2.0, 2.0) - 2.0).abs() < 1e-14);
+        // Unequal: between the two moduli, and symmetric in swapping the layers.
+        let e = bilayer_equivalent_modulus(1.0, 0.5, 0.23, 0.96);
+        assert!(e > 0.23 && e < 0.96);
+        assert!((e - bilayer_equivalent_modulus(1.0, 0.5, 0.96, 0.23)).abs() < 1e-14);
+    }
+}
+
+/// One point of a shell path with what the path CSV shows (see [`path_table`]).
+#[derive(Clone, Debug)]
+pub struct PathRow {
+    /// Arclength of the path (dimensionless).
+    pub s: f64,
+    /// The path parameter (kappa in 1/mm for a stimulus path).
+    pub lambda: f64,
+    /// lambda R.
+    pub lambda_r: f64,
+    pub observables: CapObservables,
+    /// Membrane and bending energy (N mm).
+    pub membrane_energy: f64,
+    pub bending_energy: f64,
+    pub negative_pivots: usize,
+    pub fold: bool,
+    /// The lowest eigenvalue of K_n for n = 2..=modes (unit-free; its sign matters).
+    pub lowest_eigenvalues: Vec<f64>,
+}
+
+/// The path of a run as rows: observables, energies, the tangent's inertia, and with
+/// `modes` >= 2 the lowest eigenvalue of each harmonic K_n, n = 2..=modes.
+pub fn path_table(run: &ShellRun, modes: usize) -> Vec<PathRow> {
+    let p = &run.model;
+    let m = &p.model;
+    let mut check = (modes >= 2).then(|| crate::stability::HarmonicCheck::new(p, modes));
+    run.path
+        .points
+        .iter()
+        .map(|q| {
+            let kappa = p.loads_at(q.lambda).0;
+            let e = m.assemble(
+                &q.u,
+                kappa,
+                Assembly {
+                    residual: None,
+                    tangent: None,
+                    residual_kappa: None,
+                },
+            );
+            PathRow {
+                s: q.s,
+                lambda: q.lambda,
+                lambda_r: q.lambda * m.params.radius,
+                observables: p.observe(&q.u),
+                membrane_energy: e.membrane,
+                bending_energy: e.bending,
+                negative_pivots: q.negative_pivots,
+                fold: q.is_fold,
+                lowest_eigenvalues: check
+                    .as_mut()
+                    .map(|c| crate::stability::lowest_eigenvalues(p, c, &q.u, q.lambda))
+                    .unwrap_or_default(),
+            }
+        })
+        .collect()
+}
+
+/// One point of a deformed meridian (see [`profile_table`]).
+#[derive(Clone, Debug)]
+pub struct ProfileRow {
+    /// "start" or "fold".
+    pub state: &'static str,
+    /// The path parameter of the state.
+    pub lambda: f64,
+    /// Reference arclength S (mm) and colatitude psi = S/R (rad).
+    pub s: f64,
+    pub psi: f64,
+    /// Position (mm), tangent angle (rad), stretch.
+    pub r: f64,
+    pub z: f64,
+    pub phi: f64,
+    pub stretch: f64,
+}
+
+/// The deformed meridian at the start and at the fold, 8 points per element.
+pub fn profile_table(run: &ShellRun) -> Vec<ProfileRow> {
+    let m = &run.model.model;
+    let mut states = vec![("start", 0.0, m.reference_state())];
+    if let Some(s) = &run.snap {
+        states.push(("fold", s.value, s.u.clone()));
+    }
+    let mut rows = Vec::new();
+    for (state, lambda, u) in states {
+        rows.extend(m.meridian(&u, 8).into_iter().map(|p| ProfileRow {
+            state,
+            lambda,
+            s: p.s,
+            psi: p.s / m.params.radius,
+            r: p.r,
+            z: p.z,
+            phi: p.phi,
+            stretch: p.lambda,
+        }));
+    }
+    rows
 }

@@ -1,18 +1,26 @@
-//! The solid model behind the path follower, and its snap-through driver.
+//! The solid model (solid2d) behind the driver: the case mapped to the solid cap on the
+//! mesh it asks for (built-in, gmsh on the embedded template, or the user's MSH file),
+//! the keys the solid cannot honour yet refused, and the solid's own record fields.
 
-use solid2d::cap::{SolidCap, SolidCapParams, SolidObservables};
+use solid2d::cap::{ActiveRegion, SolidCap, SolidCapParams, Stimulus};
 use solid2d::model::SolidError;
 
-use crate::continuation::{self, Equilibrium, Path, PathPoint, Settings, Verdict};
-use crate::shell::{EVERSION_MARGIN, STIMULUS_SCALE};
+use crate::case::{self, Case, GmshElements, Mesher, StimulusKind};
+use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
+use crate::exit::Failure;
+use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
+use crate::record::{ModelExtras, SolidExtras};
+use crate::run::{CapRun, STIMULUS_SCALE};
 
 /// The solid cap as an [`Equilibrium`]; lambda is the growth parameter (kappa for the
-/// gradient stimulus, eps for the bilayer). The end-of-path criterion is the shell's:
-/// the midsurface edge rotated past the mirrored orientation by the same margin; a
-/// self-contacting midsurface is inadmissible.
+/// gradient stimulus, eps for the bilayer). The path ends by the driver's rule
+/// ([`crate::run::end_of_path`]) measured on the midsurface.
 pub struct SolidProblem {
     pub cap: SolidCap,
 }
+
+/// One followed solid path.
+pub type SolidRun = CapRun<SolidProblem>;
 
 impl Equilibrium for SolidProblem {
     fn dim(&self) -> usize {
@@ -24,7 +32,7 @@ impl Equilibrium for SolidProblem {
     fn unknown_scales(&self) -> &[f64] {
         self.cap.model.unknown_scales()
     }
-    /// As for the shell: the stimulus that everts a cap, 10/R in kappa.
+    /// As for the shell: the stimulus that everts a cap, [`STIMULUS_SCALE`]/R in kappa.
     fn lambda_scale(&self) -> f64 {
         STIMULUS_SCALE / self.cap.params.radius / self.cap.params.kappa_per_parameter()
     }
@@ -44,42 +52,190 @@ impl Equilibrium for SolidProblem {
             .assemble(u, lambda, residual, tangent, residual_lambda);
     }
     fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
-        if let Some(why) = self.cap.self_contact(u) {
-            return Verdict::Inadmissible(why);
-        }
-        let theta = self.cap.params.theta;
-        let o = self.cap.observe(u);
-        if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
-            return Verdict::Finished(format!(
-                "everted: dbeta_out = {:.4} rad is past 2 theta = {:.4} rad",
-                o.dbeta_out,
-                2.0 * theta
-            ));
-        }
-        Verdict::Continue
+        let p = &self.cap.params;
+        crate::run::end_of_path(self, u, p.radius, p.theta)
     }
 }
 
-/// The state at the first fold of the solid.
-#[derive(Clone, Debug)]
-pub struct SolidSnap {
-    /// kappa_c (1/mm): the natural curvature of the stimulus at the fold.
-    pub kappa_c: f64,
-    /// The path parameter at the fold (kappa, or eps for the bilayer).
-    pub parameter_c: f64,
-    pub observables: SolidObservables,
-    pub located: bool,
+/// The keys of a case the solid does not honour yet, each with its default: a case that
+/// sets one is refused (issue 11 builds them).
+fn unsupported(case: &Case) -> Option<(&'static str, String)> {
+    let d = Case::default();
+    if case.edge.support != d.edge.support {
+        return Some(("edge.support", case.edge.support.to_string()));
+    }
+    if case.load.parameter != d.load.parameter {
+        return Some(("load.parameter", case.load.parameter.to_string()));
+    }
+    if case.load.pressure != d.load.pressure {
+        return Some(("load.pressure", case.load.pressure.to_string()));
+    }
+    if case.load.pressure_kind != d.load.pressure_kind {
+        return Some(("load.pressure_kind", case.load.pressure_kind.to_string()));
+    }
+    if case.load.edge_moment != d.load.edge_moment {
+        return Some(("load.edge_moment", case.load.edge_moment.to_string()));
+    }
+    if case.active.profile.is_some() {
+        return Some(("active.profile", "a stimulus profile".into()));
+    }
+    None
 }
 
-/// One solid computation.
-pub struct SolidRun {
-    pub problem: SolidProblem,
-    pub path: Path,
-    pub snap: Option<SolidSnap>,
-    pub seconds: f64,
+impl CapModel for SolidProblem {
+    const NAME: &'static str = "solid";
+
+    /// The solid honours `[cap]`, `[active]` (without a profile), `[material]`,
+    /// `[stimulus]`, `[solid]` and `[path]`; `[shell]` is the shell's discretisation. It
+    /// has no edge supports, mechanical loads or stimulus profiles yet: a case asking for
+    /// one is refused, naming the key.
+    fn from_case(case: &Case) -> Result<Self, Failure> {
+        if let Some((key, value)) = unsupported(case) {
+            return Err(Failure::BadInput(format!(
+                "{key} = {value}: the solid model does not support it yet (it has a free edge, the stimulus as its only load, and a uniform stimulus); use the shell, or leave {key} at its default"
+            )));
+        }
+        let params = solid_params(case);
+        Ok(SolidProblem {
+            cap: build_cap(case, &params)?,
+        })
+    }
+
+    fn observe(&self, u: &[f64]) -> CapObservables {
+        let o = self.cap.observe(u);
+        CapObservables {
+            dbeta_out: o.dbeta_out,
+            dbeta_in: o.dbeta_in,
+            apex_deflection: o.apex_deflection,
+        }
+    }
+
+    fn self_contact(&self, u: &[f64]) -> Option<String> {
+        self.cap.self_contact(u)
+    }
+
+    fn kappa_per_parameter(&self) -> Option<f64> {
+        Some(self.cap.params.kappa_per_parameter())
+    }
+
+    fn parameter_label(&self) -> (&'static str, &'static str) {
+        match self.cap.params.stimulus {
+            Stimulus::Gradient => ("kappa", "1/mm"),
+            Stimulus::Bilayer { .. } => ("eps", "-"),
+        }
+    }
+
+    fn lambda_max(&self, case: &Case) -> f64 {
+        case.path.kappa_max_r / self.cap.params.radius / self.cap.params.kappa_per_parameter()
+    }
+
+    /// Half the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus
+    /// twice the elements through the thickness (|k(2 n) - k(n)|, no order assumed: the
+    /// thickness error saturates early and dominates on fine meridians). Measured in
+    /// tests/solid_cap.rs. A user's own mesh cannot be refined here: no estimate.
+    fn refinements(&self, case: &Case) -> Vec<Refinement> {
+        if case.solid.mesh.is_some() {
+            return Vec::new();
+        }
+        let p = &self.cap.params;
+        let mut coarse = case.clone();
+        coarse.solid.n_merid = Some((p.n_merid / 2).max(4));
+        coarse.solid.n_thick = Some(p.n_thick);
+        let mut thick = case.clone();
+        thick.solid.n_merid = Some(p.n_merid);
+        thick.solid.n_thick = Some(2 * p.n_thick);
+        vec![
+            Refinement {
+                case: coarse,
+                order: Some(4),
+            },
+            Refinement {
+                case: thick,
+                order: None,
+            },
+        ]
+    }
+
+    fn size(&self) -> ModelSize {
+        let m = &self.cap.model;
+        ModelSize {
+            dofs: m.ndof(),
+            elements: m.n_cells(),
+            pressure_dofs: m.n_pressure(),
+        }
+    }
+
+    fn extras(&self, case: &Case, path: &Path, _: &Settings, _modes: usize) -> ModelExtras {
+        let bilayer = case.stimulus.kind == StimulusKind::Bilayer;
+        ModelExtras::Solid(SolidExtras {
+            stimulus: case.stimulus.kind,
+            eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
+            pressure_dofs: self.cap.model.n_pressure(),
+        })
+    }
 }
 
-/// Path-following settings for the solid cap (kappa R up to 40).
+/// The solid cap's parameters of a case. The bilayer's defaults are the source paper's
+/// pair ([`crate::shell::bilayer_layers`]).
+pub fn solid_params(case: &Case) -> SolidCapParams {
+    let stimulus = match case.stimulus.kind {
+        StimulusKind::Bilayer => {
+            let (outer_fraction, e_outer, e_inner) = crate::shell::bilayer_layers(case);
+            Stimulus::Bilayer {
+                outer_fraction,
+                e_outer,
+                e_inner,
+            }
+        }
+        StimulusKind::Gradient => Stimulus::Gradient,
+    };
+    let depth = case.cap.theta / (case.cap.h / case.cap.radius).sqrt();
+    SolidCapParams {
+        radius: case.cap.radius,
+        h: case.cap.h,
+        theta: case.cap.theta,
+        config: match case.active.config {
+            case::ActiveConfig::Edge => ActiveRegion::Edge,
+            case::ActiveConfig::Bulk => ActiveRegion::Bulk,
+            case::ActiveConfig::Full => ActiveRegion::Full,
+        },
+        theta_a: case.theta_a_eff(),
+        nu: case.material.nu,
+        e_active: case.material.e_active,
+        e_passive: case.material.e_passive,
+        stimulus,
+        n_thick: case.solid.n_thick.unwrap_or(2),
+        n_merid: case
+            .solid
+            .n_merid
+            .unwrap_or(((10.0 * depth).round() as usize).clamp(24, 2000)),
+        grading: case.solid.grading,
+    }
+}
+
+/// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
+/// template, or the built-in mesher.
+pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failure> {
+    let mesh = if let Some(file) = &case.solid.mesh {
+        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?)
+    } else if case.solid.mesher == Mesher::Gmsh {
+        let kind = match case.solid.gmsh_elements {
+            GmshElements::Quad8 => solid2d::cap::GmshElements::Quad8,
+            GmshElements::Tri6 => solid2d::cap::GmshElements::Tri6,
+            GmshElements::Quad9 => solid2d::cap::GmshElements::Quad9,
+        };
+        Some(params.gmsh_mesh(kind).map_err(Failure::bad)?)
+    } else {
+        None
+    };
+    match mesh {
+        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(Failure::bad),
+        None => SolidCap::new(params.clone()).map_err(Failure::bad),
+    }
+}
+
+/// Path-following settings of solid parameters (kappa R up to 40), for studies that
+/// build [`SolidCapParams`] directly.
 pub fn default_settings(params: &SolidCapParams) -> Settings {
     let lmax = 40.0 / params.radius / params.kappa_per_parameter();
     Settings {
@@ -89,7 +245,7 @@ pub fn default_settings(params: &SolidCapParams) -> Settings {
     }
 }
 
-/// Follows the solid cap's path and extracts its first fold.
+/// Follows the solid cap's path.
 pub fn run_solid(
     params: SolidCapParams,
     settings: &Settings,
@@ -108,22 +264,16 @@ pub fn run_solid_cap(
     settings: &Settings,
     progress: &mut dyn FnMut(&PathPoint),
 ) -> SolidRun {
-    let t0 = std::time::Instant::now();
-    let problem = SolidProblem { cap };
-    let path = continuation::follow(&problem, settings, progress);
-    let k = problem.cap.params.kappa_per_parameter();
-    let snap = path.first_fold().map(|f| SolidSnap {
-        kappa_c: f.lambda * k,
-        parameter_c: f.lambda,
-        observables: problem.cap.observe(&f.u),
-        located: f.located,
-    });
-    SolidRun {
-        problem,
-        path,
-        snap,
-        seconds: t0.elapsed().as_secs_f64(),
-    }
+    CapRun::follow(SolidProblem { cap }, settings.clone(), progress)
+}
+
+/// kappa_c of a solid cap (None without a fold), stopping at the fold.
+pub fn kappa_c(params: SolidCapParams) -> Result<Option<f64>, SolidError> {
+    let mut s = default_settings(&params);
+    s.stop_at_first_fold = true;
+    Ok(run_solid(params, &s, &mut |_| {})?
+        .snap
+        .and_then(|s| s.kappa_c))
 }
 
 /// An end-of-path rule of a body: (model, state, lambda) -> verdict.
@@ -166,151 +316,5 @@ impl Equilibrium for BodyProblem {
     }
     fn check(&self, u: &[f64], lambda: f64) -> Verdict {
         (self.stop)(&self.model, u, lambda)
-    }
-}
-
-impl SolidRun {
-    /// A plain statement of the outcome.
-    pub fn outcome(&self) -> String {
-        crate::shell::outcome_text(
-            self.snap.as_ref().map(|s| s.kappa_c),
-            &self.path.termination,
-        )
-    }
-
-    pub fn failed(&self) -> bool {
-        matches!(
-            self.path.termination,
-            crate::continuation::Termination::Failed(_)
-        ) && self.snap.is_none()
-    }
-
-    /// The JSON record (DESIGN.md's contract).
-    pub fn result(
-        &self,
-        kappa_c_full: Option<f64>,
-        kappa_c_error: Option<f64>,
-    ) -> crate::report::SolidResult {
-        use solid2d::cap::{ActiveRegion, Stimulus};
-        let p = &self.problem.cap.params;
-        let kappa_c = self.snap.as_ref().map(|s| s.kappa_c);
-        let theta_a = if p.config == ActiveRegion::Full {
-            p.theta
-        } else {
-            p.theta_a
-        };
-        let d = crate::report::Derived::of_cap(
-            [p.radius, p.h, p.theta, theta_a, p.nu],
-            kappa_c,
-            kappa_c_full,
-        );
-        let bilayer = matches!(p.stimulus, Stimulus::Bilayer { .. });
-        crate::report::SolidResult {
-            model: "solid",
-            config: match p.config {
-                ActiveRegion::Edge => "edge",
-                ActiveRegion::Bulk => "bulk",
-                ActiveRegion::Full => "full",
-            },
-            stimulus: if bilayer { "bilayer" } else { "gradient" },
-            kappa_c,
-            kappa_c_error,
-            eps_c: self
-                .snap
-                .as_ref()
-                .filter(|_| bilayer)
-                .map(|s| s.parameter_c),
-            fold: kappa_c.is_some(),
-            kappa_c_r: d.kappa_c_r,
-            prefactor: d.prefactor,
-            depth: d.depth,
-            theta_a_over_sqrt_h_r: d.theta_a_over_sqrt_h_r,
-            kappa_c_full,
-            kappa_c_over_full: d.kappa_c_over_full,
-            dbeta_out: self.snap.as_ref().map(|s| s.observables.dbeta_out),
-            dbeta_in: self.snap.as_ref().and_then(|s| s.observables.dbeta_in),
-            apex_deflection: self.snap.as_ref().map(|s| s.observables.apex_deflection),
-            fold_located: self.snap.as_ref().map(|s| s.located),
-            outcome: self.outcome(),
-            dofs: self.problem.cap.model.ndof(),
-            pressure_dofs: self.problem.cap.model.n_pressure(),
-            elements: self.problem.cap.model.n_cells(),
-            path_points: self.path.points.len(),
-            seconds: self.seconds,
-        }
-    }
-}
-
-/// kappa_c of a solid cap (None without a fold), stopping at the fold.
-pub fn kappa_c(params: SolidCapParams) -> Result<Option<f64>, SolidError> {
-    let mut s = default_settings(&params);
-    s.stop_at_first_fold = true;
-    Ok(run_solid(params, &s, &mut |_| {})?.snap.map(|s| s.kappa_c))
-}
-
-/// Estimate of kappa_c's discretisation error (1/mm), from two refinement pairs: half
-/// the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus twice the
-/// elements through the thickness (|k(2 n) - k(n)|, no order assumed: the thickness error
-/// saturates early and dominates on fine meridians). Measured in tests/solid_cap.rs.
-pub fn kappa_c_error(params: &SolidCapParams, kappa_c: f64) -> Option<f64> {
-    let coarse = SolidCapParams {
-        n_merid: (params.n_merid / 2).max(4),
-        ..params.clone()
-    };
-    let thick = SolidCapParams {
-        n_thick: 2 * params.n_thick,
-        ..params.clone()
-    };
-    let k_half = self::kappa_c(coarse).ok()??;
-    let k_thick = self::kappa_c(thick).ok()??;
-    Some((kappa_c - k_half).abs() / 15.0 + (kappa_c - k_thick).abs())
-}
-
-/// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and
-/// the series `path.pvd` (kappa as time: ParaView sorts by time, so it reads naturally up
-/// to the first fold) and `path_arclength.pvd` (arclength as time: the whole path in order).
-pub fn write_vtk(run: &SolidRun, dir: &std::path::Path) -> Result<(), String> {
-    use solid2d::vtk::{write_pvd, write_vtu};
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let m = &run.problem.cap.model;
-    let k = run.problem.cap.params.kappa_per_parameter();
-    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), 0.0)?;
-    if let Some(f) = run.path.first_fold() {
-        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda)?;
-    }
-    let mut by_kappa = Vec::new();
-    let mut by_s = Vec::new();
-    for (i, q) in run.path.points.iter().enumerate() {
-        let name = format!("path_{i:04}.vtu");
-        write_vtu(&dir.join(&name), m, &q.u, q.lambda)?;
-        by_kappa.push((q.lambda * k, name.clone()));
-        by_s.push((q.s, name));
-    }
-    write_pvd(&dir.join("path.pvd"), &by_kappa).map_err(|e| e.to_string())?;
-    write_pvd(&dir.join("path_arclength.pvd"), &by_s).map_err(|e| e.to_string())
-}
-
-/// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
-/// template, or the built-in mesher.
-pub fn build_cap(
-    case: &crate::case::Case,
-    params: &solid2d::cap::SolidCapParams,
-) -> Result<solid2d::cap::SolidCap, String> {
-    use solid2d::cap::{GmshElements, SolidCap};
-    let mesh = if let Some(file) = &case.solid.mesh {
-        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(|e| e.to_string())?)
-    } else if case.solid.mesher == "gmsh" {
-        let kind = match case.solid.gmsh_elements.as_str() {
-            "quad8" => GmshElements::Quad8,
-            "tri6" => GmshElements::Tri6,
-            _ => GmshElements::Quad9,
-        };
-        Some(params.gmsh_mesh(kind).map_err(|e| e.to_string())?)
-    } else {
-        None
-    };
-    match mesh {
-        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(|e| e.to_string()),
-        None => SolidCap::new(params.clone()).map_err(|e| e.to_string()),
     }
 }

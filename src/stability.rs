@@ -5,7 +5,7 @@
 //! point it is located on the corrector's path (not the step) by an Illinois regula falsi
 //! on the lowest eigenvalue of the harmonics unstable there, the bracket kept by the
 //! inertia, to 1e-10 of the step.
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use shell1d::fourier::Harmonic;
 
 use crate::continuation::{Path, Settings, point_between};
@@ -22,7 +22,7 @@ const MAX_LOCATION_ITERATIONS: usize = 60;
 const INVERSE_ITERATIONS: usize = 20;
 
 /// The first non-axisymmetric bifurcation (DESIGN.md's `bifurcation`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Bifurcation {
     /// The path parameter there (kappa in 1/mm for the stimulus).
     pub value: f64,

@@ -17,11 +17,12 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::Mutex;
 
-use serde_json::Value;
 use thiserror::Error;
 
-use crate::case::Case;
-use crate::harness::{Model, RunOptions, case_id, evaluate_case};
+use crate::case::{Case, set_dotted};
+use crate::harness::{case_id, evaluate_case};
+use crate::record::{CaseRecord, Model};
+use crate::run::RunOptions;
 
 #[derive(Debug, Error)]
 pub enum SweepError {
@@ -92,13 +93,15 @@ impl SweepSpec {
         let mut options = RunOptions {
             error_estimates: false,
             keep_path: false,
+            after_fold: true,
+            modes: crate::stability::DEFAULT_MODES,
         };
         for (k, v) in sweep {
             match (k.as_str(), v) {
                 ("models", toml::Value::Array(a)) => {
                     models = a
                         .iter()
-                        .map(|m| m.as_str().and_then(Model::parse).ok_or_else(|| bad(format!("sweep.models: {m} is not allowed: use \"shell\" and/or \"solid\""))))
+                        .map(|m| m.as_str().and_then(|m| <Model as clap::ValueEnum>::from_str(m, false).ok()).ok_or_else(|| bad(format!("sweep.models: {m} is not allowed: use \"shell\" and/or \"solid\""))))
                         .collect::<Result<_, _>>()?;
                     if models.is_empty() {
                         return Err(bad("sweep.models is empty".into()));
@@ -167,23 +170,19 @@ impl SweepSpec {
         for (index, combo) in combos.into_iter().enumerate() {
             let mut t = self.base.clone();
             let mut shown = Vec::new();
+            let mut set = Ok(());
             for ((key, vals), &i) in self.axes.iter().zip(&combo) {
-                set_dotted(&mut t, key, vals[i].clone());
+                set = set.and_then(|_| set_dotted(&mut t, key, vals[i].clone()));
                 shown.push(format!("{key} = {}", vals[i]));
             }
             let values = shown.join(", ");
-            let case: Case = toml::Value::Table(t)
-                .try_into()
-                .map_err(|e: toml::de::Error| SweepError::BadCase {
+            let case = set
+                .and_then(|_| Case::from_table(t, "sweep grid"))
+                .map_err(|e| SweepError::BadCase {
                     index,
                     values: values.clone(),
-                    message: e.to_string().trim().to_string(),
+                    message: e.to_string(),
                 })?;
-            case.validate().map_err(|e| SweepError::BadCase {
-                index,
-                values: values.clone(),
-                message: e.to_string(),
-            })?;
             let id = case_id(&case, &self.models);
             out.push(SweepCase {
                 index,
@@ -196,31 +195,9 @@ impl SweepSpec {
     }
 }
 
-fn set_dotted(t: &mut toml::Table, key: &str, v: toml::Value) {
-    let mut parts: Vec<&str> = key.split('.').collect();
-    let last = parts.pop().unwrap();
-    let mut cur = t;
-    for p in parts {
-        let entry = cur
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        cur = entry.as_table_mut().unwrap();
-    }
-    // Setting one of theta_a / fraction replaces the other.
-    if last == "fraction" {
-        cur.remove("theta_a");
-    } else if last == "theta_a" {
-        cur.remove("fraction");
-    }
-    cur.insert(last.to_string(), v);
-}
-
 /// A results file read back: the records, and the lines that could not be used.
 pub struct Results {
-    pub records: Vec<Value>,
+    pub records: Vec<CaseRecord>,
     /// (line number, what is wrong).
     pub bad_lines: Vec<(usize, String)>,
 }
@@ -228,9 +205,9 @@ pub struct Results {
 /// Reads a JSON-lines results file; corrupt lines are reported with their line numbers and
 /// the rest is used.
 pub fn read_results(path: &Path) -> Result<Results, SweepError> {
-    let text = match std::fs::read_to_string(path) {
+    let bytes = match std::fs::read(path) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
         Err(e) => {
             return Err(SweepError::Io {
                 path: path.display().to_string(),
@@ -240,13 +217,17 @@ pub fn read_results(path: &Path) -> Result<Results, SweepError> {
     };
     let mut records = Vec::new();
     let mut bad_lines = Vec::new();
-    for (i, line) in text.lines().enumerate() {
+    // Line by line, so that a corrupt line (torn, or not UTF-8) costs only itself.
+    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let Ok(line) = std::str::from_utf8(raw) else {
+            bad_lines.push((i + 1, "not UTF-8".into()));
+            continue;
+        };
         if line.trim().is_empty() {
             continue;
         }
-        match serde_json::from_str::<Value>(line) {
-            Ok(v) if v.get("case_id").and_then(Value::as_str).is_some() => records.push(v),
-            Ok(_) => bad_lines.push((i + 1, "no case_id".into())),
+        match serde_json::from_str::<CaseRecord>(line) {
+            Ok(v) => records.push(v),
             Err(e) => bad_lines.push((i + 1, e.to_string())),
         }
     }
@@ -314,7 +295,7 @@ pub fn run_sweep(
     let done: BTreeSet<String> = read_results(out)?
         .records
         .iter()
-        .filter_map(|r| r["case_id"].as_str().map(String::from))
+        .map(|r| r.case_id.clone())
         .collect();
     let todo: Vec<SweepCase> = mine.into_iter().filter(|c| !done.contains(&c.id)).collect();
     summary.skipped = summary.in_shard - todo.len();
@@ -337,16 +318,9 @@ pub fn run_sweep(
     let failed = std::sync::atomic::AtomicUsize::new(0);
     let run_one = |c: &SweepCase| -> Result<(), std::io::Error> {
         let mut rec = evaluate_case(&c.case, &spec.models, spec.options);
-        rec["index"] = Value::from(c.index);
-        rec["values"] = Value::from(c.values.clone());
-        if spec.models.iter().any(|m| {
-            rec[match m {
-                Model::Shell => "shell",
-                Model::Solid => "solid",
-            }]
-            .get("error")
-            .is_some()
-        }) {
+        rec.index = Some(c.index);
+        rec.values = Some(c.values.clone());
+        if rec.any_failed() {
             failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
         // One write of the whole line, under the lock, then synced: a line is either
@@ -390,7 +364,7 @@ pub struct MergeSummary {
 /// refused (nothing is written); missing ones are reported.
 pub fn merge(spec: &SweepSpec, inputs: &[&Path], out: &Path) -> Result<MergeSummary, SweepError> {
     let cases = spec.cases()?;
-    let mut by_id: BTreeMap<String, Value> = BTreeMap::new();
+    let mut by_id: BTreeMap<String, CaseRecord> = BTreeMap::new();
     let mut summary = MergeSummary {
         cases: cases.len(),
         ..Default::default()
@@ -401,7 +375,7 @@ pub fn merge(spec: &SweepSpec, inputs: &[&Path], out: &Path) -> Result<MergeSumm
             summary.bad_lines.push((p.display().to_string(), l, e));
         }
         for rec in r.records {
-            let id = rec["case_id"].as_str().unwrap().to_string();
+            let id = rec.case_id.clone();
             if let std::collections::btree_map::Entry::Vacant(e) = by_id.entry(id.clone()) {
                 e.insert(rec);
             } else {

@@ -24,7 +24,7 @@ fn fold(config: Config, fraction: f64, elements: usize, continuous: bool) -> (f6
     let snap = run.snap.expect("the reference cap snaps");
     assert!(snap.located, "the fold must be located, not interpolated");
     (
-        snap.kappa_c,
+        snap.value,
         snap.observables
             .dbeta_in
             .unwrap_or(snap.observables.dbeta_out),

@@ -116,7 +116,7 @@ fn no_fold_for_small_active_edges() {
         assert!(
             run.snap.is_none(),
             "fraction {f}: unexpected fold at {:?}",
-            run.snap.map(|s| s.kappa_c)
+            run.snap.map(|s| s.value)
         );
         assert!(
             matches!(

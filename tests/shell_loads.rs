@@ -89,7 +89,7 @@ fn clamped_snap(lam: f64, ds_max: f64) -> Option<f64> {
     s.ds_initial = s.ds_initial.min(ds_max);
     let pcl = snapcap::shell::classical_pressure(&p);
     let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
-    run.snap.map(|sn| sn.kappa_c / pcl)
+    run.snap.map(|sn| sn.value / pcl)
 }
 
 #[test]
@@ -128,9 +128,9 @@ fn clamped_stability(lam: f64) -> (Option<f64>, Option<(usize, f64, bool)>) {
     s.stop_at_first_fold = true;
     let pcl = snapcap::shell::classical_pressure(&p);
     let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
-    let b = snapcap::stability::first_bifurcation(&run.problem, &run.path, 16, &s);
+    let b = snapcap::stability::first_bifurcation(&run.model, &run.path, 16, &s);
     (
-        run.snap.map(|sn| sn.kappa_c / pcl),
+        run.snap.map(|sn| sn.value / pcl),
         b.map(|b| (b.n, b.value / pcl, b.before_fold)),
     )
 }

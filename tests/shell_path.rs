@@ -22,7 +22,7 @@ fn kappa_c_does_not_depend_on_the_steps() {
             let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
             let snap = run.snap.unwrap();
             assert!(snap.located);
-            values.push((snap.kappa_c, run.path.points.len()));
+            values.push((snap.value, run.path.points.len()));
         }
         println!("{:?}: kappa_c with various steps {values:?}", p.config);
         let k0 = values[0].0;
@@ -58,7 +58,7 @@ fn folds_are_confirmed_by_inertia_and_the_path_continues_past_them() {
     // The path ends everted and stable on the inverted branch, beyond the mirrored shape.
     let last = pts.last().unwrap();
     assert_eq!(last.negative_pivots, 0);
-    let o = run.problem.model.observe(&last.u);
+    let o = run.model.model.observe(&last.u);
     assert!(o.dbeta_out > 2.0 * p.theta);
     // Along a path the folds alternate between maxima and minima of kappa.
     let kinds: Vec<f64> = run

@@ -23,8 +23,8 @@ fn bifurcation(p: ShellParams, ds_max: f64) -> (Option<snapcap::stability::Bifur
     s.ds_max = ds_max;
     s.ds_initial = s.ds_initial.min(ds_max);
     let run = run_shell(p, &s, &mut |_| {}).unwrap();
-    let kc = run.snap.as_ref().unwrap().kappa_c;
-    (first_bifurcation(&run.problem, &run.path, 16, &s), kc)
+    let kc = run.snap.as_ref().unwrap().value;
+    (first_bifurcation(&run.model, &run.path, 16, &s), kc)
 }
 
 #[test]
@@ -38,7 +38,7 @@ fn tilt_is_a_null_mode_of_k1_at_equilibria() {
         },
     ] {
         let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
-        let m: &ShellModel = &run.problem.model;
+        let m: &ShellModel = &run.model.model;
         let h = m.harmonic(1);
         for q in run.path.points.iter().step_by(7).take(5) {
             let vals = m.harmonic_tangent(&h, &q.u, q.lambda);
@@ -134,11 +134,11 @@ fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
     let mut s = default_settings(&p);
     s.stop_at_first_fold = true;
     let run = run_shell(p, &s, &mut |_| {}).unwrap();
-    let b = first_bifurcation(&run.problem, &run.path, 16, &s).unwrap();
-    let local = snapcap::stability::bifurcation_mode(&run.problem, &b).unwrap();
+    let b = first_bifurcation(&run.model, &run.path, 16, &s).unwrap();
+    let local = snapcap::stability::bifurcation_mode(&run.model, &b).unwrap();
     // Rayleigh quotient of the mode at the bifurcation state, against K_n's diagonal scale:
     // the state is the first unstable bisection point, 1e-10 of a step past the crossing.
-    let m = &run.problem.model;
+    let m = &run.model.model;
     let h = m.harmonic(b.n);
     let vals = m.harmonic_tangent(&h, &b.state, b.value);
     let diag = h
@@ -183,7 +183,7 @@ fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
     );
     assert!(rq.abs() < 1e-6 * diag);
     let file = std::env::temp_dir().join(format!("snapcap-mode-{}.vtu", std::process::id()));
-    snapcap::shell_vtk::write_mode(&file, m, &b.state, b.value, b.n, &local).unwrap();
+    snapcap::output::shell_vtk::write_mode(&file, m, &b.state, b.value, b.n, &local).unwrap();
     let vtk = vtkio::Vtk::import(&file).unwrap();
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         panic!()

@@ -19,7 +19,7 @@ fn kappa_c(p: SolidCapParams) -> f64 {
     let run = run_solid(p, &s, &mut |_| {}).unwrap();
     let snap = run.snap.expect("the cap snaps");
     assert!(snap.located);
-    snap.kappa_c
+    snap.kappa_c.expect("a stimulus path has kappa_c")
 }
 
 fn mesh(nt: usize, nm: usize) -> SolidCapParams {
@@ -110,7 +110,7 @@ fn fold_is_confirmed_by_one_eigenvalue_beyond_the_pressure_constraints() {
     let p = SolidCapParams::reference_cap();
     let s = default_settings(&p);
     let run = run_solid(p, &s, &mut |_| {}).unwrap();
-    let np = run.problem.cap.model.n_pressure();
+    let np = run.model.cap.model.n_pressure();
     let f = run.path.first_fold().unwrap();
     assert!(
         run.path.points[..f.after]

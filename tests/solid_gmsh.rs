@@ -16,7 +16,7 @@ fn kappa_c(cap: SolidCap) -> f64 {
     let run = run_solid_cap(cap, &s, &mut |_| {});
     let snap = run.snap.expect("a fold");
     assert!(snap.located);
-    snap.kappa_c
+    snap.kappa_c.expect("a stimulus path has kappa_c")
 }
 
 #[test]

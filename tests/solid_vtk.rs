@@ -1,7 +1,8 @@
 //! The VTU/PVD output reads back (vtkio), with the counts and fields it promises, and the
 //! projected stresses are right: Lame's hoop stress at the inner surface of a thick sphere.
 
-use snapcap::solid::{default_settings, run_solid, write_vtk};
+use snapcap::output::solid_vtk::write_vtk;
+use snapcap::solid::{default_settings, run_solid};
 use solid2d::cap::SolidCapParams;
 use vtkio::model::{Attribute, DataSet};
 
@@ -16,7 +17,7 @@ fn vtu_and_pvd_read_back() {
     let run = run_solid(p, &s, &mut |_| {}).unwrap();
     let dir = std::env::temp_dir().join(format!("snapcap-vtk-{}", std::process::id()));
     write_vtk(&run, &dir).unwrap();
-    let m = &run.problem.cap.model;
+    let m = &run.model.cap.model;
     for name in ["reference.vtu", "fold.vtu", "path_0000.vtu"] {
         let vtk = vtkio::Vtk::import(dir.join(name)).unwrap();
         let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
@@ -100,7 +101,7 @@ fn projected_hoop_stress_matches_lame() {
     let mut du: Vec<f64> = rp.iter().map(|v| -p * v).collect();
     ldlt.solve_in_place(&mut du);
     let u: Vec<f64> = u0.iter().zip(&du).map(|(x, d)| x + d).collect();
-    let f = solid2d::vtk::nodal_fields(&m, &u, 0.0);
+    let f = solid2d::fields::nodal_fields(&m, &u, 0.0);
     let lame_tt = p * a.powi(3) / (b.powi(3) - a.powi(3)) * (1.0 + b.powi(3) / (2.0 * a.powi(3)));
     let lame_rr = -p;
     let (tt, rr) = (f.stress[ia][3], f.stress[ia][0]);

@@ -26,9 +26,9 @@
 pub mod axisym;
 pub mod cap;
 pub mod element;
+pub mod fields;
 pub mod gmsh;
 pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod reference;
-pub mod vtk;

@@ -349,14 +349,14 @@ fn uniform_growth_is_a_stress_free_scaling() {
     assert!(worst < 1e-12 * scale);
     assert!(m.energy(&u, s).abs() < 1e-12 * m.energy(&u1, s).abs());
     // Stresses at round-off (the compressible pressure is zero, J_e = 1).
-    let f = solid2d::vtk::nodal_fields(&m, &u, s);
+    let f = solid2d::fields::nodal_fields(&m, &u, s);
     let smax = f
         .stress
         .iter()
         .flat_map(|v| v.iter())
         .map(|v| v.abs())
         .fold(0.0, f64::max);
-    let f1 = solid2d::vtk::nodal_fields(&m, &u1, s);
+    let f1 = solid2d::fields::nodal_fields(&m, &u1, s);
     let s1 = f1
         .stress
         .iter()

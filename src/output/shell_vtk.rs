@@ -7,12 +7,12 @@
 use std::path::Path;
 
 use shell1d::{FieldSample, ShellModel};
-use solid2d::vtk::scalars;
 use vtkio::model::{
     Attribute, Attributes, CellType, Cells, DataArray, ElementType, IOBuffer,
     UnstructuredGridPiece, VertexNumbers,
 };
 
+use super::vtk::{scalars, write_piece, write_pvd};
 use crate::shell::ShellRun;
 
 /// Samples per element on the meridian, and segments around the axis.
@@ -57,7 +57,27 @@ fn point_data(
 }
 
 fn write(path: &Path, piece: UnstructuredGridPiece) -> Result<(), String> {
-    solid2d::vtk::write_piece(path, piece, "snapcap shell")
+    write_piece(path, piece, "snapcap shell")
+}
+
+/// The quadrilaterals of a meridian of `n` samples revolved in [`AZIMUTH`] copies (the
+/// points of copy j are j n .. (j + 1) n), closed around the axis.
+fn revolved_quads(n: usize) -> Cells {
+    let id = |i: usize, j: usize| ((j % AZIMUTH) * n + i) as u64;
+    let mut conn = Vec::with_capacity(4 * AZIMUTH * n);
+    for j in 0..AZIMUTH {
+        for i in 0..n - 1 {
+            conn.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let nc = AZIMUTH * (n - 1);
+    Cells {
+        cell_verts: VertexNumbers::XML {
+            connectivity: conn,
+            offsets: (1..=nc as u64).map(|k| 4 * k).collect(),
+        },
+        types: vec![CellType::Quad; nc],
+    }
 }
 
 /// The meridian of state `u` under `kappa` as a VTU polyline.
@@ -94,23 +114,9 @@ pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Resu
             points.extend([s.point.r * t.cos(), s.point.r * t.sin(), s.point.z]);
         }
     }
-    let id = |i: usize, j: usize| ((j % AZIMUTH) * n + i) as u64;
-    let mut conn = Vec::new();
-    for j in 0..AZIMUTH {
-        for i in 0..n - 1 {
-            conn.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    let nc = AZIMUTH * (n - 1);
     let piece = UnstructuredGridPiece {
         points: IOBuffer::F64(points),
-        cells: Cells {
-            cell_verts: VertexNumbers::XML {
-                connectivity: conn,
-                offsets: (1..=nc as u64).map(|k| 4 * k).collect(),
-            },
-            types: vec![CellType::Quad; nc],
-        },
+        cells: revolved_quads(n),
         data: Attributes {
             point: point_data(&f, &reference, m.params.h, AZIMUTH),
             cell: vec![],
@@ -124,29 +130,36 @@ pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Resu
 /// and the series `shell_meridian.pvd`, `shell_surface.pvd` (kappa as time).
 pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let m = &run.problem.model;
+    let m = &run.model.model;
+    // The stimulus at a path point (0 on a load path).
+    let kappa = |lambda: f64| run.model.loads_at(lambda).0;
     let u0 = m.reference_state();
     write_meridian(&dir.join("shell_meridian_reference.vtu"), m, &u0, 0.0)?;
     write_surface(&dir.join("shell_surface_reference.vtu"), m, &u0, 0.0)?;
     if let Some(s) = &run.snap {
-        write_meridian(&dir.join("shell_meridian_fold.vtu"), m, &s.u, s.kappa_c)?;
-        write_surface(&dir.join("shell_surface_fold.vtu"), m, &s.u, s.kappa_c)?;
+        write_meridian(
+            &dir.join("shell_meridian_fold.vtu"),
+            m,
+            &s.u,
+            kappa(s.value),
+        )?;
+        write_surface(&dir.join("shell_surface_fold.vtu"), m, &s.u, kappa(s.value))?;
     }
     let pts = &run.path.points;
     let every = pts.len().div_ceil(40).max(1);
     let (mut mer, mut sur) = (Vec::new(), Vec::new());
     for (i, q) in pts.iter().enumerate() {
         let name = format!("shell_meridian_{i:04}.vtu");
-        write_meridian(&dir.join(&name), m, &q.u, q.lambda)?;
+        write_meridian(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
         mer.push((q.lambda, name));
         if i % every == 0 || i + 1 == pts.len() {
             let name = format!("shell_surface_{i:04}.vtu");
-            write_surface(&dir.join(&name), m, &q.u, q.lambda)?;
+            write_surface(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
             sur.push((q.lambda, name));
         }
     }
-    solid2d::vtk::write_pvd(&dir.join("shell_meridian.pvd"), &mer).map_err(|e| e.to_string())?;
-    solid2d::vtk::write_pvd(&dir.join("shell_surface.pvd"), &sur).map_err(|e| e.to_string())
+    write_pvd(&dir.join("shell_meridian.pvd"), &mer).map_err(|e| e.to_string())?;
+    write_pvd(&dir.join("shell_surface.pvd"), &sur).map_err(|e| e.to_string())
 }
 
 /// The bifurcation mode of harmonic `n` on the revolved surface of the state `u`: point
@@ -196,14 +209,6 @@ pub fn write_mode(
         .fold(0.0, f64::max)
         .max(1e-300);
     mode.iter_mut().for_each(|v| *v /= peak);
-    let id = |i: usize, j: usize| ((j % AZIMUTH) * np + i) as u64;
-    let mut conn = Vec::new();
-    for j in 0..AZIMUTH {
-        for i in 0..np - 1 {
-            conn.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    let nc = AZIMUTH * (np - 1);
     let mut data = point_data(&f, &reference, m.params.h, AZIMUTH);
     data.push(Attribute::DataArray(DataArray {
         name: "mode".into(),
@@ -212,13 +217,7 @@ pub fn write_mode(
     }));
     let piece = UnstructuredGridPiece {
         points: IOBuffer::F64(points),
-        cells: Cells {
-            cell_verts: VertexNumbers::XML {
-                connectivity: conn,
-                offsets: (1..=nc as u64).map(|k| 4 * k).collect(),
-            },
-            types: vec![CellType::Quad; nc],
-        },
+        cells: revolved_quads(np),
         data: Attributes {
             point: data,
             cell: vec![],

@@ -1,0 +1,122 @@
+//! ParaView output of the solid: VTU files with the meridian section in the (x, z) plane
+//! (x = r, y = 0) and .pvd series of a path.
+//!
+//! Point data: `displacement` (u_r, 0, u_z) (mm), `pressure` (Cauchy, MPa), `growth` g,
+//! `stress_rr`, `stress_zz`, `stress_rz`, `stress_tt`, `von_mises` (Cauchy, MPa), recovered
+//! by [`solid2d::fields::nodal_fields`]; cell data `region` (1 active, 0 passive, + 2 in the
+//! outer layer).
+
+use std::path::Path;
+
+use solid2d::fields::nodal_fields;
+use solid2d::mesh::CellKind;
+use solid2d::model::SolidModel;
+use vtkio::model::{
+    Attribute, Attributes, CellType, Cells, DataArray, ElementType, IOBuffer,
+    UnstructuredGridPiece, VertexNumbers,
+};
+
+use super::vtk::{scalars, write_piece, write_pvd};
+use crate::solid::SolidRun;
+
+/// Writes state `u` (stimulus `s`) of `m` as a VTU file.
+pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), String> {
+    let f = nodal_fields(m, u, s);
+    let points: Vec<f64> = m
+        .mesh
+        .nodes
+        .iter()
+        .flat_map(|x| [x[0], 0.0, x[1]])
+        .collect();
+    let nc = m.mesh.cells.len();
+    // Tri7 cells are written as VTK quadratic triangles (their bubble node is left out).
+    let vtk_nodes = |c: &solid2d::mesh::Cell| -> Vec<usize> {
+        match c.kind {
+            CellKind::Quad9 => c.nodes[..9].to_vec(),
+            CellKind::Tri7 => c.nodes[..6].to_vec(),
+        }
+    };
+    let connectivity: Vec<u64> = m
+        .mesh
+        .cells
+        .iter()
+        .flat_map(|c| vtk_nodes(c).into_iter().map(|k| k as u64))
+        .collect();
+    let mut offsets = Vec::with_capacity(nc);
+    let mut end = 0u64;
+    for c in &m.mesh.cells {
+        end += vtk_nodes(c).len() as u64;
+        offsets.push(end);
+    }
+    let types: Vec<CellType> = m
+        .mesh
+        .cells
+        .iter()
+        .map(|c| match c.kind {
+            CellKind::Quad9 => CellType::BiquadraticQuad,
+            CellKind::Tri7 => CellType::QuadraticTriangle,
+        })
+        .collect();
+    let region: Vec<f64> = m
+        .mesh
+        .cells
+        .iter()
+        .map(|c| (c.region.active as u8 as f64) + if c.region.outer { 2.0 } else { 0.0 })
+        .collect();
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(points),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity,
+                offsets,
+            },
+            types,
+        },
+        data: Attributes {
+            point: vec![
+                Attribute::DataArray(DataArray {
+                    name: "displacement".into(),
+                    elem: ElementType::Vectors,
+                    data: IOBuffer::F64(
+                        f.displacement
+                            .iter()
+                            .flat_map(|d| [d[0], 0.0, d[1]])
+                            .collect(),
+                    ),
+                }),
+                scalars("pressure", f.pressure),
+                scalars("growth", f.growth),
+                scalars("stress_rr", f.stress.iter().map(|v| v[0]).collect()),
+                scalars("stress_zz", f.stress.iter().map(|v| v[1]).collect()),
+                scalars("stress_rz", f.stress.iter().map(|v| v[2]).collect()),
+                scalars("stress_tt", f.stress.iter().map(|v| v[3]).collect()),
+                scalars("von_mises", f.stress.iter().map(|v| v[4]).collect()),
+            ],
+            cell: vec![scalars("region", region)],
+        },
+    };
+    write_piece(path, piece, "snapcap solid")
+}
+
+/// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and
+/// the series `path.pvd` (kappa as time: ParaView sorts by time, so it reads naturally up
+/// to the first fold) and `path_arclength.pvd` (arclength as time: the whole path in order).
+pub fn write_vtk(run: &SolidRun, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let m = &run.model.cap.model;
+    let k = run.model.cap.params.kappa_per_parameter();
+    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), 0.0)?;
+    if let Some(f) = run.path.first_fold() {
+        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda)?;
+    }
+    let mut by_kappa = Vec::new();
+    let mut by_s = Vec::new();
+    for (i, q) in run.path.points.iter().enumerate() {
+        let name = format!("path_{i:04}.vtu");
+        write_vtu(&dir.join(&name), m, &q.u, q.lambda)?;
+        by_kappa.push((q.lambda * k, name.clone()));
+        by_s.push((q.s, name));
+    }
+    write_pvd(&dir.join("path.pvd"), &by_kappa).map_err(|e| e.to_string())?;
+    write_pvd(&dir.join("path_arclength.pvd"), &by_s).map_err(|e| e.to_string())
+}

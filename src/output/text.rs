@@ -1,0 +1,299 @@
+//! The text reports of the commands: what a record holds, formatted for a terminal.
+
+use crate::case::{Case, LoadParameter};
+use crate::record::{CapResult, CompareRecord, ModelOutcome};
+
+fn fmt(v: Option<f64>, prec: usize) -> String {
+    v.map(|x| format!("{x:.prec$}"))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// The classical buckling pressure of the case's cap, p_cl = 2 E_p (h/R)^2 /
+/// sqrt(3 (1 - nu^2)) (MPa).
+fn classical_pressure(case: &Case) -> f64 {
+    let (c, m) = (&case.cap, &case.material);
+    2.0 * m.e_passive * (c.h / c.radius).powi(2) / (3.0 * (1.0 - m.nu * m.nu)).sqrt()
+}
+
+/// The discretisation error, when estimated.
+fn error_note(r: &CapResult) -> String {
+    r.kappa_c_error
+        .map(|e| format!("  (discretisation error ~ {e:.1e}, from refined meshes)"))
+        .unwrap_or_default()
+}
+
+/// The lines every model's report has: kappa_c and the derived figures at the fold.
+fn common_lines(r: &CapResult, out: &mut Vec<String>) {
+    out.push(r.outcome.clone());
+    out.push(format!(
+        "  kappa_c              {} 1/mm{}",
+        fmt(r.kappa_c, 8),
+        error_note(r)
+    ));
+    if let Some(e) = r.solid().and_then(|s| s.eps_c) {
+        out.push(format!(
+            "  eps_c                {e:.6e}   (bilayer mismatch at the fold)"
+        ));
+    }
+    out.push(format!("  kappa_c R            {}", fmt(r.kappa_c_r, 6)));
+    out.push(format!(
+        "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",
+        fmt(r.prefactor, 5)
+    ));
+    out.push(format!(
+        "  depth                {:.4}   (theta / sqrt(h/R))",
+        r.depth
+    ));
+    out.push(format!(
+        "  theta_a/sqrt(h/R)    {:.4}",
+        r.theta_a_over_sqrt_h_r
+    ));
+    out.push(format!(
+        "  kappa_c/kappa_c^full {}",
+        fmt(r.kappa_c_over_full, 5)
+    ));
+    out.push(format!(
+        "  dbeta_out at fold    {} rad",
+        fmt(r.dbeta_out, 5)
+    ));
+    out.push(format!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5)));
+    out.push(format!(
+        "  apex deflection      {} mm",
+        fmt(r.apex_deflection, 5)
+    ));
+}
+
+/// The cap in one line.
+fn cap_line(model: &str, case: &Case, r: &CapResult) -> String {
+    let (c, m) = (&case.cap, &case.material);
+    let ta = case.theta_a_eff();
+    format!(
+        "{model}: R = {} mm, h = {} mm, theta = {} rad, {} (theta_a = {ta:.4} rad = {:.3} theta), nu = {}, E_a = {} MPa, E_p = {} MPa{}",
+        c.radius,
+        c.h,
+        c.theta,
+        r.config,
+        ta / c.theta,
+        m.nu,
+        m.e_active,
+        m.e_passive,
+        r.solid()
+            .map(|s| format!(", stimulus {}", s.stimulus))
+            .unwrap_or_default()
+    )
+}
+
+/// The report of `snapcap shell` or `snapcap solid`.
+pub fn single(case: &Case, r: &CapResult) -> String {
+    let mut out = vec![cap_line(&r.model, case, r)];
+    let pressure = r
+        .solid()
+        .map(|s| format!(" ({} pressure)", s.pressure_dofs))
+        .unwrap_or_default();
+    out.push(format!(
+        "       {} elements, {} unknowns{pressure}, {} path points, {:.1} ms",
+        r.elements,
+        r.dofs,
+        r.path_points,
+        r.seconds * 1e3
+    ));
+    common_lines(r, &mut out);
+    if let Some(s) = r.shell() {
+        let radius = case.cap.radius;
+        let (name, unit) = match s.load_parameter {
+            LoadParameter::Kappa => ("kappa", "1/mm"),
+            LoadParameter::Pressure => ("p", "MPa"),
+            LoadParameter::EdgeMoment => ("M", "N mm/mm"),
+        };
+        // The parameter's value with its customary normalisation.
+        let value = |v: f64| match s.load_parameter {
+            LoadParameter::Kappa => format!("{name} = {v:.6e} {unit}, kappa R = {:.5}", v * radius),
+            LoadParameter::Pressure => format!(
+                "{name} = {v:.6e} {unit}, p/p_cl = {:.5}",
+                v / classical_pressure(case)
+            ),
+            LoadParameter::EdgeMoment => format!("{name} = {v:.6e} {unit}"),
+        };
+        if s.load_parameter != LoadParameter::Kappa
+            && let Some(l) = s.load_c
+        {
+            out.push(format!(
+                "  {:<20} {}",
+                format!("{name}_c at the fold"),
+                value(l)
+            ));
+        }
+        if s.modes_checked >= 2 {
+            out.push(match &s.bifurcation {
+                Some(b) if b.before_fold => format!(
+                    "  symmetry breaking BEFORE the fold: harmonic n = {} at {}; the axisymmetric {name}_c is not the snap",
+                    b.n,
+                    value(b.value)
+                ),
+                Some(b) => format!(
+                    "  harmonic n = {} goes unstable at the fold ({})",
+                    b.n,
+                    value(b.value)
+                ),
+                None => format!(
+                    "  no harmonic n = 2..{} goes unstable before the fold: the cap stays axisymmetric up to {name}_c",
+                    s.modes_checked
+                ),
+            });
+        }
+        if s.folds.len() > 1 {
+            let list: Vec<String> = s
+                .folds
+                .iter()
+                .map(|k| format!("{:.5}", k * radius))
+                .collect();
+            out.push(format!(
+                "  folds along the path (kappa R): {}",
+                list.join(", ")
+            ));
+        }
+    }
+    out.join("\n")
+}
+
+/// The report of `snapcap compare`: one row per model, and the ratios.
+pub fn compare(case: &Case, r: &CompareRecord) -> String {
+    let (c, m) = (&case.cap, &case.material);
+    let mut out = vec![format!(
+        "compare: R = {} mm, h = {} mm (h/R = {:.4}), theta = {} rad, {} theta_a = {:.4} rad, nu = {}",
+        c.radius,
+        c.h,
+        c.h / c.radius,
+        c.theta,
+        case.active.config,
+        case.theta_a_eff(),
+        m.nu
+    )];
+    out.push(format!(
+        "{:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
+        "model", "kappa_c", "+-", "kappa_c R", "C", "kc/kc_full", "dbeta_out", "dofs", "seconds"
+    ));
+    let mut rows: Vec<(&str, &ModelOutcome)> =
+        vec![("shell", &r.shell), ("solid (gradient)", &r.solid)];
+    if let Some(b) = &r.bilayer {
+        rows.push(("shell (bilayer E_eq)", &b.shell_bilayer_equivalent));
+        rows.push(("solid (bilayer)", &b.solid_bilayer));
+    }
+    for (name, o) in rows {
+        let v = match o {
+            ModelOutcome::Failed { error } => {
+                out.push(format!("{name:<26} error: {error}"));
+                continue;
+            }
+            ModelOutcome::Solved(v) => v,
+        };
+        out.push(format!(
+            "{name:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
+            fmt(v.kappa_c, 8),
+            v.kappa_c_error
+                .map(|x| format!("{x:.1e}"))
+                .unwrap_or_else(|| "-".into()),
+            fmt(v.kappa_c_r, 5),
+            fmt(v.prefactor, 4),
+            fmt(v.kappa_c_over_full, 4),
+            fmt(v.dbeta_out, 4),
+            v.dofs,
+            format!("{:.3}", v.seconds)
+        ));
+    }
+    let show = |x: Option<f64>, e: Option<f64>| match (x, e) {
+        (Some(x), Some(e)) => format!("{x:.5} +- {e:.1e}"),
+        (Some(x), None) => format!("{x:.5}"),
+        _ => "-".into(),
+    };
+    out.push(format!(
+        "kappa_c(solid) / kappa_c(shell) = {}",
+        show(r.ratio.ratio_solid_shell, r.ratio.ratio_uncertainty)
+    ));
+    if let Some(b) = &r.bilayer {
+        out.push(format!(
+            "kappa_c(solid bilayer) / kappa_c(shell, E_eq) = {}",
+            show(b.ratio_bilayer_shell, b.ratio_bilayer_uncertainty)
+        ));
+    }
+    out.join("\n")
+}
+
+/// The report of `snapcap optimize`.
+pub fn optimum(
+    case: &Case,
+    model: &str,
+    o: &crate::optimize::Optimum,
+    min_fraction: f64,
+) -> String {
+    let c = &case.cap;
+    let sq = (c.h / c.radius).sqrt();
+    let mut out = vec![
+        format!(
+            "optimize ({model}, active edge): R = {} mm, h = {} mm, theta = {} rad (depth {:.3}); kappa_c^full = {:.8} 1/mm",
+            c.radius,
+            c.h,
+            c.theta,
+            c.theta / sq,
+            o.kappa_c_full
+        ),
+        format!(
+            "  theta_a* / theta in [{:.4}, {:.4}] (best {:.4}): theta_a* = {:.4} rad = {:.3} sqrt(h/R); kappa_c / kappa_c^full = {:.5}",
+            o.fraction_star[0],
+            o.fraction_star[1],
+            o.fraction_best,
+            o.theta_a_star,
+            o.theta_a_star_over_sqrt_h_r,
+            o.ratio_min
+        ),
+    ];
+    let tolerance = o.tolerance;
+    out.push(match o.fraction_smallest {
+        Some([lo, hi]) => format!(
+            "  smallest theta_a / theta with kappa_c <= (1 + {tolerance}) kappa_c^full in [{lo:.4}, {hi:.4}] ({:.4} to {:.4} sqrt(h/R))",
+            lo * c.theta / sq,
+            hi * c.theta / sq
+        ),
+        None => format!(
+            "  kappa_c stays within (1 + {tolerance}) kappa_c^full down to theta_a / theta = {min_fraction}"
+        ),
+    });
+    out.push(format!("  {} evaluations", o.evaluations));
+    out.join("\n")
+}
+
+/// The demo's table: one row per cap solved by both models (`names` for the first
+/// records).
+pub fn demo(names: &[&str], records: &[crate::record::CaseRecord]) -> String {
+    use crate::record::Model;
+    let mut out = vec![
+        "snapcap demo: caps of the source paper solved by the shell and the solid (nu = 0.5, gradient stimulus)".to_string(),
+        format!(
+            "{:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            "cap", "kc R shell", "+-", "kc R solid", "+-", "solid/sh", "C shell", "kc/kc_full", "dbeta_out"
+        ),
+    ];
+    for (name, r) in names.iter().zip(records) {
+        let rad = r.case.cap.radius;
+        let sh = r.result(Model::Shell);
+        let so = r.result(Model::Solid);
+        let scaled = |v: Option<f64>, p: usize| fmt(v.map(|x| x * rad), p);
+        let err = |v: Option<&CapResult>| {
+            v.and_then(|v| v.kappa_c_error)
+                .map(|x| format!("{:.1e}", x * rad))
+                .unwrap_or_else(|| "-".into())
+        };
+        out.push(format!(
+            "{name:<26} {:>11} {:>9} {:>11} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            scaled(sh.and_then(|v| v.kappa_c), 5),
+            err(sh),
+            scaled(so.and_then(|v| v.kappa_c), 5),
+            err(so),
+            fmt(r.ratio_solid_shell(), 5),
+            fmt(sh.and_then(|v| v.prefactor), 4),
+            fmt(sh.and_then(|v| v.kappa_c_over_full), 4),
+            fmt(sh.and_then(|v| v.dbeta_out), 4)
+        ));
+    }
+    out.join("\n")
+}

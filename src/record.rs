@@ -1,0 +1,323 @@
+//! The records every command writes and reads back: one model's result ([`CapResult`]:
+//! the fields common to all models once, each model's own beside them, the JSON keys of
+//! DESIGN.md's contract), the record of one case of a sweep ([`CaseRecord`]) and of a
+//! comparison ([`CompareRecord`]). They serialise and deserialise, so sweeps, merge,
+//! report and figures work on the same types; writers only format what a record holds.
+
+use serde::{Deserialize, Serialize};
+
+use crate::case::{ActiveConfig, Case, LoadParameter, StimulusKind};
+use crate::stability::Bifurcation;
+
+/// The figures every report carries (MODEL.md section 2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Derived {
+    /// kappa_c R (dimensionless).
+    pub kappa_c_r: Option<f64>,
+    /// C = kappa_c R (1 + nu) sqrt(h/R) / theta (Pezzulla et al. 2018).
+    pub prefactor: Option<f64>,
+    /// theta / sqrt(h/R).
+    pub depth: f64,
+    /// theta_a / sqrt(h/R).
+    pub theta_a_over_sqrt_h_r: f64,
+    /// kappa_c / kappa_c^full of the same cap.
+    pub kappa_c_over_full: Option<f64>,
+}
+
+impl Derived {
+    /// From the cap's `[R, h, theta, theta_a, nu]`.
+    pub fn of_cap(cap: [f64; 5], kappa_c: Option<f64>, kappa_c_full: Option<f64>) -> Self {
+        let [radius, h, theta, theta_a, nu] = cap;
+        let s = (h / radius).sqrt();
+        Derived {
+            kappa_c_r: kappa_c.map(|k| k * radius),
+            prefactor: kappa_c.map(|k| k * radius * (1.0 + nu) * s / theta),
+            depth: theta / s,
+            theta_a_over_sqrt_h_r: theta_a / s,
+            kappa_c_over_full: match (kappa_c, kappa_c_full) {
+                (Some(k), Some(f)) => Some(k / f),
+                _ => None,
+            },
+        }
+    }
+
+    pub fn of_case(case: &Case, kappa_c: Option<f64>, kappa_c_full: Option<f64>) -> Self {
+        let c = &case.cap;
+        Self::of_cap(
+            [c.radius, c.h, c.theta, case.theta_a_eff(), case.material.nu],
+            kappa_c,
+            kappa_c_full,
+        )
+    }
+}
+
+/// A path decimated for figure (f): kappa (1/mm; the path parameter for a load path) and
+/// dbeta_out (rad) at up to 200 points.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PathSummary {
+    pub kappa: Vec<f64>,
+    pub dbeta_out: Vec<f64>,
+}
+
+/// One model's result for one cap: the JSON object of `snapcap shell --json` and
+/// `snapcap solid --json` (DESIGN.md's contract).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CapResult {
+    /// "shell" | "solid".
+    pub model: String,
+    pub config: ActiveConfig,
+    /// kappa_c (1/mm), null when there is no fold (or the path follows a load).
+    pub kappa_c: Option<f64>,
+    /// Estimated discretisation error of kappa_c (1/mm), from the model's refinements.
+    pub kappa_c_error: Option<f64>,
+    pub fold: bool,
+    #[serde(rename = "kappa_c_R")]
+    pub kappa_c_r: Option<f64>,
+    pub prefactor: Option<f64>,
+    pub depth: f64,
+    #[serde(rename = "theta_a_over_sqrt_h_R")]
+    pub theta_a_over_sqrt_h_r: f64,
+    /// kappa_c of the same cap fully active (1/mm).
+    pub kappa_c_full: Option<f64>,
+    pub kappa_c_over_full: Option<f64>,
+    /// At the fold (rad, rad, mm).
+    pub dbeta_out: Option<f64>,
+    pub dbeta_in: Option<f64>,
+    pub apex_deflection: Option<f64>,
+    /// Whether the fold was located by the augmented system (else: interpolated).
+    pub fold_located: Option<bool>,
+    pub outcome: String,
+    pub dofs: usize,
+    pub elements: usize,
+    pub path_points: usize,
+    pub seconds: f64,
+    /// The decimated path, when asked for (`keep_path`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<PathSummary>,
+    #[serde(flatten)]
+    pub extras: ModelExtras,
+}
+
+/// The fields of one model only.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ModelExtras {
+    Shell(ShellExtras),
+    Solid(SolidExtras),
+}
+
+/// The shell's own fields.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ShellExtras {
+    /// Every fold along the path (the path parameter's value, in its units).
+    pub folds: Vec<f64>,
+    /// What the path followed: "kappa", "pressure" (MPa) or "edge_moment" (N mm/mm).
+    pub load_parameter: LoadParameter,
+    /// The parameter's value at the first fold, in its units.
+    pub load_c: Option<f64>,
+    /// The first non-axisymmetric bifurcation (harmonics 2..=modes_checked) up to the
+    /// first fold; null when none, or when not checked.
+    pub bifurcation: Option<Bifurcation>,
+    /// The highest harmonic checked (0: not checked).
+    pub modes_checked: usize,
+    /// For a bilayer case: the modulus the one-modulus shell stands in with.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell_modulus: Option<String>,
+}
+
+/// The solid's own fields.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SolidExtras {
+    /// "gradient" | "bilayer".
+    pub stimulus: StimulusKind,
+    /// Bilayer only: the layer mismatch strain at the fold.
+    pub eps_c: Option<f64>,
+    pub pressure_dofs: usize,
+}
+
+impl CapResult {
+    pub fn shell(&self) -> Option<&ShellExtras> {
+        match &self.extras {
+            ModelExtras::Shell(s) => Some(s),
+            ModelExtras::Solid(_) => None,
+        }
+    }
+
+    pub fn solid(&self) -> Option<&SolidExtras> {
+        match &self.extras {
+            ModelExtras::Solid(s) => Some(s),
+            ModelExtras::Shell(_) => None,
+        }
+    }
+}
+
+/// One model's part of a record: its result, or why it has none.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ModelOutcome {
+    Solved(Box<CapResult>),
+    Failed { error: String },
+}
+
+impl ModelOutcome {
+    pub fn result(&self) -> Option<&CapResult> {
+        match self {
+            ModelOutcome::Solved(r) => Some(r),
+            ModelOutcome::Failed { .. } => None,
+        }
+    }
+
+    pub fn error(&self) -> Option<&str> {
+        match self {
+            ModelOutcome::Solved(_) => None,
+            ModelOutcome::Failed { error } => Some(error),
+        }
+    }
+
+    /// kappa_c, when solved with a fold.
+    pub fn kappa_c(&self) -> Option<f64> {
+        self.result().and_then(|r| r.kappa_c)
+    }
+}
+
+/// The models a case is solved with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    Shell,
+    Solid,
+}
+
+impl Model {
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Shell => "shell",
+            Model::Solid => "solid",
+        }
+    }
+}
+
+/// A ratio of two kappa_c and its uncertainty from their error estimates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Ratio {
+    pub value: Option<f64>,
+    pub uncertainty: Option<f64>,
+}
+
+impl Ratio {
+    /// kappa_c(a) / kappa_c(b), with the uncertainty r sqrt((e_a/k_a)^2 + (e_b/k_b)^2).
+    pub fn of(a: &ModelOutcome, b: &ModelOutcome) -> Ratio {
+        let (Some(ra), Some(rb)) = (a.result(), b.result()) else {
+            return Ratio::default();
+        };
+        let (Some(ka), Some(kb)) = (ra.kappa_c, rb.kappa_c) else {
+            return Ratio::default();
+        };
+        let r = ka / kb;
+        Ratio {
+            value: Some(r),
+            uncertainty: match (ra.kappa_c_error, rb.kappa_c_error) {
+                (Some(ea), Some(eb)) => Some(r * ((ea / ka).powi(2) + (eb / kb).powi(2)).sqrt()),
+                _ => None,
+            },
+        }
+    }
+}
+
+/// `Option<f64>` that must be present (possibly null): a flattened group whose key is
+/// missing is then absent as a whole.
+fn present<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    Option::<f64>::deserialize(d)
+}
+
+/// The solid/shell ratio of a record where both models ran.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SolidShellRatio {
+    #[serde(deserialize_with = "present")]
+    pub ratio_solid_shell: Option<f64>,
+    #[serde(deserialize_with = "present")]
+    pub ratio_uncertainty: Option<f64>,
+}
+
+impl From<Ratio> for SolidShellRatio {
+    fn from(r: Ratio) -> Self {
+        SolidShellRatio {
+            ratio_solid_shell: r.value,
+            ratio_uncertainty: r.uncertainty,
+        }
+    }
+}
+
+/// One case solved by the models it asks for: a line of a sweep's results file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CaseRecord {
+    /// A content hash of the case and its models ([`crate::harness::case_id`]).
+    pub case_id: String,
+    pub case: Case,
+    pub models: Vec<Model>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell: Option<ModelOutcome>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solid: Option<ModelOutcome>,
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<SolidShellRatio>,
+    /// A sweep case's position in the grid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub index: Option<usize>,
+    /// A sweep case's swept values, as "key = value" text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<String>,
+}
+
+impl CaseRecord {
+    /// The part of `model`, if it ran.
+    pub fn outcome(&self, model: Model) -> Option<&ModelOutcome> {
+        match model {
+            Model::Shell => self.shell.as_ref(),
+            Model::Solid => self.solid.as_ref(),
+        }
+    }
+
+    /// The result of `model`, if it ran and solved.
+    pub fn result(&self, model: Model) -> Option<&CapResult> {
+        self.outcome(model).and_then(ModelOutcome::result)
+    }
+
+    /// kappa_c(solid) / kappa_c(shell), where both models ran and folded.
+    pub fn ratio_solid_shell(&self) -> Option<f64> {
+        self.ratio.and_then(|r| r.ratio_solid_shell)
+    }
+
+    /// Whether any model that ran failed.
+    pub fn any_failed(&self) -> bool {
+        [&self.shell, &self.solid]
+            .iter()
+            .any(|o| o.as_ref().is_some_and(|o| o.error().is_some()))
+    }
+}
+
+/// The bilayer part of a comparison.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BilayerComparison {
+    /// The one-modulus shell with the bending-equivalent active modulus.
+    pub shell_bilayer_equivalent: ModelOutcome,
+    pub solid_bilayer: ModelOutcome,
+    #[serde(deserialize_with = "present")]
+    pub ratio_bilayer_shell: Option<f64>,
+    #[serde(deserialize_with = "present")]
+    pub ratio_bilayer_uncertainty: Option<f64>,
+}
+
+/// The JSON object of `snapcap compare`: the shell and the solid (gradient stimulus), and
+/// for a bilayer case the solid bilayer against the bending-equivalent shell.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CompareRecord {
+    pub case_id: String,
+    pub case: Case,
+    pub shell: ModelOutcome,
+    pub solid: ModelOutcome,
+    #[serde(flatten)]
+    pub ratio: SolidShellRatio,
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub bilayer: Option<BilayerComparison>,
+}

@@ -1,0 +1,277 @@
+//! The driver: one cap followed by any [`CapModel`], from the case to the result record.
+//! It owns what the models share: the path-following settings from `[path]`, the stop
+//! rules (eversion, self-contact), the snap point, kappa_c, its discretisation error,
+//! kappa_c^full of the fully active twin, and the record.
+
+use crate::case::{ActiveConfig, Case};
+use crate::continuation::{self, Path, PathPoint, Settings, Termination, Verdict};
+use crate::exit::Failure;
+use crate::model::{CapModel, CapObservables};
+use crate::record::{CapResult, Derived, PathSummary};
+
+/// Margin past the mirrored, inverted shape (in units of theta for the edge rotation, of
+/// the cap height for the apex) that ends a path: a cap that gets there without a fold
+/// everts smoothly.
+pub const EVERSION_MARGIN: f64 = 0.25;
+
+/// kappa R that serves as the stimulus' scale in the arclength: the stimulus that everts
+/// a cap (kappa_c R is 1 to 10 over the ranges of MODEL.md), so that kappa and the
+/// displacements (over R) weigh alike. Weighting kappa more makes the fold a sharp corner
+/// of the scaled path and costs 2-3 times the steps, for the same kappa_c.
+pub const STIMULUS_SCALE: f64 = 10.0;
+
+/// The end-of-path rule of every cap model: a self-contacting meridian is inadmissible
+/// (nothing from it is reported); a cap whose apex has moved past (2 + margin) times the
+/// cap height R (1 - cos theta), or whose edge has rotated past (2 + margin) theta, has
+/// everted past its mirrored shape.
+pub fn end_of_path<M: CapModel>(model: &M, u: &[f64], radius: f64, theta: f64) -> Verdict {
+    if let Some(why) = model.self_contact(u) {
+        return Verdict::Inadmissible(why);
+    }
+    let o = model.observe(u);
+    let h0 = radius * (1.0 - theta.cos());
+    if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
+        return Verdict::Finished(format!(
+            "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
+            o.apex_deflection, h0
+        ));
+    }
+    if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
+        return Verdict::Finished(format!(
+            "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
+            o.dbeta_out,
+            2.0 * theta
+        ));
+    }
+    Verdict::Continue
+}
+
+/// What a run computes beyond the path.
+#[derive(Clone, Copy, Debug)]
+pub struct RunOptions {
+    /// Estimate kappa_c's discretisation error from the model's refinements.
+    pub error_estimates: bool,
+    /// Keep a decimated path (kappa, dbeta_out) in the record, for figure (f).
+    pub keep_path: bool,
+    /// Follow the path past the first fold (the inverted branch); else stop once the first
+    /// fold is located.
+    pub after_fold: bool,
+    /// Highest harmonic of the symmetry check (0: none; models without one ignore it).
+    pub modes: usize,
+}
+
+impl RunOptions {
+    /// A single run from the command line: everything, the default symmetry check.
+    pub fn single() -> Self {
+        RunOptions {
+            error_estimates: true,
+            keep_path: false,
+            after_fold: true,
+            modes: crate::stability::DEFAULT_MODES,
+        }
+    }
+}
+
+/// The state at the first fold.
+#[derive(Clone, Debug)]
+pub struct SnapPoint {
+    /// The path parameter there (kappa in 1/mm, eps, p in MPa or M in N mm/mm).
+    pub value: f64,
+    /// kappa_c (1/mm) when the path follows a stimulus.
+    pub kappa_c: Option<f64>,
+    pub observables: CapObservables,
+    pub u: Vec<f64>,
+    /// Whether the minimally augmented system converged (else: a cubic estimate).
+    pub located: bool,
+}
+
+/// One followed path of a cap.
+pub struct CapRun<M> {
+    pub model: M,
+    pub path: Path,
+    pub settings: Settings,
+    pub snap: Option<SnapPoint>,
+    pub seconds: f64,
+}
+
+/// The path-following settings of `case` for `model`: `[path]` max_steps, and the
+/// parameter range from `[path]` kappa_max_R (or the model's load range).
+pub fn settings<M: CapModel>(model: &M, case: &Case, stop_at_first_fold: bool) -> Settings {
+    let lmax = model.lambda_max(case);
+    Settings {
+        lambda_max: lmax,
+        lambda_min: -lmax,
+        max_steps: case.path.max_steps,
+        stop_at_first_fold,
+        ..Settings::default()
+    }
+}
+
+impl<M: CapModel> CapRun<M> {
+    /// Follows the path of `model` with `settings`; `progress` sees every point.
+    pub fn follow(model: M, settings: Settings, progress: &mut dyn FnMut(&PathPoint)) -> Self {
+        let t0 = std::time::Instant::now();
+        let path = continuation::follow(&model, &settings, progress);
+        let kpp = model.kappa_per_parameter();
+        let snap = path.first_fold().map(|f| SnapPoint {
+            value: f.lambda,
+            kappa_c: kpp.map(|k| k * f.lambda),
+            observables: model.observe(&f.u),
+            u: f.u.clone(),
+            located: f.located,
+        });
+        CapRun {
+            model,
+            path,
+            settings,
+            snap,
+            seconds: t0.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// Builds the model of `case` and follows its path.
+    pub fn of_case(
+        case: &Case,
+        options: &RunOptions,
+        progress: &mut dyn FnMut(&PathPoint),
+    ) -> Result<Self, Failure> {
+        let t0 = std::time::Instant::now();
+        let model = M::from_case(case)?;
+        let s = settings(&model, case, !options.after_fold);
+        let mut run = Self::follow(model, s, progress);
+        run.seconds = t0.elapsed().as_secs_f64();
+        Ok(run)
+    }
+
+    /// kappa_c of `case` (None without a fold), the path stopped at the first fold.
+    pub fn kappa_c(case: &Case) -> Result<Option<f64>, Failure> {
+        let model = M::from_case(case)?;
+        let s = settings(&model, case, true);
+        Ok(Self::follow(model, s, &mut |_| {})
+            .snap
+            .and_then(|s| s.kappa_c))
+    }
+
+    /// Why the solve failed, when it failed before any fold.
+    pub fn failed(&self) -> Option<&str> {
+        match &self.path.termination {
+            Termination::Failed(why) if self.snap.is_none() => Some(why),
+            _ => None,
+        }
+    }
+
+    /// kappa_c^full: this run's kappa_c for a fully active cap, else the fully active
+    /// twin's (None when the twin has no fold or fails).
+    pub fn kappa_c_full(&self, case: &Case) -> Option<f64> {
+        if case.active.config == ActiveConfig::Full {
+            return self.snap.as_ref().and_then(|s| s.kappa_c);
+        }
+        Self::kappa_c(&case.fully_active()).ok().flatten()
+    }
+
+    /// The estimated discretisation error of kappa_c (1/mm): the sum over the model's
+    /// refinements of |kappa_c - kappa_c(refined)| / (2^p - 1) (or the bare difference
+    /// where no order is assumed). None without kappa_c, refinements, or a refined fold.
+    pub fn kappa_c_error(&self, case: &Case) -> Option<f64> {
+        let k = self.snap.as_ref()?.kappa_c?;
+        let refinements = self.model.refinements(case);
+        if refinements.is_empty() {
+            return None;
+        }
+        let mut error = 0.0;
+        for r in refinements {
+            let kr = Self::kappa_c(&r.case).ok()??;
+            error += match r.order {
+                Some(p) => (k - kr).abs() / (2f64.powi(p) - 1.0),
+                None => (k - kr).abs(),
+            };
+        }
+        Some(error)
+    }
+
+    /// A plain statement of the outcome: kappa_c in 1/mm for a stimulus path, else the
+    /// load's value in its name and units.
+    pub fn outcome(&self) -> String {
+        let (name, unit) = match self.model.kappa_per_parameter() {
+            Some(_) => ("kappa", "1/mm"),
+            None => self.model.parameter_label(),
+        };
+        let value_c = self.snap.as_ref().map(|s| s.kappa_c.unwrap_or(s.value));
+        match (value_c, &self.path.termination) {
+            (Some(k), _) => format!("snap-through at {name}_c = {k:.6e} {unit}"),
+            (None, Termination::Finished(why)) => {
+                format!("no fold: the cap everts smoothly ({why})")
+            }
+            (None, Termination::Inadmissible(why)) => {
+                format!("no physical fold: {why} before any fold")
+            }
+            (None, Termination::LambdaRange) => {
+                format!("no fold up to the largest {name} followed")
+            }
+            (None, Termination::MaxSteps) => "no fold within the step limit".into(),
+            (None, Termination::StoppedAtFold) => "stopped at a fold that was not located".into(),
+            (None, Termination::Failed(why)) => format!("solve failed: {why}"),
+        }
+    }
+
+    /// (kappa, dbeta_out) at every path point, decimated to at most 200 points.
+    pub fn path_summary(&self) -> PathSummary {
+        let kpp = self.model.kappa_per_parameter().unwrap_or(1.0);
+        let n = self.path.points.len();
+        let step = n.div_ceil(200).max(1);
+        let idx: Vec<usize> = (0..n).step_by(step).chain(n.checked_sub(1)).collect();
+        PathSummary {
+            kappa: idx
+                .iter()
+                .map(|&i| self.path.points[i].lambda * kpp)
+                .collect(),
+            dbeta_out: idx
+                .iter()
+                .map(|&i| self.model.observe(&self.path.points[i].u).dbeta_out)
+                .collect(),
+        }
+    }
+
+    /// The result record of this run of `case`.
+    pub fn result(&self, case: &Case, options: &RunOptions) -> CapResult {
+        let kappa_c = self.snap.as_ref().and_then(|s| s.kappa_c);
+        let kappa_c_full = if self.model.kappa_per_parameter().is_some() {
+            self.kappa_c_full(case)
+        } else {
+            None
+        };
+        let d = Derived::of_case(case, kappa_c, kappa_c_full);
+        let size = self.model.size();
+        let o = self.snap.as_ref().map(|s| s.observables);
+        CapResult {
+            model: M::NAME.into(),
+            config: case.active.config,
+            kappa_c,
+            kappa_c_error: if options.error_estimates {
+                self.kappa_c_error(case)
+            } else {
+                None
+            },
+            fold: self.snap.is_some(),
+            kappa_c_r: d.kappa_c_r,
+            prefactor: d.prefactor,
+            depth: d.depth,
+            theta_a_over_sqrt_h_r: d.theta_a_over_sqrt_h_r,
+            kappa_c_full,
+            kappa_c_over_full: d.kappa_c_over_full,
+            dbeta_out: o.map(|o| o.dbeta_out),
+            dbeta_in: o.and_then(|o| o.dbeta_in),
+            apex_deflection: o.map(|o| o.apex_deflection),
+            fold_located: self.snap.as_ref().map(|s| s.located),
+            outcome: self.outcome(),
+            dofs: size.dofs,
+            elements: size.elements,
+            path_points: self.path.points.len(),
+            seconds: self.seconds,
+            path: options.keep_path.then(|| self.path_summary()),
+            extras: self
+                .model
+                .extras(case, &self.path, &self.settings, options.modes),
+        }
+    }
+}
