@@ -143,7 +143,7 @@ choice!(
     }
 );
 choice!(
-    /// How a pressure acts.
+    /// How a pressure acts (follower by default).
     PressureKind {
         /// Normal to the deformed surface, on the deformed area.
         Follower = "follower",
@@ -333,6 +333,12 @@ impl Default for SolidSection {
     }
 }
 
+impl Default for PressureKind {
+    fn default() -> Self {
+        PressureKind::Follower
+    }
+}
+
 /// `[load]`: mechanical loads of the shell, and what the path follows.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -352,7 +358,7 @@ impl Default for LoadSection {
         LoadSection {
             parameter: LoadParameter::Kappa,
             pressure: 0.0,
-            pressure_kind: PressureKind::Follower,
+            pressure_kind: PressureKind::default(),
             edge_moment: 0.0,
         }
     }
@@ -660,6 +666,26 @@ impl Case {
                 "active.profile",
                 "psi and factor must be non-empty and of equal length",
             ));
+        }
+        if self.stimulus.kind != StimulusKind::Bilayer {
+            for (field, set) in [
+                (
+                    "stimulus.outer_fraction",
+                    self.stimulus.outer_fraction.is_some(),
+                ),
+                ("stimulus.E_outer", self.stimulus.e_outer.is_some()),
+                ("stimulus.E_inner", self.stimulus.e_inner.is_some()),
+            ] {
+                if set {
+                    return Err(invalid(
+                        field,
+                        format!(
+                            "only a bilayer has layers (stimulus.kind = \"{}\"): set kind = \"bilayer\" or remove {field}",
+                            self.stimulus.kind
+                        ),
+                    ));
+                }
+            }
         }
         if let Some(f) = self.stimulus.outer_fraction
             && !(f > 0.0 && f < 1.0)

@@ -122,25 +122,8 @@ impl CapModel for ShellProblem {
     /// A load held at a non-zero value while another parameter is followed is refused: the
     /// shell's path starts from the stress-free state, which is then not an equilibrium.
     fn from_case(case: &Case) -> Result<Self, Failure> {
-        let held = [
-            (
-                "load.pressure",
-                case.load.pressure,
-                case::LoadParameter::Pressure,
-            ),
-            (
-                "load.edge_moment",
-                case.load.edge_moment,
-                case::LoadParameter::EdgeMoment,
-            ),
-        ];
-        for (key, value, parameter) in held {
-            if value != 0.0 && case.load.parameter != parameter {
-                return Err(Failure::BadInput(format!(
-                    "{key} = {value}: the shell cannot hold a load while following {}: its path starts from the stress-free state, which is then no equilibrium (a preload path is not built yet); set {key} = 0 or load.parameter = \"{}\"",
-                    case.load.parameter, parameter
-                )));
-            }
+        if let Some(why) = refused(case) {
+            return Err(Failure::BadInput(why));
         }
         let mut params = shell_params(case);
         let mut note = None;
@@ -226,6 +209,41 @@ impl CapModel for ShellProblem {
             shell_modulus: self.modulus_note.clone(),
         })
     }
+}
+
+/// Why the shell refuses the `[load]` of a case, if it does: a load held at a non-zero
+/// value while another parameter is followed (the path starts from the stress-free state,
+/// which is then no equilibrium; a preload path is not built yet), a value given for the
+/// load that is the path parameter (it is followed from 0), or a pressure kind without a
+/// pressure.
+fn refused(case: &Case) -> Option<String> {
+    use case::LoadParameter as P;
+    let l = &case.load;
+    let loads = [
+        ("load.pressure", l.pressure, P::Pressure),
+        ("load.edge_moment", l.edge_moment, P::EdgeMoment),
+    ];
+    for (key, value, parameter) in loads {
+        if value == 0.0 {
+            continue;
+        }
+        if l.parameter == parameter {
+            return Some(format!(
+                "{key} = {value}: {key} is the path parameter (load.parameter = \"{parameter}\"), followed from 0 by the shell; remove {key}"
+            ));
+        }
+        return Some(format!(
+            "{key} = {value}: the shell cannot hold a load while following {}: its path starts from the stress-free state, which is then no equilibrium (a preload path is not built yet); set {key} = 0 or load.parameter = \"{parameter}\"",
+            l.parameter
+        ));
+    }
+    if l.pressure_kind != case::PressureKind::default() && l.parameter != P::Pressure {
+        return Some(format!(
+            "load.pressure_kind = \"{}\": no pressure acts on this case (load.parameter = \"{}\"), so the shell would ignore it; remove it or set load.parameter = \"pressure\"",
+            l.pressure_kind, l.parameter
+        ));
+    }
+    None
 }
 
 /// The shell's parameters of a case (its `[cap]`, `[active]`, `[material]`, `[shell]`,

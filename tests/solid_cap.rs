@@ -291,3 +291,35 @@ fn edge_and_bilayer_converge_like_the_full_cap() {
         assert!(orders.iter().all(|&o| o > 3.0), "{name}: {orders:?}");
     }
 }
+
+/// GOAL: a bilayer is never meshed with one element across both layers (which would give
+/// the section one material and one growth: another problem). `n_thick = 1` is raised to
+/// one element per layer, so it gives the n_thick = 2 mesh and the same kappa_c exactly.
+#[test]
+fn a_bilayer_gets_one_element_per_layer_at_least() {
+    use solid2d::cap::{SolidCap, SolidCapParams, Stimulus};
+    let bilayer = Stimulus::Bilayer {
+        outer_fraction: 0.5,
+        e_outer: 0.23,
+        e_inner: 0.96,
+    };
+    let p = |n_thick| SolidCapParams {
+        stimulus: bilayer,
+        n_thick,
+        n_merid: 12,
+        ..SolidCapParams::reference_cap()
+    };
+    let one = SolidCap::new(p(1)).unwrap();
+    let layers: std::collections::BTreeSet<bool> = one
+        .model
+        .mesh
+        .cells
+        .iter()
+        .map(|c| c.region.outer)
+        .collect();
+    assert_eq!(layers.len(), 2, "cells in both layers");
+    assert_eq!(one.model.n_cells(), 2 * 12);
+    let k1 = snapcap::solid::kappa_c(p(1)).unwrap().unwrap();
+    let k2 = snapcap::solid::kappa_c(p(2)).unwrap().unwrap();
+    assert_eq!(k1, k2);
+}

@@ -164,17 +164,20 @@ fn meridian_breaks(spec: &CapMeshSpec) -> Vec<f64> {
 fn thickness_breaks(spec: &CapMeshSpec) -> Vec<f64> {
     let (lo, hi) = (-0.5 * spec.h, 0.5 * spec.h);
     let mut cuts = vec![lo, hi];
-    if spec.n_thick >= 2 {
+    // A bilayer needs the midsurface and its layer interface on element boundaries
+    // whatever n_thick says: one element across both layers would give them one material
+    // and one growth, another problem than the case's.
+    if spec.n_thick >= 2 || spec.layer_zeta.is_some() {
         cuts.push(0.0);
     }
     if let Some(s) = spec.layer_zeta
         && s > lo
         && s < hi
-        && s != 0.0
     {
         cuts.push(s);
     }
     cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    cuts.dedup();
     let sections = cuts.len() - 1;
     let n = spec.n_thick.max(sections);
     // Share the elements in proportion to the section thicknesses, at least one each.

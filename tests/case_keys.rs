@@ -1,0 +1,367 @@
+//! GOAL: no case key is accepted and ignored (DESIGN.md, the standards): every documented
+//! key, set to a non-default value, either changes what each model computes or is refused
+//! with an error naming the key and the model; a key of the other model's discretisation
+//! changes nothing. The table is checked against the case type itself, so a new key
+//! without a row fails here.
+//!
+//! MESH: the shell's default mesh; the solid on 1 x 12 elements (any change of a key shows
+//! at any resolution). REFERENCES: none (a structural audit, not a physical check).
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use snapcap::case::{Case, parse_value};
+use snapcap::harness::outcome_of;
+use snapcap::record::{Model, ModelOutcome};
+use snapcap::run::RunOptions;
+
+/// What a key does to a model's result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Expect {
+    /// The result differs from the baseline.
+    Changes,
+    /// The model refuses the case, naming the key and itself.
+    Refused,
+    /// The key belongs to the other model's discretisation: the result is the same.
+    Unchanged,
+}
+use Expect::*;
+
+/// (key, baseline overrides, changed overrides, shell, solid).
+type Row = (
+    &'static str,
+    &'static [(&'static str, &'static str)],
+    &'static [(&'static str, &'static str)],
+    Expect,
+    Expect,
+);
+
+const EDGE: &[(&str, &str)] = &[("active.config", "\"edge\""), ("active.fraction", "0.5")];
+const BILAYER: &[(&str, &str)] = &[("stimulus.kind", "\"bilayer\""), ("solid.n_thick", "2")];
+const PRESSURE: &[(&str, &str)] = &[
+    ("load.parameter", "\"pressure\""),
+    ("edge.support", "\"clamped\""),
+];
+const GMSH: &[(&str, &str)] = &[("solid.mesher", "\"gmsh\"")];
+
+const ROWS: &[Row] = &[
+    ("cap.R", &[], &[("cap.R", "30.0")], Changes, Changes),
+    ("cap.h", &[], &[("cap.h", "0.8")], Changes, Changes),
+    ("cap.theta", &[], &[("cap.theta", "0.7")], Changes, Changes),
+    ("active.config", &[], EDGE, Changes, Changes),
+    (
+        "active.theta_a",
+        EDGE,
+        &[("active.theta_a", "0.3")],
+        Changes,
+        Changes,
+    ),
+    (
+        "active.fraction",
+        EDGE,
+        &[("active.fraction", "0.6")],
+        Changes,
+        Changes,
+    ),
+    (
+        "active.profile",
+        &[],
+        &[(
+            "active.profile",
+            "{ psi = [0.0, 0.8], factor = [1.0, 0.5] }",
+        )],
+        Changes,
+        Refused,
+    ),
+    (
+        "material.nu",
+        &[],
+        &[("material.nu", "0.4")],
+        Changes,
+        Changes,
+    ),
+    (
+        "material.E_active",
+        EDGE,
+        &[("material.E_active", "2.0")],
+        Changes,
+        Changes,
+    ),
+    (
+        "material.E_passive",
+        EDGE,
+        &[("material.E_passive", "2.0")],
+        Changes,
+        Changes,
+    ),
+    ("stimulus.kind", &[], BILAYER, Changes, Changes),
+    (
+        "stimulus.outer_fraction",
+        BILAYER,
+        &[("stimulus.outer_fraction", "0.4")],
+        Changes,
+        Changes,
+    ),
+    (
+        "stimulus.E_outer",
+        BILAYER,
+        &[("stimulus.E_outer", "0.5")],
+        Changes,
+        Changes,
+    ),
+    (
+        "stimulus.E_inner",
+        BILAYER,
+        &[("stimulus.E_inner", "0.5")],
+        Changes,
+        Changes,
+    ),
+    (
+        "shell.elements",
+        &[],
+        &[("shell.elements", "16")],
+        Changes,
+        Unchanged,
+    ),
+    (
+        "shell.grading",
+        &[],
+        &[("shell.grading", "2.0")],
+        Changes,
+        Unchanged,
+    ),
+    (
+        "shell.gauss_points",
+        &[],
+        &[("shell.gauss_points", "5")],
+        Changes,
+        Unchanged,
+    ),
+    ("solid.mesher", &[], GMSH, Unchanged, Changes),
+    (
+        "solid.gmsh_elements",
+        GMSH,
+        &[("solid.gmsh_elements", "\"tri6\"")],
+        Unchanged,
+        Changes,
+    ),
+    // solid.mesh is given per run below (a file written by gmsh).
+    ("solid.mesh", &[], &[], Unchanged, Changes),
+    (
+        "solid.n_thick",
+        &[],
+        &[("solid.n_thick", "2")],
+        Unchanged,
+        Changes,
+    ),
+    (
+        "solid.n_merid",
+        &[],
+        &[("solid.n_merid", "14")],
+        Unchanged,
+        Changes,
+    ),
+    (
+        "solid.grading",
+        &[],
+        &[("solid.grading", "1.0")],
+        Unchanged,
+        Changes,
+    ),
+    (
+        "path.kappa_max_R",
+        &[],
+        &[("path.kappa_max_R", "1.0")],
+        Changes,
+        Changes,
+    ),
+    (
+        "path.max_steps",
+        &[],
+        &[("path.max_steps", "3")],
+        Changes,
+        Changes,
+    ),
+    (
+        "load.parameter",
+        &[],
+        &[("load.parameter", "\"pressure\"")],
+        Changes,
+        Refused,
+    ),
+    (
+        "load.pressure",
+        &[],
+        &[("load.pressure", "0.001")],
+        Refused,
+        Refused,
+    ),
+    (
+        "load.pressure_kind",
+        PRESSURE,
+        &[("load.pressure_kind", "\"dead\"")],
+        Changes,
+        Refused,
+    ),
+    (
+        "load.edge_moment",
+        &[],
+        &[("load.edge_moment", "0.001")],
+        Refused,
+        Refused,
+    ),
+    (
+        "edge.support",
+        &[],
+        &[("edge.support", "\"hinged\"")],
+        Changes,
+        Refused,
+    ),
+];
+
+/// Every dotted key of the case type: the defaults' keys and the optional ones, read off
+/// a case that sets all of them.
+fn case_keys() -> BTreeSet<String> {
+    let all = "[active]\nconfig = \"edge\"\ntheta_a = 0.4\nprofile = { psi = [0.0], factor = [1.0] }\n\
+               [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
+               [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\n";
+    let mut t = Case::from_toml(all, "all keys").unwrap().to_table();
+    // fraction is the other way of giving theta_a.
+    t["active"]
+        .as_table_mut()
+        .unwrap()
+        .insert("fraction".into(), toml::Value::Float(0.5));
+    let mut keys = BTreeSet::new();
+    for (section, v) in &t {
+        for k in v.as_table().unwrap().keys() {
+            keys.insert(format!("{section}.{k}"));
+        }
+    }
+    keys
+}
+
+fn overrides(o: &[(&str, &str)]) -> Vec<(String, toml::Value)> {
+    o.iter()
+        .map(|(k, v)| (k.to_string(), parse_value(v)))
+        .collect()
+}
+
+/// The result as JSON without its timing.
+fn result_of(model: Model, case: &Case) -> Result<serde_json::Value, String> {
+    let options = RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+        modes: 0,
+    };
+    match outcome_of(model, case, &options) {
+        ModelOutcome::Solved(r) => {
+            let mut v = serde_json::to_value(&*r).unwrap();
+            v.as_object_mut().unwrap().remove("seconds");
+            Ok(v)
+        }
+        ModelOutcome::Failed { error } => Err(error),
+    }
+}
+
+#[test]
+fn every_case_key_is_honoured_or_refused_by_each_model() {
+    let listed: BTreeSet<String> = ROWS.iter().map(|r| r.0.to_string()).collect();
+    assert_eq!(
+        listed,
+        case_keys(),
+        "the audit table and the case type differ"
+    );
+    let dir = common::tmp("case-keys");
+    let base = Case::default()
+        .with_overrides(&overrides(&[
+            ("solid.n_thick", "1"),
+            ("solid.n_merid", "12"),
+        ]))
+        .unwrap();
+    // A user's mesh of the same cap, coarser than the baseline's.
+    let msh = dir.join("cap.msh");
+    let geo = dir.join("cap.geo");
+    std::fs::write(&geo, solid2d::cap::CAP_GEO).unwrap();
+    let mut p = snapcap::solid::solid_params(&base);
+    p.n_merid = 10;
+    solid2d::gmsh::run_gmsh(
+        &geo,
+        &p.gmsh_numbers(solid2d::cap::GmshElements::Quad9),
+        &msh,
+    )
+    .expect("gmsh runs (apt-get install gmsh)");
+    let mesh_value = format!("\"{}\"", msh.display());
+    let mut failures = Vec::new();
+    for &(key, before, after, shell, solid) in ROWS {
+        let baseline = base.with_overrides(&overrides(before)).unwrap();
+        let mut changed = overrides(before);
+        changed.extend(overrides(after));
+        if key == "solid.mesh" {
+            changed.push((key.into(), parse_value(&mesh_value)));
+        }
+        let changed = base.with_overrides(&changed).unwrap();
+        // A refusal is checked on the key alone (on the baseline another key of the row
+        // may be refused first).
+        for (model, expect) in [(Model::Shell, shell), (Model::Solid, solid)] {
+            let name = model.name();
+            let got = if expect == Refused {
+                let alone = base.with_overrides(&overrides(after)).unwrap();
+                match result_of(model, &alone) {
+                    Err(e) if e.contains(key) && e.contains(name) => None,
+                    Err(e) => Some(format!("an error not naming {key} and the {name}: {e}")),
+                    Ok(_) => Some("a result".into()),
+                }
+            } else {
+                let b = result_of(model, &baseline)
+                    .unwrap_or_else(|e| panic!("{key}: the {name} baseline fails: {e}"));
+                match (expect, result_of(model, &changed)) {
+                    (Changes, Ok(c)) if c != b => None,
+                    (Unchanged, Ok(c)) if c == b => None,
+                    (_, Ok(c)) if c == b => Some("the same result".into()),
+                    (_, Ok(_)) => Some("a different result".into()),
+                    (_, Err(e)) => Some(format!("an error: {e}")),
+                }
+            };
+            if let Some(got) = got {
+                failures.push(format!(
+                    "{key} in the {name}: expected {expect:?}, got {got}"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn any_key_reaches_the_command_line_through_set() {
+    let (code, out, err) = common::run(&[
+        "shell",
+        "--json",
+        "--modes",
+        "0",
+        "--set",
+        "edge.support=hinged",
+        "--set",
+        "shell.elements=24",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["elements"], 24);
+    let (code, _, err) = common::run(&["solid", "--set", "edge.support=clamped"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("edge.support") && err.contains("solid"),
+        "{err}"
+    );
+    let (code, _, err) = common::run(&["shell", "--set", "cap.thickness=1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("thickness"), "{err}");
+    let (code, _, err) = common::run(&["shell", "--set", "cap.h"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("KEY=VALUE"), "{err}");
+    let (code, _, err) = common::run(&["shell", "--theta_a", "0.3", "--fraction", "0.5"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not both"), "{err}");
+}
