@@ -144,8 +144,10 @@ choice!(
 );
 choice!(
     /// How a pressure acts (follower by default).
+    #[derive(Default)]
     PressureKind {
         /// Normal to the deformed surface, on the deformed area.
+        #[default]
         Follower = "follower",
         /// Vertical, per unit projected reference area.
         Dead = "dead",
@@ -330,12 +332,6 @@ impl Default for SolidSection {
             grading: 4.0,
             gmsh_elements: GmshElements::Quad9,
         }
-    }
-}
-
-impl Default for PressureKind {
-    fn default() -> Self {
-        PressureKind::Follower
     }
 }
 
