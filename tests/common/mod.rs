@@ -5,12 +5,14 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The snapcap binary as a command.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_snapcap"))
+}
+
 /// Runs the snapcap binary with `args`: (exit code, stdout, stderr).
 pub fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_snapcap"))
-        .args(args)
-        .output()
-        .expect("the snapcap binary runs");
+    let out = bin().args(args).output().expect("the snapcap binary runs");
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -4,11 +4,9 @@
 //! A deliberate change of the contract rewrites the lists with SNAPCAP_BLESS_KEYS=1 and
 //! says so in its commit.
 
-mod common;
-
 use std::collections::BTreeSet;
 
-use common::{run, tmp};
+use crate::common::{run, tmp};
 
 /// Every key path of a JSON value ("shell.bifurcation.n"), objects only (array elements
 /// are data, not keys).

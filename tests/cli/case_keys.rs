@@ -7,8 +7,6 @@
 //! MESH: the shell's default mesh; the solid on 1 x 12 elements (any change of a key shows
 //! at any resolution). REFERENCES: none (a structural audit, not a physical check).
 
-mod common;
-
 use std::collections::BTreeSet;
 
 use snapcap::case::{Case, parse_value};
@@ -273,7 +271,7 @@ fn every_case_key_is_honoured_or_refused_by_each_model() {
         case_keys(),
         "the audit table and the case type differ"
     );
-    let dir = common::tmp("case-keys");
+    let dir = crate::common::tmp("case-keys");
     let base = Case::default()
         .with_overrides(&overrides(&[
             ("solid.n_thick", "1"),
@@ -336,7 +334,7 @@ fn every_case_key_is_honoured_or_refused_by_each_model() {
 
 #[test]
 fn any_key_reaches_the_command_line_through_set() {
-    let (code, out, err) = common::run(&[
+    let (code, out, err) = crate::common::run(&[
         "shell",
         "--json",
         "--modes",
@@ -349,19 +347,19 @@ fn any_key_reaches_the_command_line_through_set() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(v["elements"], 24);
-    let (code, _, err) = common::run(&["solid", "--set", "edge.support=clamped"]);
+    let (code, _, err) = crate::common::run(&["solid", "--set", "edge.support=clamped"]);
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("edge.support") && err.contains("solid"),
         "{err}"
     );
-    let (code, _, err) = common::run(&["shell", "--set", "cap.thickness=1"]);
+    let (code, _, err) = crate::common::run(&["shell", "--set", "cap.thickness=1"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("thickness"), "{err}");
-    let (code, _, err) = common::run(&["shell", "--set", "cap.h"]);
+    let (code, _, err) = crate::common::run(&["shell", "--set", "cap.h"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("KEY=VALUE"), "{err}");
-    let (code, _, err) = common::run(&["shell", "--theta_a", "0.3", "--fraction", "0.5"]);
+    let (code, _, err) = crate::common::run(&["shell", "--theta_a", "0.3", "--fraction", "0.5"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("not both"), "{err}");
 }

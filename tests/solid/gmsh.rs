@@ -58,15 +58,10 @@ fn gmsh_and_builtin_meshes_agree() {
     assert!((values[0] - values[1]).abs() < 1e-10 * values[0]);
 }
 
+/// Runs the binary: (exit code, stderr).
 fn snapcap(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_snapcap"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let (code, _, err) = crate::common::run(args);
+    (code, err)
 }
 
 fn gmsh(dir: &std::path::Path, name: &str, geo: &str, format: &str) -> std::path::PathBuf {

@@ -3,32 +3,9 @@
 //! out of a small sweep, the thin-shell map, optimize, ParaView files, and bad input.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_snapcap"))
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = bin().args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("snapcap-harness-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use crate::common::{bin, run, s, tmp as dir};
 
 const SHELL_SWEEP: &str = r#"
 [cap]
@@ -307,9 +284,16 @@ fn compare_json_has_both_models_and_the_ratio() {
         assert_eq!(v[m]["model"], m);
         assert!(v[m]["kappa_c_error"].as_f64().unwrap() > 0.0);
     }
+    // The ratio is the two models' kappa_c, its uncertainty their relative errors in
+    // quadrature, and the thin-shell reduction's error is O(h/R) (h/R = 0.04).
     let r = v["ratio_solid_shell"].as_f64().unwrap();
-    assert!((r - 0.9926).abs() < 2e-3, "{r}");
-    assert!(v["ratio_uncertainty"].as_f64().unwrap() < 1e-3);
+    let k = |m: &str| v[m]["kappa_c"].as_f64().unwrap();
+    let e = |m: &str| v[m]["kappa_c_error"].as_f64().unwrap() / k(m);
+    assert!((r - k("solid") / k("shell")).abs() < 1e-15, "{r}");
+    assert!((r - 1.0).abs() < 1.0 / 25.0, "{r}");
+    let u = v["ratio_uncertainty"].as_f64().unwrap();
+    assert!((u - r * (e("solid").powi(2) + e("shell").powi(2)).sqrt()).abs() < 1e-15 * r);
+    assert!(u < 1e-3, "{u}");
     let d = dir("cmp");
     let bil = d.join("bilayer.toml");
     std::fs::write(

@@ -1,0 +1,331 @@
+//! The command line as a user meets it: exit codes, messages naming the field and its
+//! allowed range, the JSON contract of DESIGN.md, the CSV outputs and the demo.
+
+use crate::common::{run as snapcap, tmp};
+
+#[test]
+fn bad_flags_exit_2_naming_the_field_and_range() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--h", "0"], "cap.h", "h > 0"),
+        (&["--h", "-1"], "cap.h", "h > 0"),
+        (&["--R", "-3"], "cap.R", "R > 0"),
+        (&["--theta", "0"], "cap.theta", "0 < theta < pi"),
+        (&["--theta", "3.2"], "cap.theta", "0 < theta < pi"),
+        (
+            &["--config", "edge", "--theta_a", "0.9"],
+            "active.theta_a",
+            "theta_a <= theta",
+        ),
+        (
+            &["--config", "edge", "--theta_a", "0"],
+            "active.theta_a",
+            "0 < theta_a",
+        ),
+        (
+            &["--config", "bulk", "--theta_a", "-0.1"],
+            "active.theta_a",
+            "0 < theta_a",
+        ),
+        (&["--nu", "0.7"], "material.nu", "-1 < nu <= 0.5"),
+        (&["--nu", "-1"], "material.nu", "-1 < nu <= 0.5"),
+        (&["--E_active", "0"], "material.E_active", "> 0"),
+        (&["--E_passive", "-1"], "material.E_passive", "> 0"),
+        (
+            &["--config", "ring"],
+            "active.config",
+            "\"edge\", \"bulk\" or \"full\"",
+        ),
+    ];
+    for (args, field, allowed) in cases {
+        let mut a = vec!["shell"];
+        a.extend_from_slice(args);
+        let (code, _, err) = snapcap(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains(field) && err.contains(allowed),
+            "{args:?}: {err}"
+        );
+    }
+    let (code, _, err) = snapcap(&["shell", "--h", "thick"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--h") && err.contains("thick"), "{err}");
+}
+
+#[test]
+fn bad_case_files_exit_2() {
+    let d = tmp("cases");
+    let unknown = d.join("unknown.toml");
+    std::fs::write(&unknown, "[cap]\nR = 25.0\nthickness = 1.0\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", unknown.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("unknown field") && err.contains("thickness"),
+        "{err}"
+    );
+    let malformed = d.join("malformed.toml");
+    std::fs::write(&malformed, "[cap\nR = 25.0\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", malformed.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("malformed.toml") && err.contains("line 1"),
+        "{err}"
+    );
+    let wrong_type = d.join("type.toml");
+    std::fs::write(&wrong_type, "[cap]\nh = \"thin\"\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", wrong_type.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    let bad_range = d.join("range.toml");
+    std::fs::write(&bad_range, "[active]\nconfig = \"edge\"\nfraction = 1.5\n").unwrap();
+    let (code, _, err) = snapcap(&["shell", bad_range.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("active.fraction"), "{err}");
+    let (code, _, err) = snapcap(&["shell", d.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("missing.toml"), "{err}");
+}
+
+#[test]
+fn json_contract_and_outputs() {
+    let d = tmp("json");
+    let case = d.join("edge.toml");
+    std::fs::write(
+        &case,
+        "[cap]\nR = 25.0\nh = 1.0\ntheta = 0.8\n[active]\nconfig = \"edge\"\nfraction = 0.5\n[material]\nnu = 0.5\nE_active = 1.0\nE_passive = 1.0\n",
+    )
+    .unwrap();
+    let path = d.join("path.csv");
+    let profile = d.join("profile.csv");
+    let (code, out, err) = snapcap(&[
+        "shell",
+        case.to_str().unwrap(),
+        "--json",
+        "--path",
+        path.to_str().unwrap(),
+        "--profile",
+        profile.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).expect("one JSON object on stdout");
+    for key in [
+        "model",
+        "kappa_c",
+        "fold",
+        "kappa_c_R",
+        "prefactor",
+        "depth",
+        "dbeta_out",
+        "dbeta_in",
+        "dofs",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["model"], "shell");
+    assert_eq!(v["fold"], true);
+    let kc = v["kappa_c"].as_f64().unwrap();
+    let lib = snapcap::shell::kappa_c(
+        shell1d::ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5),
+    )
+    .unwrap()
+    .unwrap();
+    assert!((kc - lib).abs() < 1e-9 * lib);
+    assert!((v["kappa_c_R"].as_f64().unwrap() - 25.0 * kc).abs() < 1e-12);
+    assert!((v["depth"].as_f64().unwrap() - 4.0).abs() < 1e-12);
+    assert!(v["kappa_c_over_full"].as_f64().unwrap() < 1.0);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold,lambda_n2,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",lambda_n16"), "{header}");
+    // The harmonics' lowest eigenvalues are positive on this stable, axisymmetric path start.
+    let second = csv.lines().nth(1).unwrap();
+    assert!(
+        second
+            .split(',')
+            .skip(11)
+            .all(|v| v.parse::<f64>().unwrap() > 0.0),
+        "{second}"
+    );
+    assert!(csv.lines().count() > 10);
+    assert!(
+        csv.lines().any(|l| l.split(',').nth(10) == Some("true")),
+        "the fold is marked in the path"
+    );
+    let prof = std::fs::read_to_string(&profile).unwrap();
+    assert!(
+        prof.lines().any(|l| l.starts_with("start,"))
+            && prof.lines().any(|l| l.starts_with("fold,"))
+    );
+}
+
+#[test]
+fn a_cap_without_fold_is_a_success_with_fold_false() {
+    let (code, out, err) = snapcap(&["shell", "--config", "edge", "--fraction", "0.3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["fold"], false);
+    assert!(v["kappa_c"].is_null());
+    assert!(v["outcome"].as_str().unwrap().starts_with("no fold"));
+    let (code, out, _) = snapcap(&["shell", "--config", "edge", "--fraction", "0.3"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("no fold: the cap everts smoothly"), "{out}");
+}
+
+#[test]
+fn demo_runs_and_writes_results() {
+    let d = tmp("demo");
+    let (code, out, err) = snapcap(&["demo", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for cap in [
+        "reference, full",
+        "reference, edge 0.6",
+        "reference, bulk 0.9",
+        "thin",
+        "thick",
+    ] {
+        assert!(
+            out.lines().any(|l| l.starts_with(cap)),
+            "{cap} row missing: {out}"
+        );
+    }
+    let recs: Vec<serde_json::Value> = std::fs::read_to_string(d.join("demo.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(recs.len(), 5 + 24);
+    for r in &recs[..5] {
+        assert_eq!(r["shell"]["fold"], true);
+        assert_eq!(r["solid"]["fold"], true);
+        let ratio = r["ratio_solid_shell"].as_f64().unwrap();
+        assert!((ratio - 1.0).abs() < 0.03, "{ratio}");
+    }
+    for f in [
+        "a_ratio_vs_fraction.png",
+        "e_thin_shell_map.svg",
+        "f_paths.png",
+        "cases.csv",
+    ] {
+        assert!(d.join("figures").join(f).exists(), "{f}");
+    }
+    for f in [
+        "path.pvd",
+        "fold.vtu",
+        "shell_surface.pvd",
+        "shell_meridian_fold.vtu",
+    ] {
+        assert!(d.join("vtk").join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn solid_json_and_bad_solid_input() {
+    let (code, out, err) = snapcap(&["solid", "--json", "--n_merid", "24"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for key in [
+        "model",
+        "kappa_c",
+        "fold",
+        "kappa_c_R",
+        "prefactor",
+        "depth",
+        "dbeta_out",
+        "dbeta_in",
+        "dofs",
+        "seconds",
+        "pressure_dofs",
+        "stimulus",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["model"], "solid");
+    assert_eq!(v["fold"], true);
+    // What the CLI reports is the library's solve of the same mesh, and it is within the
+    // thin-shell reduction's O(h/R) error (h/R = 0.04) of the shell's kappa_c.
+    let kc = v["kappa_c"].as_f64().unwrap();
+    let lib = snapcap::solid::kappa_c(solid2d::cap::SolidCapParams {
+        n_merid: 24,
+        ..solid2d::cap::SolidCapParams::reference_cap()
+    })
+    .unwrap()
+    .unwrap();
+    assert!((kc - lib).abs() < 1e-9 * lib, "{kc} vs {lib}");
+    let shell = snapcap::shell::kappa_c(shell1d::ShellParams::reference_cap())
+        .unwrap()
+        .unwrap();
+    assert!((kc / shell - 1.0).abs() < 1.0 / 25.0, "{kc} vs {shell}");
+    for (args, field) in [
+        (vec!["solid", "--n_thick", "0"], "solid.n_thick"),
+        (vec!["solid", "--n_merid", "1"], "solid.n_merid"),
+        (vec!["solid", "--stimulus", "heat"], "stimulus.kind"),
+        (vec!["solid", "--mesher", "tetgen"], "solid.mesher"),
+        (vec!["solid", "--h", "-1"], "cap.h"),
+    ] {
+        let (code, _, err) = snapcap(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(field), "{args:?}: {err}");
+    }
+    let (code, _, err) = snapcap(&["solid", "--mesh", "/nonexistent/cap.msh"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/cap.msh"), "{err}");
+}
+
+#[test]
+fn mechanical_loads_and_supports_from_a_case_file() {
+    let d = tmp("loads");
+    let case = d.join("clamped.toml");
+    // A clamped shallow cap (lambda = 5, h/R = 1e-3) under follower pressure.
+    std::fs::write(&case, "[cap]\nR = 1000.0\nh = 1.0\ntheta = 0.0605\n[material]\nnu = 0.3\n[edge]\nsupport = \"clamped\"\n[load]\nparameter = \"pressure\"\npressure_kind = \"follower\"\n").unwrap();
+    let (code, out, err) = snapcap(&["shell", case.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["load_parameter"], "pressure");
+    assert!(v["kappa_c"].is_null(), "kappa_c is the stimulus' fold only");
+    assert!(v.get("load_c").is_some());
+    for (text, field) in [
+        ("[edge]\nsupport = \"glued\"\n", "edge.support"),
+        ("[load]\nparameter = \"heat\"\n", "load.parameter"),
+        ("[load]\npressure_kind = \"wind\"\n", "load.pressure_kind"),
+        (
+            "[edge]\nsupport = \"clamped\"\n[load]\nedge_moment = 1.0\n",
+            "load.edge_moment",
+        ),
+    ] {
+        let bad = d.join("bad.toml");
+        std::fs::write(&bad, text).unwrap();
+        let (code, _, err) = snapcap(&["shell", bad.to_str().unwrap()]);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(err.contains(field), "{text}: {err}");
+    }
+}
+
+#[test]
+fn the_clamped_example_case_reports_pressures_in_their_units() {
+    // examples/cases/clamped_pressure.toml: lambda = 16 at nu = 1/3 (Huang 1964:
+    // p/p_cl = 0.790, n = 11). The text speaks in p (MPa) and p/p_cl, not kappa.
+    let case = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/cases/clamped_pressure.toml"
+    );
+    let (code, out, err) = snapcap(&["shell", case]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("snap-through at p_c = "), "{out}");
+    assert!(!out.contains("kappa_c = "), "{out}");
+    assert!(
+        out.contains("symmetry breaking BEFORE the fold: harmonic n = 11 at p = "),
+        "{out}"
+    );
+    let (code, out, err) = snapcap(&["shell", case, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let pcl = 2.0 * 1e-8 / (3.0f64 * (1.0 - 1.0 / 9.0)).sqrt();
+    let b = &v["bifurcation"];
+    assert_eq!(b["n"], 11);
+    assert_eq!(b["before_fold"], true);
+    let ratio = b["value"].as_f64().unwrap() / pcl;
+    assert!((ratio / 0.790 - 1.0).abs() < 3e-3, "p_b/p_cl = {ratio}");
+}

@@ -1,0 +1,21 @@
+//! The shell model through the harness's library: paths and folds, mesh convergence, the
+//! source paper's findings, loads and supports, classical clamped caps, the edge moment's
+//! thin limit and the symmetry check. One test binary, one module per category.
+
+#[path = "common/mod.rs"]
+mod common;
+
+#[path = "shell/classical.rs"]
+mod classical;
+#[path = "shell/convergence.rs"]
+mod convergence;
+#[path = "shell/edge_moment.rs"]
+mod edge_moment;
+#[path = "shell/findings.rs"]
+mod findings;
+#[path = "shell/loads.rs"]
+mod loads;
+#[path = "shell/path.rs"]
+mod path;
+#[path = "shell/symmetry.rs"]
+mod symmetry;

@@ -1,0 +1,14 @@
+//! The solid model: the cap's kappa_c and its convergence, gmsh meshes, closed-form thick
+//! spheres, and ParaView output. One test binary, one module per category.
+
+#[path = "common/mod.rs"]
+mod common;
+
+#[path = "solid/cap.rs"]
+mod cap;
+#[path = "solid/gmsh.rs"]
+mod gmsh;
+#[path = "solid/sphere.rs"]
+mod sphere;
+#[path = "solid/vtk.rs"]
+mod vtk;
