@@ -222,9 +222,97 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The result of [`inverse_iteration`].
+#[derive(Clone, Debug)]
+pub struct InverseIteration {
+    /// The unit eigenvector estimate.
+    pub vector: Vec<f64>,
+    pub iterations: usize,
+    /// Whether the direction settled to the tolerance.
+    pub converged: bool,
+}
+
+/// Inverse iteration for the eigenvector of K (factorised in `ldlt`) whose eigenvalue is
+/// nearest zero: x_{k+1} = K^-1 x_k / |K^-1 x_k| from a fixed, generic start, until the
+/// direction changes by less than `tolerance` (|x_{k+1} - sign x_k| < tolerance, the sign
+/// taking a negative eigenvalue's alternation into account) or `max_iterations` pass.
+/// The error of the direction falls like |mu_1 / mu_2|^k (mu the eigenvalues nearest
+/// zero), that of the Rayleigh quotient like its square. None when K^-1 x is not finite
+/// (a singular factor).
+pub fn inverse_iteration(
+    ldlt: &SkylineLdlt,
+    n: usize,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Option<InverseIteration> {
+    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
+    let norm = dot(&x, &x).sqrt();
+    x.iter_mut().for_each(|v| *v /= norm);
+    for k in 1..=max_iterations {
+        let mut y = x.clone();
+        ldlt.solve_in_place(&mut y);
+        let norm = dot(&y, &y).sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        y.iter_mut().for_each(|v| *v /= norm);
+        let sign = dot(&x, &y).signum();
+        let change = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (b - sign * a).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        x = y;
+        if change < tolerance {
+            return Some(InverseIteration {
+                vector: x,
+                iterations: k,
+                converged: true,
+            });
+        }
+    }
+    Some(InverseIteration {
+        vector: x,
+        iterations: max_iterations,
+        converged: false,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On the (-1, 2, -1) matrix minus sigma I (eigenvalues 2 - 2 cos(k pi/(n+1)) - sigma,
+    /// eigenvectors sin(i k pi/(n+1))), inverse iteration finds the eigenvalue nearest zero,
+    /// negative or positive, and says it converged.
+    #[test]
+    fn inverse_iteration_finds_the_eigenvalue_nearest_zero() {
+        let n = 30;
+        let mu = |k: usize| 2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n + 1) as f64).cos();
+        for (sigma, k) in [(mu(1) - 1e-3, 1), (mu(3) + 2e-3, 3)] {
+            let mut pattern = Vec::new();
+            let mut values = Vec::new();
+            for i in 0..n {
+                pattern.push((i, i));
+                values.push(2.0 - sigma);
+                if i > 0 {
+                    pattern.push((i, i - 1));
+                    values.push(-1.0);
+                }
+            }
+            let mut f = SkylineLdlt::from_pattern(n, &pattern);
+            f.load(&values);
+            f.factor().unwrap();
+            let r = inverse_iteration(&f, n, 1e-12, 500).unwrap();
+            assert!(r.converged, "{} iterations", r.iterations);
+            let mut kx = vec![0.0; n];
+            stream_matvec(&pattern, &values, &r.vector, &mut kx);
+            let rayleigh = dot(&r.vector, &kx);
+            let exact = mu(k) - sigma;
+            assert!((rayleigh - exact).abs() < 1e-12, "{rayleigh} vs {exact}");
+        }
+    }
 
     /// A symmetric indefinite "arrow + band" matrix with known eigenvalue signs: the
     /// tridiagonal (-1, 2, -1) minus sigma I has eigenvalues 2 - 2 cos(k pi/(n+1)) - sigma.

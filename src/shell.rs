@@ -174,7 +174,7 @@ impl CapModel for ShellProblem {
     }
 
     /// Half the elements, fourth order (Richardson: |k(N) - k(N/2)| / 15), as the mesh
-    /// studies show (tests/shell_convergence.rs).
+    /// studies show (tests/shell/convergence.rs).
     fn refinements(&self, case: &Case) -> Vec<Refinement> {
         let mut coarse = case.clone();
         coarse.shell.elements = Some((self.model.params.elements / 2).max(4));

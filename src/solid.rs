@@ -132,7 +132,7 @@ impl CapModel for SolidProblem {
     /// Half the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus
     /// twice the elements through the thickness (|k(2 n) - k(n)|, no order assumed: the
     /// thickness error saturates early and dominates on fine meridians). Measured in
-    /// tests/solid_cap.rs. A user's own mesh cannot be refined here: no estimate.
+    /// tests/solid/cap.rs. A user's own mesh cannot be refined here: no estimate.
     fn refinements(&self, case: &Case) -> Vec<Refinement> {
         if case.solid.mesh.is_some() {
             return Vec::new();

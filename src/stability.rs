@@ -8,8 +8,9 @@
 use serde::{Deserialize, Serialize};
 use shell1d::fourier::Harmonic;
 
+use crate::continuation::illinois::Illinois;
 use crate::continuation::{Path, Settings, point_between};
-use crate::linalg::SkylineLdlt;
+use crate::linalg::{SkylineLdlt, inverse_iteration};
 use crate::shell::ShellProblem;
 
 /// Default highest harmonic checked.
@@ -18,8 +19,12 @@ pub const DEFAULT_MODES: usize = 16;
 /// Iterations allowed to locate a crossing between two path points.
 const MAX_LOCATION_ITERATIONS: usize = 60;
 
-/// Inverse iterations for a lowest eigenvalue.
-const INVERSE_ITERATIONS: usize = 20;
+/// Inverse iteration: the largest number of iterations for a lowest eigenvalue, and the
+/// direction tolerances for an eigenvalue (its Rayleigh quotient is then accurate to about
+/// the square) and for a written mode.
+const MAX_INVERSE_ITERATIONS: usize = 50;
+const LOWEST_TOLERANCE: f64 = 1e-6;
+const MODE_TOLERANCE: f64 = 1e-10;
 
 /// The first non-axisymmetric bifurcation (DESIGN.md's `bifurcation`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -111,12 +116,14 @@ impl HarmonicCheck {
                 return (f64::NAN, true);
             }
             let unstable = f.negative_pivots() > 0;
-            let mut x: Vec<f64> = (0..h.ndof).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
-            for _ in 0..INVERSE_ITERATIONS {
-                f.solve_in_place(&mut x);
-                let nrm = x.iter().map(|a| a * a).sum::<f64>().sqrt();
-                x.iter_mut().for_each(|a| *a /= nrm);
-            }
+            // The eigenvalue's sign is the inertia's; its value only sets the rate of the
+            // bifurcation's location and the CSV column, so an unconverged estimate
+            // (a near-double lowest eigenvalue) is still used.
+            let Some(ii) = inverse_iteration(f, h.ndof, LOWEST_TOLERANCE, MAX_INVERSE_ITERATIONS)
+            else {
+                return (f64::NAN, unstable);
+            };
+            let x = ii.vector;
             let mut kx = vec![0.0; h.ndof];
             crate::linalg::stream_matvec(&h.pattern, v, &x, &mut kx);
             (x.iter().zip(&kx).map(|(a, b)| a * b).sum::<f64>(), unstable)
@@ -210,41 +217,25 @@ pub fn first_bifurcation_among(
         // Illinois regula falsi on the smallest signed lowest eigenvalue g(t) along the
         // corrector's path between a (t = 0, stable) and b (t = 1, unstable); the bracket
         // is kept by the inertia, so the signs are exact and only the rate uses g's value.
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let (mut g_lo, _) = check.margin(problem, &a.u, a.lambda);
-        let (mut g_hi, _) = check.margin(problem, &b.u, b.lambda);
+        let (g_a, _) = check.margin(problem, &a.u, a.lambda);
+        let (g_b, _) = check.margin(problem, &b.u, b.lambda);
+        let mut bracket = Illinois::new((0.0, g_a), (1.0, g_b));
         let mut n_found = n;
         let mut value = b.lambda;
         let mut state = b.u.clone();
-        let mut side = 0;
         for _ in 0..MAX_LOCATION_ITERATIONS {
-            let mut t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-            if !(t > lo && t < hi) {
-                t = 0.5 * (lo + hi);
-            }
+            let t = bracket.next();
             let Some((u, l)) = point_between(problem, a, b, t, settings) else {
                 break;
             };
-            match check.margin(problem, &u, l) {
-                (g, Some(k)) => {
-                    (hi, g_hi) = (t, g);
-                    if side == -1 {
-                        g_lo *= 0.5;
-                    }
-                    side = -1;
-                    n_found = k;
-                    value = l;
-                    state = u;
-                }
-                (g, None) => {
-                    (lo, g_lo) = (t, g);
-                    if side == 1 {
-                        g_hi *= 0.5;
-                    }
-                    side = 1;
-                }
+            let (g, unstable) = check.margin(problem, &u, l);
+            bracket.update(t, g, unstable.is_none());
+            if let Some(k) = unstable {
+                n_found = k;
+                value = l;
+                state = u;
             }
-            if hi - lo < 1e-10 {
+            if bracket.width() < 1e-10 {
                 break;
             }
         }
@@ -260,7 +251,8 @@ pub fn first_bifurcation_among(
 }
 
 /// The bifurcation mode: the eigenvector of K_n's smallest eigenvalue at the bifurcation
-/// state (inverse iteration in unit-free unknowns), as local element values
+/// state (inverse iteration in unit-free unknowns, converged to 1e-10 in direction; None
+/// when it does not converge), as local element values
 /// (a, a', b, b', c, c' at both ends) per element.
 pub fn bifurcation_mode(problem: &ShellProblem, b: &Bifurcation) -> Option<Vec<Vec<f64>>> {
     let m = &problem.model;
@@ -272,16 +264,9 @@ pub fn bifurcation_mode(problem: &ShellProblem, b: &Bifurcation) -> Option<Vec<V
     let mut f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
     f.load(&vals);
     f.factor().ok()?;
-    let mut x: Vec<f64> = (0..h.ndof).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
-    for _ in 0..30 {
-        f.solve_in_place(&mut x);
-        let nrm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(nrm.is_finite() && nrm > 0.0) {
-            return None;
-        }
-        x.iter_mut().for_each(|v| *v /= nrm);
-    }
-    Some(h.local_values(&x, &m.interface_factors(&b.state)))
+    let ii = inverse_iteration(&f, h.ndof, MODE_TOLERANCE, 10 * MAX_INVERSE_ITERATIONS)?;
+    ii.converged
+        .then(|| h.local_values(&ii.vector, &m.interface_factors(&b.state)))
 }
 
 /// The lowest eigenvalue (signed, by inverse iteration and its Rayleigh quotient, in the

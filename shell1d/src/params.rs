@@ -269,7 +269,7 @@ impl ShellParams {
 
 /// Default number of elements, by the cap's depth theta / sqrt(h/R) (the number of bending
 /// boundary-layer widths along the meridian): 8 per width, at least 24. On the reference
-/// cap (depth 4: 32 elements) the mesh-convergence study (tests/shell_convergence.rs) puts
+/// cap (depth 4: 32 elements) the mesh-convergence study (tests/shell/convergence.rs) puts
 /// the kappa_c error below 1e-6 relative.
 pub fn default_elements(radius: f64, h: f64, theta: f64) -> usize {
     let depth = theta / (h / radius).sqrt();

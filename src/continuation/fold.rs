@@ -88,9 +88,9 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
             return None;
         }
         let (v, g) = ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0);
-        if std::env::var("FOLD_DEBUG").is_ok() {
-            eprintln!("it {it} lambda {lambda:.15e} res {res:e} g {g:e} step {last_step:e}");
-        }
+        log::debug!(
+            "fold location: iteration {it} lambda {lambda:.15e} residual {res:e} g {g:e} step {last_step:e}"
+        );
         let nv = ws.dot_u(&v, &v).sqrt();
         if !(nv.is_finite() && nv > 0.0) {
             return None;
@@ -241,11 +241,10 @@ pub(crate) fn locate<P: Equilibrium>(
         let du: Vec<f64> = b.u.iter().zip(&a.u).map(|(x, y)| x - y).collect();
         ws.dot_u(ta.0, &du) + ta.1 * (b.lambda - a.lambda) * ws.wl
     };
-    let (mut lo, mut hi) = ((0.0, a.dlambda_ds), (sigma_b, b.dlambda_ds));
-    let mut side = 0;
+    let mut bracket = super::illinois::Illinois::new((0.0, a.dlambda_ds), (sigma_b, b.dlambda_ds));
     let mut best: Option<(PathPoint, (Vec<f64>, f64))> = None;
     for _ in 0..60 {
-        let sigma = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        let sigma = bracket.next();
         let Some(c) = super::correct(p, ws, a, ta, sigma, settings) else {
             break;
         };
@@ -259,20 +258,8 @@ pub(crate) fn locate<P: Equilibrium>(
             newton_iterations: c.iterations,
             is_fold: false,
         };
-        if tl * lo.1 > 0.0 {
-            lo = (sigma, tl);
-            if side == -1 {
-                hi.1 *= 0.5;
-            }
-            side = -1;
-        } else {
-            hi = (sigma, tl);
-            if side == 1 {
-                lo.1 *= 0.5;
-            }
-            side = 1;
-        }
-        let done = tl.abs() < 1e-10 || (hi.0 - lo.0).abs() < 1e-12;
+        bracket.update(sigma, tl, tl * bracket.lo.1 > 0.0);
+        let done = tl.abs() < 1e-10 || bracket.width() < 1e-12;
         best = Some((point, (tu, tl)));
         if done {
             break;

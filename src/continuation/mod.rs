@@ -28,6 +28,7 @@
 //! without a sign change of t_lambda is a bifurcation point, recorded as such.
 
 pub mod fold;
+pub mod illinois;
 #[cfg(test)]
 mod samples;
 
@@ -381,9 +382,7 @@ pub fn follow<P: Equilibrium>(
             None => (Vec::new(), 0.0, 0, Vec::new(), 0.0),
         };
         if !converged {
-            if std::env::var("PATH_DEBUG").is_ok() {
-                eprintln!("ds {ds:.3e} no convergence");
-            }
+            log::debug!("path: ds {ds:.3e} no convergence");
             path.rejected_steps += 1;
             ds *= 0.5;
             if ds < settings.ds_min {
@@ -410,12 +409,10 @@ pub fn follow<P: Equilibrium>(
             ws.norm(&du, lambda - lp)
         };
         let turn = ws.dot_u(&tu_new, &tu) + tl_new * tl * ws.wl;
-        if std::env::var("PATH_DEBUG").is_ok() {
-            eprintln!(
-                "ds {ds:.3e} it {iterations} drift {drift:.3e} turn {:.3}",
-                turn.min(1.0).acos()
-            );
-        }
+        log::debug!(
+            "path: ds {ds:.3e} iterations {iterations} drift {drift:.3e} turn {:.3}",
+            turn.min(1.0).acos()
+        );
         // A large turn is expected across a confirmed fold (the tangent's lambda part
         // changes sign there), so it is accepted when exactly one eigenvalue crossed.
         let confirmed_fold = prev.dlambda_ds * tl_new < 0.0

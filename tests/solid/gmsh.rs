@@ -21,7 +21,7 @@ fn kappa_c(cap: SolidCap) -> f64 {
 
 #[test]
 fn gmsh_and_builtin_meshes_agree() {
-    // Converged value (built-in, 4 x 160: see tests/solid_cap.rs) as the reference.
+    // Converged value (built-in, 4 x 160: see tests/solid/cap.rs) as the reference.
     let reference = kappa_c(
         SolidCap::new(SolidCapParams {
             n_thick: 4,
