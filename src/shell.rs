@@ -166,11 +166,7 @@ impl CapModel for ShellProblem {
     /// kappa_max_R / R for the stimulus; 4 p_cl for a pressure, 4 times the scale of an
     /// edge moment.
     fn lambda_max(&self, case: &Case) -> f64 {
-        let p = &self.model.params;
-        match p.parameter {
-            LoadParameter::Kappa => case.path.kappa_max_r / p.radius,
-            _ => 4.0 * parameter_scale(p),
-        }
+        lambda_max(&self.model.params, case.path.kappa_max_r)
     }
 
     /// Half the elements, fourth order (Richardson: |k(N) - k(N/2)| / 15), as the mesh
@@ -344,14 +340,19 @@ pub fn parameter_label(parameter: LoadParameter) -> (&'static str, &'static str)
     }
 }
 
+/// The largest |lambda| followed: kappa_max_R / R for the stimulus, 4 p_cl for a pressure,
+/// 4 times the scale of an edge moment.
+fn lambda_max(p: &ShellParams, kappa_max_r: f64) -> f64 {
+    match p.parameter {
+        LoadParameter::Kappa => kappa_max_r / p.radius,
+        _ => 4.0 * parameter_scale(p),
+    }
+}
+
 /// Default path-following settings of shell parameters (for studies that build
-/// [`ShellParams`] directly): kappa R up to 40, a pressure up to 4 p_cl, an edge moment up
-/// to 4 times its scale.
+/// [`ShellParams`] directly): the ranges of [`lambda_max`] with the default kappa_max_R.
 pub fn default_settings(params: &ShellParams) -> Settings {
-    let max = match params.parameter {
-        LoadParameter::Kappa => 40.0 / params.radius,
-        _ => 4.0 * parameter_scale(params),
-    };
+    let max = lambda_max(params, case::PathSection::default().kappa_max_r);
     Settings {
         lambda_max: max,
         lambda_min: -max,
@@ -378,30 +379,6 @@ pub fn kappa_c(params: ShellParams) -> Result<Option<f64>, shell1d::ParamError> 
     let mut s = default_settings(&params);
     s.stop_at_first_fold = true;
     Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.value))
-}
-
-/// The same cap with the whole cap active.
-pub fn fully_active(params: &ShellParams) -> ShellParams {
-    ShellParams {
-        config: Config::Full,
-        theta_a: params.theta,
-        profile: None,
-        ..params.clone()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn equal_layers_have_the_homogeneous_modulus() {
-        assert!((bilayer_equivalent_modulus(1.0, 0.5, 2.0, 2.0) - 2.0).abs() < 1e-14);
-        // Unequal: between the two moduli, and symmetric in swapping the layers.
-        let e = bilayer_equivalent_modulus(1.0, 0.5, 0.23, 0.96);
-        assert!(e > 0.23 && e < 0.96);
-        assert!((e - bilayer_equivalent_modulus(1.0, 0.5, 0.96, 0.23)).abs() < 1e-14);
-    }
 }
 
 /// One point of a shell path with what the path CSV shows (see [`path_table`]).
@@ -499,4 +476,18 @@ pub fn profile_table(run: &ShellRun) -> Vec<ProfileRow> {
         }));
     }
     rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_layers_have_the_homogeneous_modulus() {
+        assert!((bilayer_equivalent_modulus(1.0, 0.5, 2.0, 2.0) - 2.0).abs() < 1e-14);
+        // Unequal: between the two moduli, and symmetric in swapping the layers.
+        let e = bilayer_equivalent_modulus(1.0, 0.5, 0.23, 0.96);
+        assert!(e > 0.23 && e < 0.96);
+        assert!((e - bilayer_equivalent_modulus(1.0, 0.5, 0.96, 0.23)).abs() < 1e-14);
+    }
 }

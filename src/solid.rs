@@ -126,7 +126,7 @@ impl CapModel for SolidProblem {
     }
 
     fn lambda_max(&self, case: &Case) -> f64 {
-        case.path.kappa_max_r / self.cap.params.radius / self.cap.params.kappa_per_parameter()
+        lambda_max(&self.cap.params, case.path.kappa_max_r)
     }
 
     /// Half the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus
@@ -234,10 +234,16 @@ pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failu
     }
 }
 
-/// Path-following settings of solid parameters (kappa R up to 40), for studies that
-/// build [`SolidCapParams`] directly.
+/// The largest |lambda| followed: the growth parameter whose natural curvature is
+/// kappa_max_R / R.
+fn lambda_max(p: &SolidCapParams, kappa_max_r: f64) -> f64 {
+    kappa_max_r / p.radius / p.kappa_per_parameter()
+}
+
+/// Path-following settings of solid parameters (the default kappa_max_R), for studies
+/// that build [`SolidCapParams`] directly.
 pub fn default_settings(params: &SolidCapParams) -> Settings {
-    let lmax = 40.0 / params.radius / params.kappa_per_parameter();
+    let lmax = lambda_max(params, case::PathSection::default().kappa_max_r);
     Settings {
         lambda_max: lmax,
         lambda_min: -lmax,

@@ -316,7 +316,7 @@ fn compare_json_has_both_models_and_the_ratio() {
 
 #[test]
 fn shell_vtk_files_read_back() {
-    use vtkio::model::{Attribute, DataSet};
+    use vtkio::model::DataSet;
     let d = dir("vtk");
     let (code, _, err) = run(&[
         "shell",
@@ -338,15 +338,7 @@ fn shell_vtk_files_read_back() {
     let m = read("shell_meridian_fold.vtu");
     let n = m.num_points();
     assert_eq!(m.cells.types.len(), 1);
-    let names: Vec<String> = m
-        .data
-        .point
-        .iter()
-        .map(|a| match a {
-            Attribute::DataArray(d) => d.name.clone(),
-            Attribute::Field { name, .. } => name.clone(),
-        })
-        .collect();
+    let names = crate::common::point_data_names(&m);
     for f in [
         "displacement",
         "thickness",

@@ -32,3 +32,35 @@ pub fn tmp(name: &str) -> PathBuf {
 pub fn s(p: &Path) -> &str {
     p.to_str().expect("UTF-8 path")
 }
+
+/// The linear response of a solid model at its reference state to the load parameter
+/// `p`: u = u0 - p K^-1 dR/dlambda (one Newton step from the stress-free state, exact in
+/// the small-strain limit).
+pub fn linear_response(m: &solid2d::model::SolidModel, p: f64) -> Vec<f64> {
+    let n = m.ndof();
+    let u0 = m.reference_state();
+    let mut k = vec![0.0; m.tangent_pattern().len()];
+    let mut rl = vec![0.0; n];
+    m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rl));
+    let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
+    ldlt.load(&k);
+    ldlt.factor()
+        .expect("a regular tangent at the reference state");
+    let mut du: Vec<f64> = rl.iter().map(|v| -p * v).collect();
+    ldlt.solve_in_place(&mut du);
+    u0.iter().zip(&du).map(|(a, b)| a + b).collect()
+}
+
+/// The names of a VTK piece's point data arrays.
+pub fn point_data_names(piece: &vtkio::model::UnstructuredGridPiece) -> Vec<String> {
+    use vtkio::model::Attribute;
+    piece
+        .data
+        .point
+        .iter()
+        .map(|a| match a {
+            Attribute::DataArray(d) => d.name.clone(),
+            Attribute::Field { name, .. } => name.clone(),
+        })
+        .collect()
+}

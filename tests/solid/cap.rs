@@ -166,17 +166,7 @@ fn thin_limit_approaches_the_shell() {
 fn measured_curvature_change(p: SolidCapParams, parameter: f64) -> f64 {
     let cap = SolidCap::new(p.clone()).unwrap();
     let m = &cap.model;
-    let n = m.ndof();
-    let u0 = m.reference_state();
-    let mut k = vec![0.0; m.tangent_pattern().len()];
-    let mut rl = vec![0.0; n];
-    m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rl));
-    let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
-    ldlt.load(&k);
-    ldlt.factor().unwrap();
-    let mut du: Vec<f64> = rl.iter().map(|v| -parameter * v).collect();
-    ldlt.solve_in_place(&mut du);
-    let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + b).collect();
+    let u = crate::common::linear_response(m, parameter);
     let mid = &cap.midsurface;
     let curvature = |x: &[f64]| {
         let pt = |k: usize| m.position(x, mid[k]);
@@ -192,7 +182,7 @@ fn measured_curvature_change(p: SolidCapParams, parameter: f64) -> f64 {
             / d;
         1.0 / ((a[0] - ux).powi(2) + (a[1] - uy).powi(2)).sqrt()
     };
-    curvature(&u0) - curvature(&u)
+    curvature(&m.reference_state()) - curvature(&u)
 }
 
 #[test]

@@ -134,17 +134,7 @@ fn compressible_small_strain_limit_is_lame() {
     for (nt, nm) in [(2, 8), (4, 16), (8, 32)] {
         let (m, ia, _) = sphere(nu, e, nt, nm);
         // One linear solve at P is enough in the linear limit: K du = -P dR/dP.
-        let n = m.ndof();
-        let u0 = m.reference_state();
-        let mut k = vec![0.0; m.tangent_pattern().len()];
-        let mut rp = vec![0.0; n];
-        m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rp));
-        let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
-        ldlt.load(&k);
-        ldlt.factor().unwrap();
-        let mut du: Vec<f64> = rp.iter().map(|v| -p * v).collect();
-        ldlt.solve_in_place(&mut du);
-        let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + b).collect();
+        let u = crate::common::linear_response(&m, p);
         let ua = m.position(&u, ia)[0] - A;
         let err = (ua - exact).abs() / exact;
         println!("mesh {nt} x {nm}: u(A) = {ua:.6e}, Lame {exact:.6e}, rel. error {err:.3e}");

@@ -4,7 +4,7 @@
 use snapcap::output::solid_vtk::write_vtk;
 use snapcap::solid::{default_settings, run_solid};
 use solid2d::cap::SolidCapParams;
-use vtkio::model::{Attribute, DataSet};
+use vtkio::model::DataSet;
 
 #[test]
 fn vtu_and_pvd_read_back() {
@@ -26,15 +26,7 @@ fn vtu_and_pvd_read_back() {
         let piece = pieces[0].load_piece_data(None).unwrap();
         assert_eq!(piece.num_points(), m.mesh.nodes.len(), "{name}");
         assert_eq!(piece.cells.types.len(), m.n_cells(), "{name}");
-        let names: Vec<String> = piece
-            .data
-            .point
-            .iter()
-            .map(|a| match a {
-                Attribute::DataArray(d) => d.name.clone(),
-                Attribute::Field { name, .. } => name.clone(),
-            })
-            .collect();
+        let names = crate::common::point_data_names(&piece);
         for f in [
             "displacement",
             "pressure",
@@ -90,17 +82,7 @@ fn projected_hoop_stress_matches_lame() {
     )
     .unwrap();
     let p = 1e-6 * e;
-    let n = m.ndof();
-    let u0 = m.reference_state();
-    let mut k = vec![0.0; m.tangent_pattern().len()];
-    let mut rp = vec![0.0; n];
-    m.assemble(&u0, 0.0, None, Some(&mut k), Some(&mut rp));
-    let mut ldlt = snapcap::linalg::SkylineLdlt::from_pattern(n, m.tangent_pattern());
-    ldlt.load(&k);
-    ldlt.factor().unwrap();
-    let mut du: Vec<f64> = rp.iter().map(|v| -p * v).collect();
-    ldlt.solve_in_place(&mut du);
-    let u: Vec<f64> = u0.iter().zip(&du).map(|(x, d)| x + d).collect();
+    let u = crate::common::linear_response(&m, p);
     let f = solid2d::fields::nodal_fields(&m, &u, 0.0);
     let lame_tt = p * a.powi(3) / (b.powi(3) - a.powi(3)) * (1.0 + b.powi(3) / (2.0 * a.powi(3)));
     let lame_rr = -p;
