@@ -69,6 +69,15 @@ pub fn outcome_of(model: Model, case: &Case, options: &RunOptions) -> ModelOutco
     }
 }
 
+/// kappa_c of `case` by `model`, the path stopped at the first fold (None without a
+/// fold, or when the case cannot be solved).
+pub fn kappa_c(model: Model, case: &Case) -> Option<f64> {
+    match model {
+        Model::Shell => CapRun::<ShellProblem>::kappa_c(case).ok().flatten(),
+        Model::Solid => CapRun::<SolidProblem>::kappa_c(case).ok().flatten(),
+    }
+}
+
 /// The record of one case: one part per model, and the solid/shell ratio where both ran.
 pub fn evaluate_case(case: &Case, models: &[Model], options: RunOptions) -> CaseRecord {
     let shell = models

@@ -14,7 +14,7 @@ use snapcap::exit::{Failure, exit_code};
 use snapcap::harness::{self, Solved};
 use snapcap::output;
 use snapcap::record::Model;
-use snapcap::run::{CapRun, RunOptions};
+use snapcap::run::RunOptions;
 use snapcap::shell::ShellProblem;
 use snapcap::solid::SolidProblem;
 
@@ -550,12 +550,7 @@ fn optimize_cmd(args: CaseArgs, o: OptimizeArgs) -> Result<(), Failure> {
             return Err(Failure::BadInput(format!("{flag} must be {allowed}")));
         }
     }
-    let kc = |c: &Case| -> Option<f64> {
-        match o.model {
-            Model::Shell => CapRun::<ShellProblem>::kappa_c(c).ok().flatten(),
-            Model::Solid => CapRun::<SolidProblem>::kappa_c(c).ok().flatten(),
-        }
-    };
+    let kc = |c: &Case| harness::kappa_c(o.model, c);
     let Some(k_full) = kc(&case.fully_active()) else {
         return Err(Failure::Solve(
             "the fully active cap has no fold: there is no kappa_c^full to compare with".into(),
