@@ -281,13 +281,13 @@ impl Default for StimulusSection {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShellSection {
-    /// Meridian elements, 2..=100000; by default 8 per boundary-layer width
-    /// (8 theta / sqrt(h/R)), at least 24.
+    /// Meridian elements, 8..=min(20000, 50 R theta / h) ([`limits`]); by default 8 per
+    /// boundary-layer width (8 theta / sqrt(h/R)), at least 24.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub elements: Option<usize>,
     /// Grading strength towards the edge and the interface, 0 (uniform) ..= 100.
     pub grading: f64,
-    /// Gauss points per element, 1..=5.
+    /// Gauss points per element, 3..=5.
     pub gauss_points: usize,
 }
 
@@ -313,7 +313,7 @@ pub struct SolidSection {
     /// Elements through the thickness, 1..=64 (default 2; at least one per layer section).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n_thick: Option<usize>,
-    /// Elements along the meridian, 2..=10000 (default 10 theta/sqrt(h/R), at least 24).
+    /// Elements along the meridian, 8..=10000 (default 10 theta/sqrt(h/R), at least 24).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n_merid: Option<usize>,
     /// Grading towards the edge and the interface, 0 (uniform) ..= 100 (built-in mesher).
@@ -418,6 +418,49 @@ pub struct Case {
     pub load: LoadSection,
     #[serde(default)]
     pub edge: EdgeSection,
+}
+
+/// A number in short form for messages: plain between 1e-4 and 1e6, scientific outside
+/// (never hundreds of digits).
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The limits of the case keys that are physics or numerics, each with its reason (the
+/// errors quote them).
+pub mod limits {
+    /// Lengths in mm: R up to 1 km; beyond, energies ~ E R^3 approach overflow.
+    pub const R_MAX: f64 = 1e6;
+    /// h/R: thinner caps are beyond double precision, the membrane stiffness exceeding the
+    /// bending stiffness by 12 (R/h)^2.
+    pub const H_OVER_R_MIN: f64 = 1e-6;
+    /// Moduli in MPa: 1 Pa to 1 TPa.
+    pub const E_MIN: f64 = 1e-6;
+    pub const E_MAX: f64 = 1e6;
+    /// E_active / E_passive (the source paper studies 0.005 to 200): beyond 1e4 the
+    /// tangent's conditioning loses the fold's digits.
+    pub const E_RATIO_MAX: f64 = 1e4;
+    /// Shell elements: at least 8 (the error estimate halves the mesh, and each segment
+    /// of the meridian needs two); at most one per h/50 of meridian (shorter elements add
+    /// round-off and nothing a shell theory resolves), and 20000.
+    pub const ELEMENTS_MIN: usize = 8;
+    pub const ELEMENTS_PER_THICKNESS: f64 = 50.0;
+    pub const ELEMENTS_MAX: usize = 20_000;
+    /// Gauss points of the shell: fewer than 3 under-integrate the cubic Hermite element
+    /// (zero-energy modes: kappa_c 4 to 100 times too small).
+    pub const GAUSS_MIN: usize = 3;
+    pub const GAUSS_MAX: usize = 5;
+    /// Solid elements along the meridian: at least 8 (the error estimate halves them).
+    pub const N_MERID_MIN: usize = 8;
+    pub const N_MERID_MAX: usize = 10_000;
+    /// Path steps and range.
+    pub const MAX_STEPS_MAX: usize = 1_000_000;
+    pub const KAPPA_MAX_R_MAX: f64 = 1e4;
 }
 
 /// Line (1-based) of a byte offset in `text`.
@@ -576,7 +619,9 @@ impl Case {
                     Err(invalid(
                         "active.theta_a",
                         format!(
-                            "{ta} is out of range: allowed 0 < theta_a <= theta = {theta} (rad)"
+                            "{} is out of range: allowed 0 < theta_a <= theta = {} (rad)",
+                            short(ta),
+                            short(theta)
                         ),
                     ))
                 }
@@ -587,7 +632,7 @@ impl Case {
                 } else {
                     Err(invalid(
                         "active.fraction",
-                        format!("{f} is out of range: allowed 0 < fraction <= 1"),
+                        format!("{} is out of range: allowed 0 < fraction <= 1", short(f)),
                     ))
                 }
             }
@@ -618,6 +663,7 @@ impl Case {
     /// Checks every field; the first problem is reported with its field name.
     pub fn validate(&self) -> Result<(), CaseError> {
         let c = &self.cap;
+        use limits::*;
         let pos = |field: &str, v: f64, unit: &str| {
             if v > 0.0 && v.is_finite() {
                 Ok(())
@@ -625,24 +671,68 @@ impl Case {
                 Err(invalid(
                     field,
                     format!(
-                        "{v} is out of range: allowed {} > 0 ({unit})",
+                        "{} is out of range: allowed {} > 0 ({unit})",
+                        short(v),
                         field.rsplit('.').next().unwrap_or(field)
                     ),
                 ))
             }
         };
+        let modulus = |field: &str, v: f64| {
+            pos(field, v, "MPa")?;
+            if (E_MIN..=E_MAX).contains(&v) {
+                Ok(())
+            } else {
+                Err(invalid(
+                    field,
+                    format!(
+                        "{} is out of range: allowed {} <= E <= {} MPa (1 Pa to 1 TPa)",
+                        short(v),
+                        short(E_MIN),
+                        short(E_MAX)
+                    ),
+                ))
+            }
+        };
         pos("cap.R", c.radius, "mm")?;
+        if c.radius > R_MAX {
+            return Err(invalid(
+                "cap.R",
+                format!(
+                    "{} is out of range: allowed R <= {} mm (energies ~ E R^3 would overflow)",
+                    short(c.radius),
+                    short(R_MAX)
+                ),
+            ));
+        }
         pos("cap.h", c.h, "mm")?;
         if c.h >= c.radius {
             return Err(invalid(
                 "cap.h",
-                format!("{} is out of range: allowed h < R = {} (mm)", c.h, c.radius),
+                format!(
+                    "{} is out of range: allowed h < R = {} (mm)",
+                    short(c.h),
+                    short(c.radius)
+                ),
+            ));
+        }
+        if c.h / c.radius < H_OVER_R_MIN {
+            return Err(invalid(
+                "cap.h",
+                format!(
+                    "{} is out of range: allowed h/R >= {} (thinner is beyond double precision: the membrane stiffness exceeds the bending stiffness by 12 (R/h)^2)",
+                    short(c.h),
+                    short(H_OVER_R_MIN)
+                ),
             ));
         }
         if !(c.theta > 0.0 && c.theta < std::f64::consts::PI) {
             return Err(invalid(
                 "cap.theta",
-                format!("{} is out of range: allowed 0 < theta < pi (rad)", c.theta),
+                format!(
+                    "{} is out of range: allowed 0 < theta < pi (rad)",
+                    short(c.theta)
+                ),
             ));
         }
         self.theta_a()?;
@@ -650,18 +740,46 @@ impl Case {
         if !(m.nu > -1.0 && m.nu <= 0.5) {
             return Err(invalid(
                 "material.nu",
-                format!("{} is out of range: allowed -1 < nu <= 0.5", m.nu),
+                format!("{} is out of range: allowed -1 < nu <= 0.5", short(m.nu)),
             ));
         }
-        pos("material.E_active", m.e_active, "MPa")?;
-        pos("material.E_passive", m.e_passive, "MPa")?;
-        if let Some(p) = &self.active.profile
-            && (p.psi.len() != p.factor.len() || p.psi.is_empty())
-        {
+        modulus("material.E_active", m.e_active)?;
+        modulus("material.E_passive", m.e_passive)?;
+        let ratio = m.e_active / m.e_passive;
+        if !(1.0 / E_RATIO_MAX..=E_RATIO_MAX).contains(&ratio) {
             return Err(invalid(
-                "active.profile",
-                "psi and factor must be non-empty and of equal length",
+                "material.E_active",
+                format!(
+                    "E_active / E_passive = {} is out of range: allowed {} to {} (beyond, the tangent's conditioning loses the fold's digits)",
+                    short(ratio),
+                    short(1.0 / E_RATIO_MAX),
+                    short(E_RATIO_MAX)
+                ),
             ));
+        }
+        if let Some(p) = &self.active.profile {
+            if p.psi.len() != p.factor.len() || p.psi.len() < 2 {
+                return Err(invalid(
+                    "active.profile",
+                    "psi and factor must have equal lengths of at least 2 (a piecewise linear table)",
+                ));
+            }
+            if let Some(&x) = p.psi.iter().find(|&&x| !(0.0..=c.theta).contains(&x)) {
+                return Err(invalid(
+                    "active.profile",
+                    format!(
+                        "psi = {} is out of range: allowed 0 <= psi <= theta = {} (rad)",
+                        short(x),
+                        short(c.theta)
+                    ),
+                ));
+            }
+            if p.factor.iter().all(|&f| f == 0.0) {
+                return Err(invalid(
+                    "active.profile",
+                    "every factor is 0: the stimulus would act nowhere",
+                ));
+            }
         }
         if self.stimulus.kind != StimulusKind::Bilayer {
             for (field, set) in [
@@ -688,7 +806,10 @@ impl Case {
         {
             return Err(invalid(
                 "stimulus.outer_fraction",
-                format!("{f} is out of range: allowed 0 < outer_fraction < 1"),
+                format!(
+                    "{} is out of range: allowed 0 < outer_fraction < 1",
+                    short(f)
+                ),
             ));
         }
         for (field, v) in [
@@ -696,8 +817,30 @@ impl Case {
             ("stimulus.E_inner", self.stimulus.e_inner),
         ] {
             if let Some(v) = v {
-                pos(field, v, "MPa")?;
+                modulus(field, v)?;
             }
+        }
+        if let Some(n) = self.shell.elements {
+            let length = c.radius * c.theta;
+            let most = ((ELEMENTS_PER_THICKNESS * length / c.h).floor() as usize)
+                .clamp(ELEMENTS_MIN, ELEMENTS_MAX);
+            if !(ELEMENTS_MIN..=most).contains(&n) {
+                return Err(invalid(
+                    "shell.elements",
+                    format!(
+                        "{n} is out of range: allowed {ELEMENTS_MIN}..={most} (at least 8: the error estimate halves the mesh; at most one element per h/50 of meridian, {ELEMENTS_MAX} in all: shorter elements only add round-off)"
+                    ),
+                ));
+            }
+        }
+        if !(GAUSS_MIN..=GAUSS_MAX).contains(&self.shell.gauss_points) {
+            return Err(invalid(
+                "shell.gauss_points",
+                format!(
+                    "{} is out of range: allowed {GAUSS_MIN}..={GAUSS_MAX} (fewer under-integrate the cubic Hermite element: zero-energy modes make kappa_c 4 to 100 times too small)",
+                    self.shell.gauss_points
+                ),
+            ));
         }
         if let Some(n) = self.solid.n_thick
             && !(1..=64).contains(&n)
@@ -708,27 +851,42 @@ impl Case {
             ));
         }
         if let Some(n) = self.solid.n_merid
-            && !(2..=10_000).contains(&n)
+            && !(N_MERID_MIN..=N_MERID_MAX).contains(&n)
         {
             return Err(invalid(
                 "solid.n_merid",
-                format!("{n} is out of range: allowed 2..=10000"),
+                format!(
+                    "{n} is out of range: allowed {N_MERID_MIN}..={N_MERID_MAX} (at least 8: the error estimate halves the meridian)"
+                ),
             ));
         }
         if !(0.0..=100.0).contains(&self.solid.grading) {
             return Err(invalid(
                 "solid.grading",
-                format!("{} is out of range: allowed 0..=100", self.solid.grading),
+                format!(
+                    "{} is out of range: allowed 0..=100",
+                    short(self.solid.grading)
+                ),
             ));
         }
-        if self.path.kappa_max_r.is_nan() || self.path.kappa_max_r <= 0.0 {
+        if !(self.path.kappa_max_r > 0.0 && self.path.kappa_max_r <= KAPPA_MAX_R_MAX) {
             return Err(invalid(
                 "path.kappa_max_R",
-                format!("{} is out of range: allowed > 0", self.path.kappa_max_r),
+                format!(
+                    "{} is out of range: allowed 0 < kappa_max_R <= {} (kappa_c R is 1 to 10 over the caps studied)",
+                    short(self.path.kappa_max_r),
+                    short(KAPPA_MAX_R_MAX)
+                ),
             ));
         }
-        if self.path.max_steps == 0 {
-            return Err(invalid("path.max_steps", "0 is out of range: allowed >= 1"));
+        if !(1..=MAX_STEPS_MAX).contains(&self.path.max_steps) {
+            return Err(invalid(
+                "path.max_steps",
+                format!(
+                    "{} is out of range: allowed 1..={MAX_STEPS_MAX}",
+                    self.path.max_steps
+                ),
+            ));
         }
         crate::shell::shell_params(self)
             .validate()
@@ -737,7 +895,10 @@ impl Case {
                     field,
                     value,
                     allowed,
-                } => invalid(field, format!("{value} is out of range: allowed {allowed}")),
+                } => invalid(
+                    field,
+                    format!("{} is out of range: allowed {allowed}", short(value)),
+                ),
                 shell1d::ParamError::Profile(m) => invalid("active.profile", m),
             })
     }

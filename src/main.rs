@@ -509,6 +509,12 @@ fn report_cmd(results: &Path, out: &Path) -> Result<(), Failure> {
             results.display()
         );
     }
+    if r.records.is_empty() {
+        return Err(Failure::BadInput(format!(
+            "{} holds no valid record: nothing to report",
+            results.display()
+        )));
+    }
     let (written, skipped, _) =
         snapcap::figures::report(&r.records, out).map_err(|e| Failure::write(out, e))?;
     for s in &skipped {
@@ -536,15 +542,19 @@ fn optimize_cmd(args: CaseArgs, o: OptimizeArgs) -> Result<(), Failure> {
     for (flag, ok, allowed) in [
         (
             "--precision",
-            o.precision > 0.0 && o.precision < 0.05,
-            "in (0, 0.05)",
+            (1e-6..0.05).contains(&o.precision),
+            "in [1e-6, 0.05) (kappa_c itself is exact to about 1e-8: finer brackets are noise)",
         ),
         (
             "--min-fraction",
             o.min_fraction > 0.0 && o.min_fraction < 0.95,
             "in (0, 0.95)",
         ),
-        ("--tolerance", o.tolerance >= 0.0, ">= 0"),
+        (
+            "--tolerance",
+            (0.0..=10.0).contains(&o.tolerance),
+            "in [0, 10]",
+        ),
     ] {
         if !ok {
             return Err(Failure::BadInput(format!("{flag} must be {allowed}")));

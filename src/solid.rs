@@ -217,7 +217,10 @@ pub fn solid_params(case: &Case) -> SolidCapParams {
 /// template, or the built-in mesher.
 pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failure> {
     let mesh = if let Some(file) = &case.solid.mesh {
-        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?)
+        let mesh = solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?;
+        check_mesh(&mesh, params)
+            .map_err(|why| Failure::BadInput(format!("solid.mesh {file}: {why}")))?;
+        Some(mesh)
     } else if case.solid.mesher == Mesher::Gmsh {
         let kind = match case.solid.gmsh_elements {
             GmshElements::Quad8 => solid2d::cap::GmshElements::Quad8,
@@ -238,6 +241,89 @@ pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failu
 /// kappa_max_R / R.
 fn lambda_max(p: &SolidCapParams, kappa_max_r: f64) -> f64 {
     kappa_max_r / p.radius / p.kappa_per_parameter()
+}
+
+/// Checks that a user's mesh of the cap section is the case's cap: inner and outer radii
+/// R -/+ h/2, the opening angle theta, the active region (edge, bulk or the whole cap) and,
+/// for a bilayer, both layers with their interface at zeta_s; each to 1e-3 of h (lengths)
+/// or of theta (angles). A mismatch names both values: a mesh of another cap would answer
+/// another question.
+pub fn check_mesh(mesh: &solid2d::mesh::Mesh, p: &SolidCapParams) -> Result<(), String> {
+    let rho = |x: [f64; 2]| (x[0] * x[0] + x[1] * x[1]).sqrt();
+    let psi = |x: [f64; 2]| x[0].atan2(x[1]);
+    let (tol_l, tol_a) = (1e-3 * p.h, 1e-3 * p.theta);
+    let range = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+    };
+    let (r_in, r_out) = range(&mut mesh.nodes.iter().map(|&x| rho(x)));
+    let (_, t_max) = range(&mut mesh.nodes.iter().map(|&x| psi(x)));
+    let near = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol;
+    if !near(r_in, p.radius - 0.5 * p.h, tol_l) || !near(r_out, p.radius + 0.5 * p.h, tol_l) {
+        return Err(format!(
+            "the mesh spans radii {r_in:.6} to {r_out:.6} mm, the case's cap R -/+ h/2 = {:.6} to {:.6} mm",
+            p.radius - 0.5 * p.h,
+            p.radius + 0.5 * p.h
+        ));
+    }
+    if !near(t_max, p.theta, tol_a) {
+        return Err(format!(
+            "the mesh opens to theta = {t_max:.6} rad, the case's theta = {:.6} rad",
+            p.theta
+        ));
+    }
+    let cell_psi = |active: bool| {
+        range(
+            &mut mesh
+                .cells
+                .iter()
+                .filter(|c| c.region.active == active)
+                .flat_map(|c| c.nodes.iter().map(|&n| psi(mesh.nodes[n]))),
+        )
+    };
+    let has = |active: bool| mesh.cells.iter().any(|c| c.region.active == active);
+    let region = match p.interface_psi() {
+        None if has(false) => Err("the mesh has a passive region, the case is fully active".into()),
+        None => Ok(()),
+        Some(pi) => {
+            let (lo, hi) = cell_psi(true);
+            let (a, b) = match p.config {
+                ActiveRegion::Edge => (pi, p.theta),
+                _ => (0.0, pi),
+            };
+            if has(true) && near(lo, a, tol_a) && near(hi, b, tol_a) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "the mesh's active region spans psi = {lo:.6} to {hi:.6} rad, the case's {} region {a:.6} to {b:.6} rad",
+                    match p.config {
+                        ActiveRegion::Edge => "edge",
+                        _ => "bulk",
+                    }
+                ))
+            }
+        }
+    };
+    region?;
+    if let Some(zs) = p.layer_zeta() {
+        let layer = |outer: bool| {
+            range(
+                &mut mesh
+                    .cells
+                    .iter()
+                    .filter(|c| c.region.active && c.region.outer == outer)
+                    .flat_map(|c| c.nodes.iter().map(|&n| rho(mesh.nodes[n]) - p.radius)),
+            )
+        };
+        let ((_, inner_top), (outer_bottom, _)) = (layer(false), layer(true));
+        if !(near(inner_top, zs, tol_l) && near(outer_bottom, zs, tol_l)) {
+            return Err(format!(
+                "the mesh's layers meet at zeta = {inner_top:.6} / {outer_bottom:.6} mm, the case's bilayer at zeta_s = {zs:.6} mm"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Path-following settings of solid parameters (the default kappa_max_R), for studies

@@ -26,7 +26,7 @@ use crate::run::RunOptions;
 
 #[derive(Debug, Error)]
 pub enum SweepError {
-    #[error("cannot read {path}: {message}")]
+    #[error("{path}: {message}")]
     Io { path: String, message: String },
     #[error("sweep file {path}: {message}")]
     Bad { path: String, message: String },
@@ -39,6 +39,12 @@ pub enum SweepError {
     #[error("{0}")]
     Merge(String),
 }
+
+/// The most cases one sweep file may hold (a grid is built in memory before it runs).
+pub const MAX_CASES: usize = 100_000;
+
+/// The most parallel jobs (threads beyond the cores only cost memory).
+pub const MAX_JOBS: usize = 256;
 
 /// A parsed sweep file.
 #[derive(Clone, Debug)]
@@ -65,7 +71,7 @@ impl SweepSpec {
         let p = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| SweepError::Io {
             path: p.clone(),
-            message: e.to_string(),
+            message: format!("cannot read: {e}"),
         })?;
         Self::from_toml(&text, &p)
     }
@@ -141,6 +147,34 @@ impl SweepSpec {
         if zip && axes.iter().any(|(_, v)| v.len() != axes[0].1.len()) {
             return Err(bad("zip = true needs lists of equal length".into()));
         }
+        if !zip {
+            for (key, values) in &axes {
+                let mut seen = Vec::new();
+                for v in values {
+                    if seen.contains(&v) {
+                        return Err(bad(format!(
+                            "sweep key \"{key}\" lists {v} twice: the grid would hold the same case twice"
+                        )));
+                    }
+                    seen.push(v);
+                }
+            }
+        }
+        let size = if zip {
+            Some(axes[0].1.len())
+        } else {
+            axes.iter()
+                .try_fold(1usize, |n, (_, v)| n.checked_mul(v.len()))
+        };
+        match size {
+            Some(n) if n <= MAX_CASES => {}
+            _ => {
+                return Err(bad(format!(
+                    "the grid has {} cases: allowed at most {MAX_CASES} in one sweep file (split it, or shard a smaller grid)",
+                    size.map_or("more than 2^64".to_string(), |n| n.to_string())
+                )));
+            }
+        }
         Ok(SweepSpec {
             base,
             axes,
@@ -211,7 +245,7 @@ pub fn read_results(path: &Path) -> Result<Results, SweepError> {
         Err(e) => {
             return Err(SweepError::Io {
                 path: path.display().to_string(),
-                message: e.to_string(),
+                message: format!("cannot read: {e}"),
             });
         }
     };
@@ -269,8 +303,25 @@ pub fn run_sweep(
     use rayon::prelude::*;
     let io = |e: std::io::Error| SweepError::Io {
         path: out.display().to_string(),
-        message: e.to_string(),
+        message: format!("cannot write: {e}"),
     };
+    if let Some(n) = jobs
+        && !(1..=MAX_JOBS).contains(&n)
+    {
+        return Err(SweepError::Bad {
+            path: "--jobs".into(),
+            message: format!("{n} is out of range: allowed 1..={MAX_JOBS}"),
+        });
+    }
+    if let Some(dir) = out.parent()
+        && !dir.as_os_str().is_empty()
+        && !dir.is_dir()
+    {
+        return Err(SweepError::Bad {
+            path: out.display().to_string(),
+            message: format!("the directory {} does not exist", dir.display()),
+        });
+    }
     let cases = spec.cases()?;
     let mut summary = SweepSummary {
         total: cases.len(),
@@ -408,7 +459,7 @@ pub fn merge(spec: &SweepSpec, inputs: &[&Path], out: &Path) -> Result<MergeSumm
     }
     std::fs::write(out, text).map_err(|e| SweepError::Io {
         path: out.display().to_string(),
-        message: e.to_string(),
+        message: format!("cannot write: {e}"),
     })?;
     Ok(summary)
 }

@@ -9,6 +9,8 @@ mod common;
 mod case_keys;
 #[path = "cli/commands.rs"]
 mod commands;
+#[path = "cli/hostile.rs"]
+mod hostile;
 #[path = "cli/json_keys.rs"]
 mod json_keys;
 #[path = "cli/sweeps.rs"]

@@ -221,7 +221,7 @@ const ROWS: &[Row] = &[
 /// Every dotted key of the case type: the defaults' keys and the optional ones, read off
 /// a case that sets all of them.
 fn case_keys() -> BTreeSet<String> {
-    let all = "[active]\nconfig = \"edge\"\ntheta_a = 0.4\nprofile = { psi = [0.0], factor = [1.0] }\n\
+    let all = "[active]\nconfig = \"edge\"\ntheta_a = 0.4\nprofile = { psi = [0.0, 0.8], factor = [1.0, 1.0] }\n\
                [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
                [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\n";
     let mut t = Case::from_toml(all, "all keys").unwrap().to_table();

@@ -1,0 +1,297 @@
+//! GOAL: hostile input (issue 15's findings) gets a clear refusal naming the field and
+//! the allowed range with its reason, never a panic, a hang, or a wrong number with exit
+//! 0. Each row is one finding of the campaign, as a regression test.
+
+use crate::common::{run, s, tmp};
+
+/// (arguments, exit code, what the message must say).
+type Finding = (Vec<String>, i32, Vec<&'static str>);
+
+fn args(a: &[&str]) -> Vec<String> {
+    a.iter().map(|x| x.to_string()).collect()
+}
+
+#[test]
+fn each_finding_is_refused_with_its_reason() {
+    let findings: Vec<Finding> = vec![
+        // Under-integration gave kappa_c 4-100 times too small with exit 0.
+        (
+            args(&["shell", "--gauss_points", "1"]),
+            2,
+            vec!["shell.gauss_points", "3..=5", "under-integrate"],
+        ),
+        (
+            args(&["shell", "--gauss_points", "2"]),
+            2,
+            vec!["shell.gauss_points", "3..=5"],
+        ),
+        // --elements 2 silently ran 4 and reported kappa_c_error = 0.
+        (
+            args(&[
+                "shell",
+                "--config",
+                "edge",
+                "--fraction",
+                "0.5",
+                "--elements",
+                "2",
+            ]),
+            2,
+            vec!["shell.elements", "8..="],
+        ),
+        // 5000 elements on the reference cap failed at the start (round-off).
+        (
+            args(&["shell", "--elements", "5000"]),
+            2,
+            vec!["shell.elements", "h/50"],
+        ),
+        // A stiffness ratio of 1e300 gave an unlocated kappa_c with exit 0.
+        (
+            args(&["shell", "--E_active", "1e300"]),
+            2,
+            vec!["material.E_active", "1e300", "1 Pa to 1 TPa"],
+        ),
+        (
+            args(&[
+                "shell",
+                "--config",
+                "edge",
+                "--fraction",
+                "0.5",
+                "--E_active",
+                "1e5",
+            ]),
+            2,
+            vec!["E_active / E_passive", "conditioning"],
+        ),
+        // R = 1e300 was reported as an inside-out element; numbers printed in full.
+        (
+            args(&["shell", "--R", "1e300"]),
+            2,
+            vec!["cap.R", "1e300", "overflow"],
+        ),
+        (args(&["solid", "--R", "1e300"]), 2, vec!["cap.R", "1e300"]),
+        (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "h/R >="]),
+        // Held loads panicked (an empty path indexed) or failed with "initial state".
+        (
+            args(&["shell", "--set", "load.pressure=0.001"]),
+            2,
+            vec!["load.pressure", "shell", "preload"],
+        ),
+        (
+            args(&["shell", "--set", "load.edge_moment=0.01"]),
+            2,
+            vec!["load.edge_moment", "shell"],
+        ),
+        // An all-zero profile panicked; psi outside [0, theta] and one-point tables passed.
+        (
+            args(&[
+                "shell",
+                "--set",
+                "active.profile={psi=[0.0,0.8],factor=[0.0,0.0]}",
+            ]),
+            2,
+            vec!["active.profile", "nowhere"],
+        ),
+        (
+            args(&[
+                "shell",
+                "--set",
+                "active.profile={psi=[0.0,2.0],factor=[1.0,1.0]}",
+            ]),
+            2,
+            vec!["active.profile", "theta"],
+        ),
+        (
+            args(&["shell", "--set", "active.profile={psi=[0.3],factor=[1.0]}"]),
+            2,
+            vec!["active.profile", "at least 2"],
+        ),
+        // --theta_a with --fraction was accepted on the command line (fraction won).
+        (
+            args(&[
+                "shell",
+                "--config",
+                "edge",
+                "--theta_a",
+                "0.3",
+                "--fraction",
+                "0.5",
+            ]),
+            2,
+            vec!["not both"],
+        ),
+        // optimize --precision 1e-300 hung.
+        (
+            args(&["optimize", "--precision", "1e-300"]),
+            2,
+            vec!["--precision", "1e-6"],
+        ),
+        // The solid's error estimate on a 2-element meridian was 5 times too small.
+        (
+            args(&["solid", "--n_merid", "2"]),
+            2,
+            vec!["solid.n_merid", "8..="],
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (a, code, says) in &findings {
+        let refs: Vec<&str> = a.iter().map(|x| x.as_str()).collect();
+        let (c, _, err) = run(&refs);
+        let short = err.len() < 600;
+        if c != *code || !says.iter().all(|w| err.contains(w)) || !short {
+            failures.push(format!("{a:?}: exit {c}, {err}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn hostile_sweeps_and_results_are_refused() {
+    let d = tmp("hostile-sweeps");
+    let write = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let ok = write("ok.toml", "[sweep]\n\"cap.h\" = [1.0]\n");
+    // --jobs 100000 started thousands of threads and wrote nothing.
+    let (c, _, err) = run(&[
+        "sweep",
+        s(&ok),
+        "--out",
+        s(&d.join("a.jsonl")),
+        "--jobs",
+        "100000",
+    ]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("--jobs") && err.contains("1..=256"), "{err}");
+    // A grid of 1e9 cases was built in memory (8.7 GB after 30 s).
+    let axis: Vec<String> = (0..1000)
+        .map(|k| format!("{:.4}", 0.5 + k as f64 * 1e-4))
+        .collect();
+    let big = write(
+        "big.toml",
+        &format!(
+            "[sweep]\n\"cap.h\" = [{0}]\n\"cap.R\" = [{1}]\n\"material.nu\" = [{2}]\n",
+            axis.join(", "),
+            (0..1000)
+                .map(|k| format!("{}", 20.0 + k as f64 * 0.01))
+                .collect::<Vec<_>>()
+                .join(", "),
+            (0..1000)
+                .map(|k| format!("{:.5}", 0.3 + k as f64 * 1e-4))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    let t0 = std::time::Instant::now();
+    let (c, _, err) = run(&["sweep", s(&big), "--out", s(&d.join("b.jsonl"))]);
+    assert_eq!(c, 2, "{err}");
+    assert!(
+        err.contains("1000000000 cases") && err.contains("100000"),
+        "{err}"
+    );
+    assert!(t0.elapsed().as_secs() < 10, "refused at once");
+    // A repeated value ran, and merge then refused the sweep's own output.
+    let rep = write("rep.toml", "[sweep]\n\"cap.h\" = [1.0, 0.5, 1.0]\n");
+    let (c, _, err) = run(&["sweep", s(&rep), "--out", s(&d.join("c.jsonl"))]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("twice"), "{err}");
+    // --out into a missing directory was reported as "cannot read".
+    let missing = d.join("no/such/dir/r.jsonl");
+    let (c, _, err) = run(&["sweep", s(&ok), "--out", s(&missing)]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("does not exist"), "{err}");
+    // report on an empty file exited 0 with nothing.
+    let empty = write("empty.jsonl", "");
+    let (c, _, err) = run(&["report", s(&empty), "--out", s(&d.join("rep"))]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("no valid record"), "{err}");
+    // One non-UTF-8 byte rejected the whole results file.
+    let out = d.join("good.jsonl");
+    let (c, _, err) = run(&["sweep", s(&ok), "--out", s(&out)]);
+    assert_eq!(c, 0, "{err}");
+    let mut bytes = std::fs::read(&out).unwrap();
+    bytes.extend_from_slice(b"{\"case_id\": \"\xff\xfe\"}\n");
+    std::fs::write(&out, bytes).unwrap();
+    let (c, _, err) = run(&["report", s(&out), "--out", s(&d.join("rep2"))]);
+    assert_eq!(c, 0, "{err}");
+    assert!(err.contains("line 2") && err.contains("not UTF-8"), "{err}");
+}
+
+#[test]
+fn a_mesh_of_another_cap_is_refused_naming_both_values() {
+    let d = tmp("hostile-mesh");
+    let mesh = |name: &str, p: solid2d::cap::SolidCapParams| {
+        let geo = d.join("cap.geo");
+        std::fs::write(&geo, solid2d::cap::CAP_GEO).unwrap();
+        let msh = d.join(name);
+        solid2d::gmsh::run_gmsh(
+            &geo,
+            &p.gmsh_numbers(solid2d::cap::GmshElements::Quad9),
+            &msh,
+        )
+        .expect("gmsh runs (apt-get install gmsh)");
+        msh
+    };
+    let reference = solid2d::cap::SolidCapParams {
+        n_merid: 12,
+        ..solid2d::cap::SolidCapParams::reference_cap()
+    };
+    // A mesh of another thickness was accepted with the case's depth.
+    let thin = mesh(
+        "thin.msh",
+        solid2d::cap::SolidCapParams {
+            h: 0.8,
+            ..reference.clone()
+        },
+    );
+    let (c, _, err) = run(&["solid", "--mesh", s(&thin)]);
+    assert_eq!(c, 2, "{err}");
+    assert!(
+        err.contains("24.6") && err.contains("24.5") && err.contains("radii"),
+        "{err}"
+    );
+    // An edge-active mesh was labelled config: full with kappa_c_over_full = 1.
+    let edge = mesh(
+        "edge.msh",
+        solid2d::cap::SolidCapParams {
+            config: solid2d::cap::ActiveRegion::Edge,
+            theta_a: 0.4,
+            ..reference.clone()
+        },
+    );
+    let (c, _, err) = run(&["solid", "--mesh", s(&edge)]);
+    assert_eq!(c, 2, "{err}");
+    assert!(
+        err.contains("passive region") && err.contains("fully active"),
+        "{err}"
+    );
+    let (c, _, err) = run(&[
+        "solid",
+        "--mesh",
+        s(&edge),
+        "--config",
+        "edge",
+        "--theta_a",
+        "0.3",
+    ]);
+    assert_eq!(c, 2, "{err}");
+    assert!(
+        err.contains("active region") && err.contains("0.4") && err.contains("0.5"),
+        "{err}"
+    );
+    // The matching case is accepted.
+    let (c, _, err) = run(&[
+        "solid",
+        "--mesh",
+        s(&edge),
+        "--config",
+        "edge",
+        "--theta_a",
+        "0.4",
+        "--json",
+    ]);
+    assert_eq!(c, 0, "{err}");
+}
