@@ -458,6 +458,8 @@ pub mod limits {
     /// Solid elements along the meridian: at least 8 (the error estimate halves them).
     pub const N_MERID_MIN: usize = 8;
     pub const N_MERID_MAX: usize = 10_000;
+    /// The narrowest active or passive region, as a fraction of theta.
+    pub const REGION_MIN: f64 = 1e-3;
     /// Path steps and range.
     pub const MAX_STEPS_MAX: usize = 1_000_000;
     pub const KAPPA_MAX_R_MAX: f64 = 1e4;
@@ -600,8 +602,32 @@ impl Case {
         Self::from_table(t, "command-line override")
     }
 
-    /// theta_a (rad) from `theta_a` or `fraction`.
+    /// theta_a (rad) from `theta_a` or `fraction`, checked to leave both regions at least
+    /// [`limits::REGION_MIN`] of theta wide (or theta_a = theta).
     pub fn theta_a(&self) -> Result<f64, CaseError> {
+        let ta = self.theta_a_given()?;
+        let theta = self.cap.theta;
+        let f = ta / theta;
+        if f < 1.0 && !(limits::REGION_MIN..=1.0 - limits::REGION_MIN).contains(&f) {
+            return Err(invalid(
+                if self.active.fraction.is_some() {
+                    "active.fraction"
+                } else {
+                    "active.theta_a"
+                },
+                format!(
+                    "theta_a / theta = {} leaves a region narrower than {} theta, far below the bending boundary layer and what a mesh resolves: allowed {} <= theta_a / theta <= {}, or 1 (config = \"full\")",
+                    short(f),
+                    short(limits::REGION_MIN),
+                    short(limits::REGION_MIN),
+                    short(1.0 - limits::REGION_MIN)
+                ),
+            ));
+        }
+        Ok(ta)
+    }
+
+    fn theta_a_given(&self) -> Result<f64, CaseError> {
         let theta = self.cap.theta;
         match (
             self.active.config,

@@ -138,37 +138,37 @@ struct CaseArgs {
     /// Case file (TOML); without it the source paper's reference cap.
     case: Option<PathBuf>,
     /// [cap] R: midsurface radius (mm), > 0.
-    #[arg(long = "R")]
+    #[arg(allow_hyphen_values = true, long = "R")]
     radius: Option<f64>,
     /// [cap] h: thickness (mm), 0 < h < R.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     h: Option<f64>,
     /// [cap] theta: opening angle (rad), 0 < theta < pi.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     theta: Option<f64>,
     /// [active] config: edge | bulk | full.
     #[arg(long)]
     config: Option<String>,
     /// [active] theta_a: active region size (rad), 0 < theta_a <= theta.
-    #[arg(long = "theta_a")]
+    #[arg(allow_hyphen_values = true, long = "theta_a")]
     theta_a: Option<f64>,
     /// [active] fraction: theta_a / theta, in (0, 1].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     fraction: Option<f64>,
     /// [material] nu: Poisson ratio, -1 < nu <= 0.5.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     nu: Option<f64>,
     /// [material] E_active (MPa), > 0.
-    #[arg(long = "E_active")]
+    #[arg(allow_hyphen_values = true, long = "E_active")]
     e_active: Option<f64>,
     /// [material] E_passive (MPa), > 0.
-    #[arg(long = "E_passive")]
+    #[arg(allow_hyphen_values = true, long = "E_passive")]
     e_passive: Option<f64>,
     /// [shell] elements: meridian elements.
     #[arg(long)]
     elements: Option<usize>,
     /// [shell] grading: mesh grading strength, 0 = uniform.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     grading: Option<f64>,
     /// [shell] gauss_points: Gauss points per element, 1..=5.
     #[arg(long = "gauss_points")]
@@ -177,7 +177,7 @@ struct CaseArgs {
     #[arg(long = "max_steps")]
     max_steps: Option<usize>,
     /// [path] kappa_max_R: largest |kappa R| followed.
-    #[arg(long = "kappa_max_R")]
+    #[arg(allow_hyphen_values = true, long = "kappa_max_R")]
     kappa_max_r: Option<f64>,
     /// Any case key as a dotted key and a TOML value, e.g. --set load.pressure=0.01
     /// --set edge.support=clamped (repeatable, applied after the named flags).

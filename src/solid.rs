@@ -90,6 +90,11 @@ impl CapModel for SolidProblem {
     /// has no edge supports, mechanical loads or stimulus profiles yet: a case asking for
     /// one is refused, naming the key.
     fn from_case(case: &Case) -> Result<Self, Failure> {
+        if case.material.nu == 0.0 {
+            return Err(Failure::BadInput(
+                "material.nu = 0: the solid model's mixed pressure term p^2 / (2 lambda_L) is singular where lambda_L = E nu / ((1 + nu)(1 - 2 nu)) vanishes; every other nu in (-1, 0.5] works (e.g. nu = 0.001), or use the shell".into(),
+            ));
+        }
         if let Some((key, value)) = unsupported(case) {
             return Err(Failure::BadInput(format!(
                 "{key} = {value}: the solid model does not support it yet (it has a free edge, the stimulus as its only load, and a uniform stimulus); use the shell, or leave {key} at its default"
@@ -217,10 +222,7 @@ pub fn solid_params(case: &Case) -> SolidCapParams {
 /// template, or the built-in mesher.
 pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failure> {
     let mesh = if let Some(file) = &case.solid.mesh {
-        let mesh = solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?;
-        check_mesh(&mesh, params)
-            .map_err(|why| Failure::BadInput(format!("solid.mesh {file}: {why}")))?;
-        Some(mesh)
+        Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?)
     } else if case.solid.mesher == Mesher::Gmsh {
         let kind = match case.solid.gmsh_elements {
             GmshElements::Quad8 => solid2d::cap::GmshElements::Quad8,
@@ -231,10 +233,15 @@ pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failu
     } else {
         None
     };
-    match mesh {
-        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(Failure::bad),
-        None => SolidCap::new(params.clone()).map_err(Failure::bad),
+    let cap = match mesh {
+        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(Failure::bad)?,
+        None => SolidCap::new(params.clone()).map_err(Failure::bad)?,
+    };
+    if let Some(file) = &case.solid.mesh {
+        check_mesh(&cap.model.mesh, params)
+            .map_err(|why| Failure::BadInput(format!("solid.mesh {file}: {why}")))?;
     }
+    Ok(cap)
 }
 
 /// The largest |lambda| followed: the growth parameter whose natural curvature is

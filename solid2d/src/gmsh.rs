@@ -154,7 +154,15 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
         }
         running += block.nodes.len() as u64;
         for (node, tag) in block.nodes.iter().zip(tags) {
-            index.insert(tag, mesh.nodes.len());
+            if !(node.x.is_finite() && node.y.is_finite() && node.z.is_finite()) {
+                return Err(content(&format!(
+                    "node {tag} has a non-finite coordinate ({}, {}, {})",
+                    node.x, node.y, node.z
+                )));
+            }
+            if index.insert(tag, mesh.nodes.len()).is_some() {
+                return Err(content(&format!("node {tag} is defined twice")));
+            }
             mesh.nodes.push([node.x, node.y]);
         }
     }
@@ -253,6 +261,24 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
     }
     if mesh.cells.is_empty() {
         return Err(content("no second-order surface elements"));
+    }
+    // A cell given twice (a duplicated element block) would double its stiffness and
+    // mass silently; cells sharing their corner nodes are the same cell.
+    let mut corners: HashMap<Vec<usize>, usize> = HashMap::new();
+    for (ci, c) in mesh.cells.iter().enumerate() {
+        let n = match c.kind {
+            CellKind::Quad9 => 4,
+            CellKind::Tri7 => 3,
+        };
+        let mut key = c.nodes[..n].to_vec();
+        key.sort_unstable();
+        if let Some(first) = corners.insert(key, ci) {
+            return Err(content(&format!(
+                "surface elements {} and {} have the same corner nodes (a duplicated element block?)",
+                first + 1,
+                ci + 1
+            )));
+        }
     }
     // Node sets from curves (the axis), exact zeros on the axis, and edges oriented with
     // the body on their left.

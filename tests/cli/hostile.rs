@@ -127,6 +127,29 @@ fn each_finding_is_refused_with_its_reason() {
             2,
             vec!["--precision", "1e-6"],
         ),
+        // -inf was read as an unknown flag -i.
+        (
+            args(&["shell", "--R", "-inf"]),
+            2,
+            vec!["cap.R", "-inf", "R > 0"],
+        ),
+        // An active edge of 0.99999999999 theta left a sliver element: "no physical fold".
+        (
+            args(&["solid", "--config", "edge", "--fraction", "0.99999999999"]),
+            2,
+            vec!["active.fraction", "0.001"],
+        ),
+        (
+            args(&["shell", "--config", "bulk", "--fraction", "1e-9"]),
+            2,
+            vec!["active.fraction", "0.001"],
+        ),
+        // The solid at nu = 0 failed with a singular tangent.
+        (
+            args(&["solid", "--nu", "0"]),
+            2,
+            vec!["material.nu", "singular", "nu = 0.001"],
+        ),
         // The solid's error estimate on a 2-element meridian was 5 times too small.
         (
             args(&["solid", "--n_merid", "2"]),
@@ -282,6 +305,27 @@ fn a_mesh_of_another_cap_is_refused_naming_both_values() {
         err.contains("active region") && err.contains("0.4") && err.contains("0.5"),
         "{err}"
     );
+    // NaN coordinates were reported as a Jacobian, a duplicated element block as a
+    // singular tangent.
+    let text = std::fs::read_to_string(&edge).unwrap();
+    let nan = d.join("nan.msh");
+    std::fs::write(&nan, with_nan_node(&text)).unwrap();
+    let (c, _, err) = run(&["solid", "--mesh", s(&nan)]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("non-finite coordinate"), "{err}");
+    let dup = d.join("dup.msh");
+    std::fs::write(&dup, with_duplicated_surface_block(&text)).unwrap();
+    let (c, _, err) = run(&[
+        "solid",
+        "--mesh",
+        s(&dup),
+        "--config",
+        "edge",
+        "--theta_a",
+        "0.4",
+    ]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("same corner nodes"), "{err}");
     // The matching case is accepted.
     let (c, _, err) = run(&[
         "solid",
@@ -294,4 +338,58 @@ fn a_mesh_of_another_cap_is_refused_naming_both_values() {
         "--json",
     ]);
     assert_eq!(c, 0, "{err}");
+}
+
+/// The MSH 4.1 text with the first node's coordinates replaced by NaN.
+fn with_nan_node(text: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let at = lines.iter().position(|l| l == "$Nodes").unwrap();
+    // $Nodes, the summary, the first block's header "dim tag parametric count", its tags.
+    let count: usize = lines[at + 2]
+        .split_whitespace()
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    lines[at + 3 + count] = "nan 0 0".into();
+    lines.join("\n") + "\n"
+}
+
+/// The MSH 4.1 text with its first surface element block given twice (new tags).
+fn with_duplicated_surface_block(text: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let at = lines.iter().position(|l| l == "$Elements").unwrap();
+    let summary: Vec<usize> = lines[at + 1]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let mut i = at + 2;
+    loop {
+        let h: Vec<usize> = lines[i]
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        if h[0] == 2 {
+            let block: Vec<String> = lines[i + 1..i + 1 + h[3]]
+                .iter()
+                .enumerate()
+                .map(|(k, l)| {
+                    let rest: Vec<&str> = l.split_whitespace().skip(1).collect();
+                    format!("{} {}", summary[3] + 1 + k, rest.join(" "))
+                })
+                .collect();
+            let end = lines.iter().position(|l| l == "$EndElements").unwrap();
+            lines.splice(end..end, std::iter::once(lines[i].clone()).chain(block));
+            lines[at + 1] = format!(
+                "{} {} {} {}",
+                summary[0] + 1,
+                summary[1] + h[3],
+                summary[2],
+                summary[3] + h[3]
+            );
+            break;
+        }
+        i += 1 + h[3];
+    }
+    lines.join("\n") + "\n"
 }
