@@ -5,6 +5,8 @@
 #[path = "common/mod.rs"]
 mod common;
 
+#[path = "cli/campaign.rs"]
+mod campaign;
 #[path = "cli/case_keys.rs"]
 mod case_keys;
 #[path = "cli/commands.rs"]
