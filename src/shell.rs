@@ -19,6 +19,11 @@ pub struct ShellProblem {
     pub model: ShellModel,
     /// For a bilayer case: what the one-modulus shell stands in with.
     pub modulus_note: Option<String>,
+    /// The state the path starts from: the stress-free cap, or the equilibrium under the
+    /// held loads ([`Preload`]).
+    pub start: Option<Vec<f64>>,
+    /// The preload path: lambda is then the factor t in [0, 1] of the model's held loads.
+    pub ramp: bool,
 }
 
 /// One followed shell path.
@@ -38,10 +43,15 @@ impl Equilibrium for ShellProblem {
     /// pressure p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2)), an edge moment by
     /// D (1 + nu) 10/R (the edge moment equivalent of the stimulus scale).
     fn lambda_scale(&self) -> f64 {
+        if self.ramp {
+            return 1.0;
+        }
         parameter_scale(&self.model.params)
     }
     fn initial_state(&self) -> Vec<f64> {
-        self.model.reference_state()
+        self.start
+            .clone()
+            .unwrap_or_else(|| self.model.reference_state())
     }
     fn evaluate(
         &self,
@@ -54,7 +64,7 @@ impl Equilibrium for ShellProblem {
         let (kappa, loads) = self.loads_at(lambda);
         let parameter = self.model.params.parameter;
         let (residual_kappa, residual_load) = match parameter {
-            LoadParameter::Kappa => (residual_lambda, None),
+            LoadParameter::Kappa if !self.ramp => (residual_lambda, None),
             _ => (None, residual_lambda),
         };
         self.model.assemble_with(
@@ -68,6 +78,24 @@ impl Equilibrium for ShellProblem {
             },
         );
         if let Some(rl) = residual_load {
+            if self.ramp {
+                // d R / d t of the held loads t (p, M).
+                let held = self.model.loads;
+                rl.fill(0.0);
+                if held.pressure != 0.0 {
+                    let f = self.model.pressure_force(u, held.pressure_kind);
+                    rl.iter_mut()
+                        .zip(&f)
+                        .for_each(|(r, f)| *r += held.pressure * f);
+                }
+                if held.edge_moment != 0.0 {
+                    let f = self.model.edge_moment_force(u);
+                    rl.iter_mut()
+                        .zip(&f)
+                        .for_each(|(r, f)| *r += held.edge_moment * f);
+                }
+                return;
+            }
             let force = match parameter {
                 LoadParameter::Pressure => self.model.pressure_force(u, loads.pressure_kind),
                 _ => self.model.edge_moment_force(u),
@@ -86,13 +114,26 @@ impl ShellProblem {
         Ok(ShellProblem {
             model: ShellModel::new(params)?,
             modulus_note: None,
+            start: None,
+            ramp: false,
         })
     }
 
     /// The stimulus (1/mm) and the loads at path parameter `lambda`: the model's held
-    /// loads with the followed one (pressure or edge moment) set to `lambda`.
+    /// loads with the followed one (pressure or edge moment) set to `lambda`; on the
+    /// preload path, the held loads times lambda and no stimulus.
     pub fn loads_at(&self, lambda: f64) -> (f64, Loads) {
         let held = self.model.loads;
+        if self.ramp {
+            return (
+                0.0,
+                Loads {
+                    pressure: lambda * held.pressure,
+                    edge_moment: lambda * held.edge_moment,
+                    ..held
+                },
+            );
+        }
         match self.model.params.parameter {
             LoadParameter::Kappa => (lambda, held),
             LoadParameter::Pressure => (
@@ -136,10 +177,17 @@ impl CapModel for ShellProblem {
             ));
         }
         let model = ShellModel::new(params).map_err(Failure::bad)?;
-        Ok(ShellProblem {
+        let mut problem = ShellProblem {
             model,
             modulus_note: note,
-        })
+            start: None,
+            ramp: false,
+        };
+        let held = problem.model.loads;
+        if held.pressure != 0.0 || held.edge_moment != 0.0 {
+            problem.start = Some(preload(&problem, case)?);
+        }
+        Ok(problem)
     }
 
     fn observe(&self, u: &[f64]) -> CapObservables {
@@ -207,11 +255,59 @@ impl CapModel for ShellProblem {
     }
 }
 
-/// Why the shell refuses the `[load]` of a case, if it does: a load held at a non-zero
-/// value while another parameter is followed (the path starts from the stress-free state,
-/// which is then no equilibrium; a preload path is not built yet), a value given for the
-/// load that is the path parameter (it is followed from 0), or a pressure kind without a
-/// pressure.
+/// The equilibrium under the held loads of `problem` (its `[load]` pressure and edge
+/// moment at their values), from which the path in the followed parameter starts: the
+/// preload path t (p, M), t = 0 to 1, from the stress-free cap, landed on t = 1 by Newton
+/// at fixed load. Held loads beyond the cap's own fold under them (a snap on the way) have
+/// no such equilibrium on the first branch and are refused with the fold's load factor.
+fn preload(problem: &ShellProblem, case: &Case) -> Result<Vec<f64>, Failure> {
+    let ramp = ShellProblem {
+        ramp: true,
+        start: None,
+        modulus_note: None,
+        model: problem.model.clone(),
+    };
+    let settings = Settings {
+        lambda_max: 1.0,
+        lambda_min: -1.0,
+        max_steps: case.path.max_steps,
+        stop_at_first_fold: true,
+        ..Settings::default()
+    };
+    let path = crate::continuation::follow(&ramp, &settings, &mut |_| {});
+    if let Some(f) = path.first_fold() {
+        return Err(Failure::BadInput(format!(
+            "load.pressure = {}, load.edge_moment = {}: the cap snaps under them before they are reached (a fold at {:.6} of them): no preloaded equilibrium on the first branch; hold less",
+            case::short(case.load.pressure),
+            case::short(case.load.edge_moment),
+            f.lambda
+        )));
+    }
+    let before = path
+        .points
+        .iter()
+        .rev()
+        .find(|q| q.lambda <= 1.0)
+        .ok_or_else(|| Failure::Solve("the preload path has no point".into()))?;
+    if let Some(q) = path.points.last().filter(|q| q.lambda < 1.0) {
+        return Err(Failure::Solve(format!(
+            "the preload path under the held loads stopped at {:.6} of them: {}",
+            q.lambda,
+            match &path.termination {
+                crate::continuation::Termination::Failed(why) => why.clone(),
+                other => format!("{other:?}"),
+            }
+        )));
+    }
+    crate::continuation::solve_at(&ramp, &before.u, 1.0, &settings).ok_or_else(|| {
+        Failure::Solve("Newton at the full held loads did not converge on the preload path".into())
+    })
+}
+
+/// Why the shell refuses the `[load]` of a case, if it does: a value given for the load
+/// that is the path parameter (it is followed from 0), or a pressure kind without a
+/// pressure. A load held at a non-zero value while another parameter is followed is
+/// applied first by a preload path ([`preload`]).
 fn refused(case: &Case) -> Option<String> {
     use case::LoadParameter as P;
     let l = &case.load;
@@ -220,22 +316,17 @@ fn refused(case: &Case) -> Option<String> {
         ("load.edge_moment", l.edge_moment, P::EdgeMoment),
     ];
     for (key, value, parameter) in loads {
-        if value == 0.0 {
-            continue;
-        }
-        if l.parameter == parameter {
+        if value != 0.0 && l.parameter == parameter {
             return Some(format!(
-                "{key} = {value}: {key} is the path parameter (load.parameter = \"{parameter}\"), followed from 0 by the shell; remove {key}"
+                "{key} = {}: {key} is the path parameter (load.parameter = \"{parameter}\"), followed from 0 by the shell; remove {key}",
+                case::short(value)
             ));
         }
-        return Some(format!(
-            "{key} = {value}: the shell cannot hold a load while following {}: its path starts from the stress-free state, which is then no equilibrium (a preload path is not built yet); set {key} = 0 or load.parameter = \"{parameter}\"",
-            l.parameter
-        ));
     }
-    if l.pressure_kind != case::PressureKind::default() && l.parameter != P::Pressure {
+    let pressure_acts = l.parameter == P::Pressure || l.pressure != 0.0;
+    if l.pressure_kind != case::PressureKind::default() && !pressure_acts {
         return Some(format!(
-            "load.pressure_kind = \"{}\": no pressure acts on this case (load.parameter = \"{}\"), so the shell would ignore it; remove it or set load.parameter = \"pressure\"",
+            "load.pressure_kind = \"{}\": no pressure acts on this case (load.parameter = \"{}\", load.pressure = 0), so the shell would ignore it; remove it, hold a pressure or set load.parameter = \"pressure\"",
             l.pressure_kind, l.parameter
         ));
     }

@@ -17,5 +17,7 @@ mod findings;
 mod loads;
 #[path = "shell/path.rs"]
 mod path;
+#[path = "shell/preload.rs"]
+mod preload;
 #[path = "shell/symmetry.rs"]
 mod symmetry;

@@ -615,6 +615,44 @@ fn push_point(
 
 /// The equilibrium on the path between two nearby path points: the corrector (3) from
 /// `from` along the unit chord towards `to`, at the fraction `fraction` of the chord.
+/// The equilibrium at the fixed parameter `lambda` near `u0`, by Newton's method on
+/// R(u, lambda) = 0 (load control: valid away from folds, where K is regular), converged
+/// by the criteria of [`Settings`] with the force scale of a unit scaled parameter at
+/// `u0`. None when Newton does not converge in `max_newton` (times 4) iterations or K is
+/// singular.
+pub fn solve_at<P: Equilibrium>(
+    p: &P,
+    u0: &[f64],
+    lambda: f64,
+    settings: &Settings,
+) -> Option<Vec<f64>> {
+    let mut ws = Workspace::new(p);
+    let mut u = u0.to_vec();
+    ws.linearise(p, &u, lambda).ok()?;
+    ws.force_scale = ws
+        .rl
+        .iter()
+        .zip(p.unknown_scales())
+        .map(|(r, c)| (r * c).abs())
+        .fold(0.0, f64::max)
+        * p.lambda_scale();
+    if !(ws.force_scale > 0.0 && ws.force_scale.is_finite()) {
+        return None;
+    }
+    for _ in 0..4 * settings.max_newton {
+        let mut du: Vec<f64> = ws.r.iter().map(|v| -v).collect();
+        ws.solve(&mut du);
+        u.iter_mut().zip(&du).for_each(|(a, b)| *a += b);
+        ws.linearise(p, &u, lambda).ok()?;
+        if ws.norm(&du, 0.0) < settings.step_tolerance
+            && ws.residual_norm(p) < settings.residual_tolerance
+        {
+            return Some(u);
+        }
+    }
+    None
+}
+
 pub fn point_between<P: Equilibrium>(
     p: &P,
     from: &PathPoint,

@@ -191,8 +191,8 @@ const ROWS: &[Row] = &[
     (
         "load.pressure",
         &[],
-        &[("load.pressure", "0.001")],
-        Refused,
+        &[("load.pressure", "0.0001")],
+        Changes,
         Refused,
     ),
     (
@@ -206,7 +206,7 @@ const ROWS: &[Row] = &[
         "load.edge_moment",
         &[],
         &[("load.edge_moment", "0.001")],
-        Refused,
+        Changes,
         Refused,
     ),
     (

@@ -72,16 +72,23 @@ fn each_finding_is_refused_with_its_reason() {
         ),
         (args(&["solid", "--R", "1e300"]), 2, vec!["cap.R", "1e300"]),
         (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "h/R >="]),
-        // Held loads panicked (an empty path indexed) or failed with "initial state".
+        // Held loads panicked (an empty path indexed) or failed with "initial state": they
+        // are now preloaded, and a held load beyond the cap's own fold is refused.
         (
             args(&["shell", "--set", "load.pressure=0.001"]),
             2,
-            vec!["load.pressure", "shell", "preload"],
+            vec!["load.pressure", "snaps under them"],
         ),
         (
-            args(&["shell", "--set", "load.edge_moment=0.01"]),
+            args(&[
+                "shell",
+                "--set",
+                "load.parameter=\"pressure\"",
+                "--set",
+                "load.pressure=0.001",
+            ]),
             2,
-            vec!["load.edge_moment", "shell"],
+            vec!["load.pressure", "path parameter"],
         ),
         // An all-zero profile panicked; psi outside [0, theta] and one-point tables passed.
         (
