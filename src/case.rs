@@ -678,6 +678,18 @@ impl Case {
         }
     }
 
+    /// The bilayer of the case: (outer thickness fraction, E_outer, E_inner) (-, MPa, MPa),
+    /// defaulting to the source paper's pair (pink E = 0.23 MPa outside, green E = 0.96 MPa
+    /// inside, equal halves).
+    pub fn bilayer_layers(&self) -> (f64, f64, f64) {
+        let s = &self.stimulus;
+        (
+            s.outer_fraction.unwrap_or(0.5),
+            s.e_outer.unwrap_or(0.23),
+            s.e_inner.unwrap_or(0.96),
+        )
+    }
+
     /// The same cap with the whole cap active and a uniform stimulus: the reference
     /// kappa_c^full of MODEL.md section 2 is this twin's kappa_c.
     pub fn fully_active(&self) -> Case {
@@ -800,6 +812,19 @@ impl Case {
                     ),
                 ));
             }
+            if p.psi.iter().chain(&p.factor).any(|v| !v.is_finite()) {
+                return Err(invalid("active.profile", "a non-finite entry"));
+            }
+            if let Some(w) = p.psi.windows(2).find(|w| w[1] <= w[0]) {
+                return Err(invalid(
+                    "active.profile",
+                    format!(
+                        "psi must increase strictly (found {} after {})",
+                        short(w[1]),
+                        short(w[0])
+                    ),
+                ));
+            }
             if p.factor.iter().all(|&f| f == 0.0) {
                 return Err(invalid(
                     "active.profile",
@@ -914,19 +939,38 @@ impl Case {
                 ),
             ));
         }
-        crate::shell::shell_params(self)
-            .validate()
-            .map_err(|e| match e {
-                shell1d::ParamError::OutOfRange {
-                    field,
-                    value,
-                    allowed,
-                } => invalid(
-                    field,
-                    format!("{} is out of range: allowed {allowed}", short(value)),
+        if !(0.0..=100.0).contains(&self.shell.grading) {
+            return Err(invalid(
+                "shell.grading",
+                format!(
+                    "{} is out of range: allowed 0..=100",
+                    short(self.shell.grading)
                 ),
-                shell1d::ParamError::Profile(m) => invalid("active.profile", m),
-            })
+            ));
+        }
+        for (field, v, unit) in [
+            ("load.pressure", self.load.pressure, "MPa"),
+            ("load.edge_moment", self.load.edge_moment, "N mm/mm"),
+        ] {
+            if !v.is_finite() {
+                return Err(invalid(
+                    field,
+                    format!(
+                        "{} is out of range: allowed a finite value ({unit})",
+                        short(v)
+                    ),
+                ));
+            }
+        }
+        if self.edge.support == Support::Clamped
+            && (self.load.edge_moment != 0.0 || self.load.parameter == LoadParameter::EdgeMoment)
+        {
+            return Err(invalid(
+                "load.edge_moment",
+                "a clamped edge takes no edge moment: use edge.support = \"free\" or \"hinged\"",
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -169,7 +169,7 @@ impl CapModel for ShellProblem {
         let mut params = shell_params(case);
         let mut note = None;
         if case.stimulus.kind == StimulusKind::Bilayer {
-            let (f, eo, ei) = bilayer_layers(case);
+            let (f, eo, ei) = case.bilayer_layers();
             let e_eq = bilayer_equivalent_modulus(params.h, f, eo, ei);
             params.e_active = e_eq;
             note = Some(format!(
@@ -379,17 +379,6 @@ pub fn shell_params(case: &Case) -> ShellParams {
         },
         continuous_stretch: false,
     }
-}
-
-/// The bilayer of a case: (outer thickness fraction, E_outer, E_inner), defaulting to the
-/// source paper's pair (pink E = 0.23 MPa outside, green E = 0.96 MPa inside, halves).
-pub fn bilayer_layers(case: &Case) -> (f64, f64, f64) {
-    let s = &case.stimulus;
-    (
-        s.outer_fraction.unwrap_or(0.5),
-        s.e_outer.unwrap_or(0.23),
-        s.e_inner.unwrap_or(0.96),
-    )
 }
 
 /// The bending-equivalent modulus of a bilayer (MPa): E_eq = (12/h^3) Int E (zeta - zeta_n)^2

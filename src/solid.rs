@@ -181,11 +181,11 @@ impl CapModel for SolidProblem {
 }
 
 /// The solid cap's parameters of a case. The bilayer's defaults are the source paper's
-/// pair ([`crate::shell::bilayer_layers`]).
+/// pair ([`Case::bilayer_layers`]).
 pub fn solid_params(case: &Case) -> SolidCapParams {
     let stimulus = match case.stimulus.kind {
         StimulusKind::Bilayer => {
-            let (outer_fraction, e_outer, e_inner) = crate::shell::bilayer_layers(case);
+            let (outer_fraction, e_outer, e_inner) = case.bilayer_layers();
             Stimulus::Bilayer {
                 outer_fraction,
                 e_outer,
