@@ -1,9 +1,11 @@
 //! Nodal fields of a solid state, for output: displacement (u_r, u_z) (mm), pressure
 //! (Cauchy, MPa), growth g, Cauchy stresses rr, zz, rz, tt and von Mises (MPa). The
 //! writers (VTU, PVD) are the root crate's; this module only recovers the fields.
-//! Quadrature-point values are
+//! Quadrature-point values of the pressure, the growth and the stress components are
 //! extrapolated to each cell's nodes through the inverse of the Qua9 basis at the 3 x 3
-//! Gauss points, then averaged over the cells sharing a node.
+//! Gauss points, then averaged over the cells sharing a node; von Mises is computed from
+//! the nodal components (an extrapolated von Mises could go negative, the norm of
+//! extrapolated components cannot).
 
 use nalgebra::DMatrix;
 
@@ -42,7 +44,7 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
             .expect("a full-rank basis at the quadrature points")
     };
     let (ext_q9, ext_t7) = (extrapolation(&Quad9), extrapolation(&Tri7));
-    let mut sums = vec![[0.0f64; 7]; nn];
+    let mut sums = vec![[0.0f64; 6]; nn];
     let mut counts = vec![0usize; nn];
     for ci in 0..m.n_cells() {
         let el = m.element(ci);
@@ -54,7 +56,7 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
             CellKind::Quad9 => &ext_q9,
             CellKind::Tri7 => &ext_t7,
         };
-        let mut gp_vals = DMatrix::zeros(el.points.len(), 7);
+        let mut gp_vals = DMatrix::zeros(el.points.len(), 6);
         for (g, pt) in el.points.iter().enumerate() {
             let qv = &pt.axi.b * &xv;
             let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
@@ -62,20 +64,14 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
             let gr = 1.0 + s * pt.dg;
             let sig = cauchy_stress(&el.material, &q, pk, gr);
             let je = (q[0] * q[3] - q[1] * q[2]) * q[4] / gr.powi(3);
-            let vm = (0.5
-                * ((sig[0] - sig[1]).powi(2)
-                    + (sig[1] - sig[3]).powi(2)
-                    + (sig[3] - sig[0]).powi(2))
-                + 3.0 * sig[2] * sig[2])
-                .sqrt();
-            let vals = [pk / je, gr, sig[0], sig[1], sig[2], sig[3], vm];
+            let vals = [pk / je, gr, sig[0], sig[1], sig[2], sig[3]];
             for (c, v) in vals.iter().enumerate() {
                 gp_vals[(g, c)] = *v;
             }
         }
         let nodal = extrapolate * gp_vals;
         for (a, &k) in cell.nodes.iter().enumerate() {
-            for c in 0..7 {
+            for c in 0..6 {
                 sums[k][c] += nodal[(a, c)];
             }
             counts[k] += 1;
@@ -95,7 +91,16 @@ pub fn nodal_fields(m: &SolidModel, u: &[f64], s: f64) -> NodalFields {
         let a = sums[k].map(|v| v / c);
         f.pressure.push(a[0]);
         f.growth.push(a[1]);
-        f.stress.push([a[2], a[3], a[4], a[5], a[6]]);
+        f.stress
+            .push([a[2], a[3], a[4], a[5], von_mises([a[2], a[3], a[4], a[5]])]);
     }
     f
+}
+
+/// The von Mises stress (MPa) of axisymmetric Cauchy components (rr, zz, rz, tt):
+/// sqrt(((s_rr - s_zz)^2 + (s_zz - s_tt)^2 + (s_tt - s_rr)^2) / 2 + 3 s_rz^2), never negative.
+pub fn von_mises(s: [f64; 4]) -> f64 {
+    (0.5 * ((s[0] - s[1]).powi(2) + (s[1] - s[3]).powi(2) + (s[3] - s[0]).powi(2))
+        + 3.0 * s[2] * s[2])
+        .sqrt()
 }

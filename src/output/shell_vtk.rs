@@ -2,7 +2,7 @@
 //! the (x, z) plane (x = r, y = 0), and the revolved 3D surface, with point data thickness
 //! (mm), kappa (1/mm), rotation phi - psi (rad), stretch, strains g_s, g_t (-), p_s, p_t
 //! (1/mm), resultants N_s, N_t (N/mm), M_s, M_t (N mm/mm) and displacement (mm); .pvd series
-//! of the path with kappa as time.
+//! of the path in path order (arclength as time).
 
 use std::path::Path;
 
@@ -12,7 +12,7 @@ use vtkio::model::{
     UnstructuredGridPiece, VertexNumbers,
 };
 
-use super::vtk::{scalars, write_piece, write_pvd};
+use super::vtk::{SeriesEntry, scalars, write_path_series, write_piece};
 use crate::shell::ShellRun;
 
 /// Samples per element on the meridian, and segments around the axis.
@@ -127,7 +127,9 @@ pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Resu
 
 /// Writes the shell's files of a run into `dir`: `shell_meridian_NNNN.vtu` for every path
 /// point, `shell_surface_NNNN.vtu` for at most 40 of them, the reference and fold states,
-/// and the series `shell_meridian.pvd`, `shell_surface.pvd` (kappa as time).
+/// and the series `shell_meridian.pvd`, `shell_surface.pvd` (the path's arclength as
+/// time, the whole path in order) with `*_to_fold.pvd` (the path parameter as time, up
+/// to the first fold).
 pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let m = &run.model.model;
@@ -147,19 +149,26 @@ pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
     }
     let pts = &run.path.points;
     let every = pts.len().div_ceil(40).max(1);
+    let fold_after = run.path.first_fold().map(|f| f.after);
     let (mut mer, mut sur) = (Vec::new(), Vec::new());
     for (i, q) in pts.iter().enumerate() {
+        let entry = |file: String| SeriesEntry {
+            s: q.s,
+            kappa: q.lambda,
+            file,
+            before_fold: fold_after.is_none_or(|a| i < a),
+        };
         let name = format!("shell_meridian_{i:04}.vtu");
         write_meridian(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
-        mer.push((q.lambda, name));
+        mer.push(entry(name));
         if i % every == 0 || i + 1 == pts.len() {
             let name = format!("shell_surface_{i:04}.vtu");
             write_surface(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
-            sur.push((q.lambda, name));
+            sur.push(entry(name));
         }
     }
-    write_pvd(&dir.join("shell_meridian.pvd"), &mer).map_err(|e| e.to_string())?;
-    write_pvd(&dir.join("shell_surface.pvd"), &sur).map_err(|e| e.to_string())
+    write_path_series(dir, "shell_meridian", &mer).map_err(|e| e.to_string())?;
+    write_path_series(dir, "shell_surface", &sur).map_err(|e| e.to_string())
 }
 
 /// The bifurcation mode of harmonic `n` on the revolved surface of the state `u`: point

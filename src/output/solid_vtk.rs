@@ -16,11 +16,12 @@ use vtkio::model::{
     UnstructuredGridPiece, VertexNumbers,
 };
 
-use super::vtk::{scalars, write_piece, write_pvd};
+use super::vtk::{SeriesEntry, scalars, write_path_series, write_piece};
 use crate::solid::SolidRun;
 
-/// Writes state `u` (stimulus `s`) of `m` as a VTU file.
-pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), String> {
+/// Writes state `u` (growth parameter `s`, natural curvature `kappa` in 1/mm) of `m` as a
+/// VTU file.
+pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64, kappa: f64) -> Result<(), String> {
     let f = nodal_fields(m, u, s);
     let points: Vec<f64> = m
         .mesh
@@ -92,31 +93,44 @@ pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64) -> Result<(), S
                 scalars("stress_tt", f.stress.iter().map(|v| v[3]).collect()),
                 scalars("von_mises", f.stress.iter().map(|v| v[4]).collect()),
             ],
-            cell: vec![scalars("region", region)],
+            cell: vec![
+                scalars("region", region),
+                scalars("kappa_path", vec![kappa; nc]),
+            ],
         },
     };
     write_piece(path, piece, "snapcap solid")
 }
 
 /// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and
-/// the series `path.pvd` (kappa as time: ParaView sorts by time, so it reads naturally up
-/// to the first fold) and `path_arclength.pvd` (arclength as time: the whole path in order).
+/// the series `path.pvd` (the path's arclength as time: the whole path in order) and
+/// `path_to_fold.pvd` (kappa as time, up to the first fold). Each piece carries its kappa
+/// as cell data `kappa_path`.
 pub fn write_vtk(run: &SolidRun, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let m = &run.model.cap.model;
     let k = run.model.cap.params.kappa_per_parameter();
-    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), 0.0)?;
+    write_vtu(
+        &dir.join("reference.vtu"),
+        m,
+        &m.reference_state(),
+        0.0,
+        0.0,
+    )?;
+    let fold_after = run.path.first_fold().map(|f| f.after);
     if let Some(f) = run.path.first_fold() {
-        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda)?;
+        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda, f.lambda * k)?;
     }
-    let mut by_kappa = Vec::new();
-    let mut by_s = Vec::new();
+    let mut series = Vec::new();
     for (i, q) in run.path.points.iter().enumerate() {
         let name = format!("path_{i:04}.vtu");
-        write_vtu(&dir.join(&name), m, &q.u, q.lambda)?;
-        by_kappa.push((q.lambda * k, name.clone()));
-        by_s.push((q.s, name));
+        write_vtu(&dir.join(&name), m, &q.u, q.lambda, q.lambda * k)?;
+        series.push(SeriesEntry {
+            s: q.s,
+            kappa: q.lambda * k,
+            file: name,
+            before_fold: fold_after.is_none_or(|a| i < a),
+        });
     }
-    write_pvd(&dir.join("path.pvd"), &by_kappa).map_err(|e| e.to_string())?;
-    write_pvd(&dir.join("path_arclength.pvd"), &by_s).map_err(|e| e.to_string())
+    write_path_series(dir, "path", &series).map_err(|e| e.to_string())
 }

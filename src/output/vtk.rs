@@ -56,3 +56,28 @@ pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> 
     writeln!(f, "</VTKFile>")?;
     f.flush()
 }
+
+/// One state of a path series: its arclength s, kappa (1/mm, or the load parameter), the
+/// file name, and whether it lies up to the first fold.
+pub struct SeriesEntry {
+    pub s: f64,
+    pub kappa: f64,
+    pub file: String,
+    pub before_fold: bool,
+}
+
+/// Writes a path as `NAME.pvd`, time = the path's arclength (strictly increasing in file
+/// order: ParaView sorts times, and kappa rises to the fold and falls after it), and
+/// `NAME_to_fold.pvd`, time = kappa for the states up to the first fold, where kappa
+/// increases (for reading the stimulus off ParaView's time axis).
+pub fn write_path_series(dir: &Path, name: &str, entries: &[SeriesEntry]) -> std::io::Result<()> {
+    let by_s: Vec<(f64, String)> = entries.iter().map(|e| (e.s, e.file.clone())).collect();
+    write_pvd(&dir.join(format!("{name}.pvd")), &by_s)?;
+    let mut by_kappa: Vec<(f64, String)> = Vec::new();
+    for e in entries.iter().take_while(|e| e.before_fold) {
+        if by_kappa.last().is_none_or(|(k, _)| e.kappa > *k) {
+            by_kappa.push((e.kappa, e.file.clone()));
+        }
+    }
+    write_pvd(&dir.join(format!("{name}_to_fold.pvd")), &by_kappa)
+}

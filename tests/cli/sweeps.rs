@@ -361,6 +361,15 @@ fn shell_vtk_files_read_back() {
     assert_eq!(surf.cells.types.len(), 48 * (n - 1));
     let pvd = std::fs::read_to_string(d.join("shell_meridian.pvd")).unwrap();
     assert!(pvd.matches("<DataSet").count() > 5);
+    // In path order (arclength as time), also past the fold.
+    for series in [
+        "shell_meridian.pvd",
+        "shell_surface.pvd",
+        "shell_meridian_to_fold.pvd",
+    ] {
+        let t = crate::common::pvd_times(&d.join(series));
+        assert!(t.windows(2).all(|w| w[1] > w[0]), "{series}: {t:?}");
+    }
     for line in pvd.lines().filter(|l| l.contains("file=")) {
         let f = line
             .split("file=\"")

@@ -64,3 +64,14 @@ pub fn point_data_names(piece: &vtkio::model::UnstructuredGridPiece) -> Vec<Stri
         })
         .collect()
 }
+
+/// The timesteps of a .pvd collection, in file order.
+pub fn pvd_times(path: &Path) -> Vec<f64> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .filter_map(|l| l.split("timestep=\"").nth(1))
+        .filter_map(|t| t.split('"').next())
+        .map(|t| t.parse().expect("a number"))
+        .collect()
+}

@@ -39,7 +39,7 @@ fn vtu_and_pvd_read_back() {
         ] {
             assert!(names.iter().any(|n| n == f), "{name}: no {f} in {names:?}");
         }
-        assert_eq!(piece.data.cell.len(), 1);
+        assert_eq!(piece.data.cell.len(), 2, "region and kappa_path");
     }
     let pvd = std::fs::read_to_string(dir.join("path.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), run.path.points.len());
@@ -47,6 +47,46 @@ fn vtu_and_pvd_read_back() {
         assert!(dir.join(format!("path_{q:04}.vtu")).exists());
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// GOAL: ParaView plays the whole path in order (issue 14: with kappa as time, the states
+/// past the fold ran backwards and states of equal kappa collided), and the nodal von
+/// Mises stress, computed from extrapolated components, is never negative (extrapolated
+/// as a scalar it was -2.4e-3 MPa at the reference cap's fold).
+#[test]
+fn series_run_in_path_order_and_von_mises_is_never_negative() {
+    let p = SolidCapParams {
+        n_merid: 12,
+        ..SolidCapParams::reference_cap()
+    };
+    let run = run_solid(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
+    let fold = run.path.first_fold().expect("a fold").after;
+    assert!(
+        fold + 1 < run.path.points.len(),
+        "the path goes past its fold"
+    );
+    let dir = crate::common::tmp("vtk-series");
+    write_vtk(&run, &dir).unwrap();
+    let times = crate::common::pvd_times(&dir.join("path.pvd"));
+    assert_eq!(times.len(), run.path.points.len());
+    assert!(
+        times.windows(2).all(|w| w[1] > w[0]),
+        "strictly increasing: {times:?}"
+    );
+    let kappa = crate::common::pvd_times(&dir.join("path_to_fold.pvd"));
+    assert!(!kappa.is_empty() && kappa.len() <= fold);
+    assert!(kappa.windows(2).all(|w| w[1] > w[0]));
+    let m = &run.model.cap.model;
+    let mut lowest = f64::INFINITY;
+    for q in &run.path.points {
+        let f = solid2d::fields::nodal_fields(m, &q.u, q.lambda);
+        for s in &f.stress {
+            let vm = solid2d::fields::von_mises([s[0], s[1], s[2], s[3]]);
+            assert!((s[4] - vm).abs() <= 1e-12 * vm.max(1e-12));
+            lowest = lowest.min(s[4]);
+        }
+    }
+    assert!(lowest >= 0.0, "{lowest}");
 }
 
 #[test]
