@@ -10,8 +10,8 @@ use crate::exit::Failure;
 use crate::model::CapModel;
 pub use crate::record::Model;
 use crate::record::{BilayerComparison, CapResult, CaseRecord, CompareRecord, ModelOutcome, Ratio};
-use crate::run::CapRun;
 pub use crate::run::RunOptions;
+use crate::run::{CapRun, Twins};
 use crate::shell::ShellProblem;
 use crate::solid::SolidProblem;
 
@@ -38,14 +38,72 @@ pub fn solve<M: CapModel>(
     options: &RunOptions,
     progress: &mut dyn FnMut(&PathPoint),
 ) -> Result<Solved<M>, Failure> {
+    solve_with::<M>(case, options, None, progress)
+}
+
+/// As [`solve`], with kappa_c^full from `twins` where known.
+pub fn solve_with<M: CapModel>(
+    case: &Case,
+    options: &RunOptions,
+    twins: Option<&Twins>,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Result<Solved<M>, Failure> {
     let run = CapRun::<M>::of_case(case, options, progress)?;
-    let result = run.result(case, options);
+    let result = run.result_with(case, options, twins);
     Ok(Solved { run, result })
 }
 
 /// One model's part of a record.
 pub fn outcome<M: CapModel>(case: &Case, options: &RunOptions) -> ModelOutcome {
     outcome_from(solve::<M>(case, options, &mut |_| {}))
+}
+
+/// The outcome of `model` on `case` with shared twins.
+pub fn outcome_with(
+    model: Model,
+    case: &Case,
+    options: &RunOptions,
+    twins: Option<&Twins>,
+) -> ModelOutcome {
+    match model {
+        Model::Shell => outcome_from(solve_with::<ShellProblem>(
+            case,
+            options,
+            twins,
+            &mut |_| {},
+        )),
+        Model::Solid => outcome_from(solve_with::<SolidProblem>(
+            case,
+            options,
+            twins,
+            &mut |_| {},
+        )),
+    }
+}
+
+/// Computes, in parallel, the fully active twins the cases of a sweep need (one per
+/// distinct twin and model), so that every case takes its kappa_c^full from `twins`.
+pub fn fill_twins(cases: &[&Case], models: &[Model], twins: &Twins) {
+    use rayon::prelude::*;
+    let mut todo: Vec<(String, Model, Case)> = Vec::new();
+    for c in cases {
+        if c.active.config == crate::case::ActiveConfig::Full {
+            continue;
+        }
+        for &m in models {
+            let key = Twins::key(m.name(), c);
+            if twins.get(&key).is_none() && !todo.iter().any(|(k, _, _)| *k == key) {
+                todo.push((key, m, c.fully_active()));
+            }
+        }
+    }
+    let found: Vec<(String, Option<f64>)> = todo
+        .into_par_iter()
+        .map(|(key, m, twin)| (key, kappa_c(m, &twin)))
+        .collect();
+    for (key, k) in found {
+        twins.insert(key, k);
+    }
 }
 
 /// The part of a record a solve gives.
@@ -80,12 +138,22 @@ pub fn kappa_c(model: Model, case: &Case) -> Option<f64> {
 
 /// The record of one case: one part per model, and the solid/shell ratio where both ran.
 pub fn evaluate_case(case: &Case, models: &[Model], options: RunOptions) -> CaseRecord {
+    evaluate_case_with(case, models, options, None)
+}
+
+/// As [`evaluate_case`], with kappa_c^full from `twins` where known.
+pub fn evaluate_case_with(
+    case: &Case,
+    models: &[Model],
+    options: RunOptions,
+    twins: Option<&Twins>,
+) -> CaseRecord {
     let shell = models
         .contains(&Model::Shell)
-        .then(|| outcome_of(Model::Shell, case, &options));
+        .then(|| outcome_with(Model::Shell, case, &options, twins));
     let solid = models
         .contains(&Model::Solid)
-        .then(|| outcome_of(Model::Solid, case, &options));
+        .then(|| outcome_with(Model::Solid, case, &options, twins));
     record(case, models, shell, solid)
 }
 

@@ -72,6 +72,43 @@ impl RunOptions {
     }
 }
 
+/// kappa_c of fully active twins, computed once per distinct twin and model and shared by
+/// the cases that need it (a sweep over theta_a has one twin per cap geometry and
+/// material).
+#[derive(Debug, Default)]
+pub struct Twins {
+    map: std::sync::RwLock<std::collections::HashMap<String, Option<f64>>>,
+}
+
+impl Twins {
+    /// The key of `case`'s twin for `model`: the twin's canonical JSON.
+    pub fn key(model: &str, case: &Case) -> String {
+        format!(
+            "{model}:{}",
+            serde_json::to_string(&case.fully_active()).expect("serialisable")
+        )
+    }
+
+    /// The twin's kappa_c, if known.
+    pub fn get(&self, key: &str) -> Option<Option<f64>> {
+        self.map.read().ok()?.get(key).copied()
+    }
+
+    pub fn insert(&self, key: String, kappa_c: Option<f64>) {
+        if let Ok(mut m) = self.map.write() {
+            m.insert(key, kappa_c);
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.map.read().map(|m| m.len()).unwrap_or(0)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// The state at the first fold.
 #[derive(Clone, Debug)]
 pub struct SnapPoint {
@@ -163,8 +200,16 @@ impl<M: CapModel> CapRun<M> {
     /// kappa_c^full: this run's kappa_c for a fully active cap, else the fully active
     /// twin's (None when the twin has no fold or fails).
     pub fn kappa_c_full(&self, case: &Case) -> Option<f64> {
+        self.kappa_c_full_with(case, None)
+    }
+
+    /// As [`CapRun::kappa_c_full`], taking the twin from `twins` when it is there.
+    pub fn kappa_c_full_with(&self, case: &Case, twins: Option<&Twins>) -> Option<f64> {
         if case.active.config == ActiveConfig::Full {
             return self.snap.as_ref().and_then(|s| s.kappa_c);
+        }
+        if let Some(k) = twins.and_then(|t| t.get(&Twins::key(M::NAME, case))) {
+            return k;
         }
         Self::kappa_c(&case.fully_active()).ok().flatten()
     }
@@ -234,9 +279,19 @@ impl<M: CapModel> CapRun<M> {
 
     /// The result record of this run of `case`.
     pub fn result(&self, case: &Case, options: &RunOptions) -> CapResult {
+        self.result_with(case, options, None)
+    }
+
+    /// As [`CapRun::result`], with the fully active twins of `twins` where known.
+    pub fn result_with(
+        &self,
+        case: &Case,
+        options: &RunOptions,
+        twins: Option<&Twins>,
+    ) -> CapResult {
         let kappa_c = self.snap.as_ref().and_then(|s| s.kappa_c);
         let kappa_c_full = if self.model.kappa_per_parameter().is_some() {
-            self.kappa_c_full(case)
+            self.kappa_c_full_with(case, twins)
         } else {
             None
         };

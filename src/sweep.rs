@@ -10,6 +10,8 @@
 //! zip = false                   # true: the lists are zipped into a list of cases
 //! error_estimates = false       # kappa_c error estimates (2-3 extra runs per model)
 //! keep_path = false             # a decimated path (kappa, dbeta_out) per model
+//! after_fold = false            # follow the path past the first fold (the inverted branch)
+//! modes = 16                    # the shell's symmetry check up to this harmonic (0: off)
 //! ```
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -20,9 +22,10 @@ use std::sync::Mutex;
 use thiserror::Error;
 
 use crate::case::{Case, set_dotted};
-use crate::harness::{case_id, evaluate_case};
+use crate::harness::{case_id, evaluate_case_with, fill_twins};
 use crate::record::{CaseRecord, Model};
 use crate::run::RunOptions;
+use crate::run::Twins;
 
 #[derive(Debug, Error)]
 pub enum SweepError {
@@ -99,7 +102,7 @@ impl SweepSpec {
         let mut options = RunOptions {
             error_estimates: false,
             keep_path: false,
-            after_fold: true,
+            after_fold: false,
             modes: crate::stability::DEFAULT_MODES,
         };
         for (k, v) in sweep {
@@ -116,7 +119,14 @@ impl SweepSpec {
                 ("zip", toml::Value::Boolean(b)) => zip = b,
                 ("error_estimates", toml::Value::Boolean(b)) => options.error_estimates = b,
                 ("keep_path", toml::Value::Boolean(b)) => options.keep_path = b,
-                ("models" | "zip" | "error_estimates" | "keep_path", other) => {
+                ("after_fold", toml::Value::Boolean(b)) => options.after_fold = b,
+                ("modes", toml::Value::Integer(n)) if (0..=64).contains(&n) => {
+                    options.modes = n as usize
+                }
+                (
+                    "models" | "zip" | "error_estimates" | "keep_path" | "after_fold" | "modes",
+                    other,
+                ) => {
                     return Err(bad(format!("sweep.{k}: unexpected value {other}")));
                 }
                 (key, toml::Value::Array(a)) => {
@@ -355,7 +365,8 @@ pub fn run_sweep(
         .append(true)
         .open(out)
         .map_err(io)?;
-    let file = Mutex::new(file);
+    // The file and the time of its last sync.
+    let file = Mutex::new((file, std::time::Instant::now()));
     let pb = if show_progress {
         indicatif::ProgressBar::new(todo.len() as u64)
     } else {
@@ -367,21 +378,34 @@ pub fn run_sweep(
         pb.set_style(style);
     }
     let failed = std::sync::atomic::AtomicUsize::new(0);
+    let twins = Twins::default();
     let run_one = |c: &SweepCase| -> Result<(), std::io::Error> {
-        let mut rec = evaluate_case(&c.case, &spec.models, spec.options);
+        let mut rec = evaluate_case_with(&c.case, &spec.models, spec.options, Some(&twins));
         rec.index = Some(c.index);
         rec.values = Some(c.values.clone());
         if rec.any_failed() {
             failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
-        // One write of the whole line, under the lock, then synced: a line is either
-        // wholly in the file or not at all.
+        // One write of the whole line, under the lock: a line is either wholly in the
+        // file or not at all, also when the process is killed. Synced to the disk at most
+        // once a second (and at the end), so that a machine crash loses at most a second
+        // of finished cases (--resume recomputes them) while fast cases do not wait for
+        // the disk.
         let line = serde_json::to_string(&rec).expect("serialisable") + "\n";
-        let mut f = file.lock().unwrap();
+        let mut guard = file.lock().unwrap();
+        let (f, synced) = &mut *guard;
         f.write_all(line.as_bytes())?;
-        f.sync_data()?;
+        if synced.elapsed() > std::time::Duration::from_secs(1) {
+            f.sync_data()?;
+            *synced = std::time::Instant::now();
+        }
         pb.inc(1);
         Ok(())
+    };
+    let cases_of: Vec<&Case> = todo.iter().map(|c| &c.case).collect();
+    let work = || {
+        fill_twins(&cases_of, &spec.models, &twins);
+        todo.par_iter().try_for_each(run_one)
     };
     let result: Result<(), std::io::Error> = match jobs {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -391,10 +415,11 @@ pub fn run_sweep(
                 path: "thread pool".into(),
                 message: e.to_string(),
             })?
-            .install(|| todo.par_iter().try_for_each(run_one)),
-        None => todo.par_iter().try_for_each(run_one),
+            .install(work),
+        None => work(),
     };
     result.map_err(io)?;
+    file.lock().unwrap().0.sync_data().map_err(io)?;
     pb.finish_and_clear();
     summary.ran = todo.len();
     summary.failed = failed.into_inner();

@@ -411,3 +411,35 @@ fn bad_sweeps_and_results() {
     let (code, _, err) = run(&["report", s(&d.join("none.jsonl"))]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// GOAL: a sweep shares each fully active twin among the cases that need it and stops
+/// every path at its first fold, and still gives every case exactly the kappa_c and
+/// kappa_c^full of a single run of that case (issue 10: to 1e-12).
+#[test]
+fn a_sweep_gives_each_case_its_single_run_kappa_c() {
+    use snapcap::record::Model;
+    let d = dir("sweep-single");
+    let sweep = d.join("s.toml");
+    std::fs::write(
+        &sweep,
+        "[sweep]\n\"active.config\" = [\"edge\", \"bulk\"]\n\"active.fraction\" = [0.45, 0.6, 0.8]\n\"cap.h\" = [0.5, 1.0]\nmodes = 0\n",
+    )
+    .unwrap();
+    let out = d.join("r.jsonl");
+    let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out)]);
+    assert_eq!(code, 0, "{err}");
+    let recs = snapcap::sweep::read_results(&out).unwrap().records;
+    assert_eq!(recs.len(), 12);
+    for r in &recs {
+        let got = r.result(Model::Shell).unwrap();
+        let single = snapcap::harness::kappa_c(Model::Shell, &r.case);
+        let full = snapcap::harness::kappa_c(Model::Shell, &r.case.fully_active());
+        for (a, b) in [(got.kappa_c, single), (got.kappa_c_full, full)] {
+            match (a, b) {
+                (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}"),
+                (a, b) => assert_eq!(a, b),
+            }
+        }
+        assert_eq!(got.shell().unwrap().modes_checked, 0, "modes = 0 honoured");
+    }
+}
