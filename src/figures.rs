@@ -20,6 +20,30 @@ pub struct Series {
     pub line: bool,
     /// Extra highlighted points (e.g. a minimum, a fold).
     pub marks: Vec<(f64, f64)>,
+    /// Text written beside each mark (none, or one per mark).
+    pub mark_labels: Vec<String>,
+    /// Dashed line (an unstable branch).
+    pub dashed: bool,
+    /// Listed in the legend.
+    pub legend: bool,
+    /// Colour index (series of one model share it).
+    pub color: Option<usize>,
+}
+
+impl Series {
+    /// A plain line through `points`, in the legend.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            line: true,
+            marks: vec![],
+            mark_labels: vec![],
+            dashed: false,
+            legend: true,
+            color: None,
+        }
+    }
 }
 
 /// A figure: title, axis labels with units, series.
@@ -29,6 +53,27 @@ pub struct Figure {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Radius (px) of the markers at the data points of lines (0: none).
+    pub markers: i32,
+}
+
+impl Figure {
+    pub fn new(
+        file: &'static str,
+        title: impl Into<String>,
+        x: &str,
+        y: &str,
+        series: Vec<Series>,
+    ) -> Self {
+        Figure {
+            file,
+            title: title.into(),
+            x_label: x.into(),
+            y_label: y.into(),
+            series,
+            markers: 3,
+        }
+    }
 }
 
 fn register_font() {
@@ -82,21 +127,42 @@ where
         .draw()
         .map_err(err)?;
     for (i, s) in fig.series.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        if s.line && s.points.len() > 1 {
-            chart
+        let color = Palette99::pick(s.color.unwrap_or(i)).to_rgba();
+        if s.line && s.points.len() > 1 && s.dashed {
+            let drawn = chart
+                .draw_series(DashedLineSeries::new(
+                    s.points.iter().copied(),
+                    6,
+                    4,
+                    color.stroke_width(2),
+                ))
+                .map_err(err)?;
+            if s.legend {
+                drawn.label(&s.name).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        } else if s.line && s.points.len() > 1 {
+            let drawn = chart
                 .draw_series(LineSeries::new(
                     s.points.iter().copied(),
                     color.stroke_width(2),
                 ))
-                .map_err(err)?
-                .label(&s.name)
-                .legend(move |(x, y)| {
+                .map_err(err)?;
+            if s.legend {
+                drawn.label(&s.name).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                 });
-            chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                .map_err(err)?;
+            }
+            if fig.markers > 0 {
+                chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, fig.markers, color.filled())),
+                    )
+                    .map_err(err)?;
+            }
         } else {
             chart
                 .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
@@ -111,6 +177,11 @@ where
                     .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
             )
             .map_err(err)?;
+        chart
+            .draw_series(s.marks.iter().zip(&s.mark_labels).map(|(&p, t)| {
+                Text::new(t.clone(), p, ("sans-serif", 15).into_font().color(&BLACK))
+            }))
+            .map_err(err)?;
     }
     chart
         .configure_series_labels()
@@ -120,6 +191,49 @@ where
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
+}
+
+/// Writes panels (one figure each, `file` unused) under a common title as DIR/file.png and
+/// DIR/file.svg, in a grid of at most three columns.
+pub fn write_panels(dir: &Path, file: &str, title: &str, panels: &[Figure]) -> Result<(), String> {
+    register_font();
+    let cols = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(cols);
+    let size = (560 * cols as u32, 440 * rows as u32 + 50);
+    fn grid<DB: DrawingBackend>(
+        root: DrawingArea<DB, Shift>,
+        title: &str,
+        rows: usize,
+        cols: usize,
+        panels: &[Figure],
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+        root.fill(&WHITE).map_err(err)?;
+        let body = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+        for (area, fig) in body.split_evenly((rows, cols)).into_iter().zip(panels) {
+            draw(area, fig)?;
+        }
+        root.present().map_err(err)
+    }
+    let png = dir.join(format!("{file}.png"));
+    let svg = dir.join(format!("{file}.svg"));
+    grid(
+        BitMapBackend::new(&png, size).into_drawing_area(),
+        title,
+        rows,
+        cols,
+        panels,
+    )?;
+    grid(
+        SVGBackend::new(&svg, size).into_drawing_area(),
+        title,
+        rows,
+        cols,
+        panels,
+    )
 }
 
 /// Writes `fig` as DIR/file.png and DIR/file.svg.
@@ -221,10 +335,8 @@ pub fn report(
                     Vec::new()
                 };
                 Series {
-                    name: format!("{c}, depth {d}"),
-                    points: pts,
-                    line: true,
                     marks,
+                    ..Series::line(format!("{c}, depth {d}"), pts)
                 }
             })
             .collect()
@@ -240,6 +352,7 @@ pub fn report(
                 series_of("bulk", 0, 2, false),
             ]
             .concat(),
+            markers: 3,
         },
         Figure {
             file: "b_edge_ratio_vs_theta_a_over_sqrt",
@@ -249,6 +362,7 @@ pub fn report(
             x_label: "theta_a / sqrt(h/R)".into(),
             y_label: "kappa_c / kappa_c^full".into(),
             series: series_of("edge", 1, 2, true),
+            markers: 3,
         },
         Figure {
             file: "c_bulk_ratio_vs_theta_over_theta_a",
@@ -269,15 +383,14 @@ pub fn report(
                     .flat_map(|s| s.points.iter().map(|p| p.0))
                     .fold(1.0, f64::max);
                 if !s.is_empty() {
-                    s.push(Series {
-                        name: "theta / theta_a".into(),
-                        points: vec![(1.0, 1.0), (xmax, xmax)],
-                        line: true,
-                        marks: vec![],
-                    });
+                    s.push(Series::line(
+                        "theta / theta_a",
+                        vec![(1.0, 1.0), (xmax, xmax)],
+                    ));
                 }
                 s
             },
+            markers: 3,
         },
         Figure {
             file: "d_dbeta_out_at_fold",
@@ -285,6 +398,7 @@ pub fn report(
             x_label: "theta_a / sqrt(h/R)".into(),
             y_label: "dbeta_out at the fold (rad)".into(),
             series: series_of("edge", 1, 3, false),
+            markers: 3,
         },
     ];
     for ((cfg, d), v) in &by_cfg_depth {
@@ -348,12 +462,7 @@ pub fn report(
                     format!("{:.5}", p.1),
                 ]);
             }
-            Series {
-                name,
-                points: pts,
-                line: true,
-                marks: vec![],
-            }
+            Series::line(name, pts)
         })
         .collect();
     summary["thin_shell_map"] = json!(thin_rows);
@@ -363,6 +472,7 @@ pub fn report(
         x_label: "h / R".into(),
         y_label: "kappa_c(solid) / kappa_c(shell)".into(),
         series,
+        markers: 3,
     };
     if fig_e.series.is_empty() {
         skipped.push("e_thin_shell_map: no fully active records with both models".into());
@@ -370,51 +480,47 @@ pub fn report(
         write_figure(dir, &fig_e)?;
         written.push(fig_e.file.into());
     }
-    // (f) paths of records that kept them.
-    let mut paths = Vec::new();
+    // (f) paths of records that kept them: one panel per cap, both models, unstable
+    // branches dashed, the first fold and the first bifurcation marked with their values.
+    let mut panels = Vec::new();
     for r in records {
         let (radius, h, theta, ta, config) = geometry(r);
-        for m in [Model::Shell, Model::Solid] {
+        let mut series = Vec::new();
+        for (ci, m) in [Model::Shell, Model::Solid].into_iter().enumerate() {
             let Some(res) = r.result(m) else {
                 continue;
             };
             let Some(p) = &res.path else {
                 continue;
             };
-            let pts: Vec<(f64, f64)> = p
-                .dbeta_out
-                .iter()
-                .zip(&p.kappa)
-                .map(|(d, k)| (*d, k * radius))
-                .collect();
-            let marks = match (res.dbeta_out, res.kappa_c) {
-                (Some(d), Some(k)) => vec![(d, k * radius)],
-                _ => vec![],
-            };
-            let m = m.name();
-            paths.push(Series {
-                name: format!(
-                    "{m}: R {radius}, h {h}, theta {theta}, {config} {:.2}",
-                    ta / theta
-                ),
-                points: pts,
-                line: true,
-                marks,
-            });
+            series.extend(path_series(m.name(), ci, res, p, radius));
         }
+        if series.is_empty() {
+            continue;
+        }
+        let mut fig = Figure::new(
+            "f_paths",
+            format!(
+                "R {radius}, h {h}, theta {theta}, {config} {:.2}",
+                ta / theta
+            ),
+            "dbeta_out (rad)",
+            "kappa R",
+            series,
+        );
+        fig.markers = 1;
+        panels.push(fig);
     }
-    if paths.is_empty() {
+    if panels.is_empty() {
         skipped.push("f_paths: no record kept its path (sweep keep_path = true)".into());
     } else {
-        let fig_f = Figure {
-            file: "f_paths",
-            title: "(f) equilibrium paths (x: first fold)".into(),
-            x_label: "dbeta_out (rad)".into(),
-            y_label: "kappa R".into(),
-            series: paths,
-        };
-        write_figure(dir, &fig_f)?;
-        written.push(fig_f.file.into());
+        write_panels(
+            dir,
+            "f_paths",
+            "(f) equilibrium paths: solid lines stable, dashed unstable; x: the first fold and the first bifurcation",
+            &panels,
+        )?;
+        written.push("f_paths".into());
     }
     write_tables(records, dir)?;
     std::fs::write(
@@ -497,4 +603,60 @@ fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
         md.push_str(&format!("| {} |\n", row.join(" | ")));
     }
     std::fs::write(dir.join("cases.md"), md).map_err(|e| e.to_string())
+}
+
+/// A kept path as series: its stable and unstable stretches (dashed), one legend entry,
+/// the first fold marked with kappa_c R and the first bifurcation with its n.
+fn path_series(
+    model: &str,
+    color: usize,
+    res: &crate::record::CapResult,
+    p: &crate::record::PathSummary,
+    radius: f64,
+) -> Vec<Series> {
+    let pts: Vec<(f64, f64)> = p
+        .dbeta_out
+        .iter()
+        .zip(&p.kappa)
+        .map(|(d, k)| (*d, k * radius))
+        .collect();
+    let stable = |i: usize| p.stable.get(i).copied().unwrap_or(true);
+    let mut out: Vec<Series> = Vec::new();
+    let mut start = 0;
+    for i in 1..=pts.len() {
+        if i == pts.len() || stable(i) != stable(start) {
+            // Stretches share their end points so the line is unbroken.
+            let end = i.min(pts.len() - 1);
+            let mut s = Series::line(model, pts[start..=end].to_vec());
+            s.dashed = !stable(start);
+            s.legend = out.is_empty();
+            s.color = Some(color);
+            out.push(s);
+            start = i;
+        }
+    }
+    if let (Some(d), Some(k), Some(first)) = (res.dbeta_out, res.kappa_c, out.first_mut()) {
+        first.marks.push((d, k * radius));
+        first.mark_labels.push(String::new());
+        first.name = format!("{model}: kappa_c R = {:.4}", k * radius);
+    }
+    let bifurcation = res.shell().and_then(|s| s.bifurcation.as_ref());
+    if let (Some(b), Some(first)) = (bifurcation, out.first_mut()) {
+        // Where the path first reaches the bifurcation's kappa.
+        let kb = b.value * radius;
+        if let Some(w) = pts
+            .windows(2)
+            .find(|w| (w[0].1 - kb) * (w[1].1 - kb) <= 0.0)
+        {
+            let t = if w[1].1 != w[0].1 {
+                (kb - w[0].1) / (w[1].1 - w[0].1)
+            } else {
+                0.0
+            };
+            let x = w[0].0 + t * (w[1].0 - w[0].0);
+            first.marks.push((x, kb));
+            first.mark_labels.push(format!(" n = {} ({kb:.3})", b.n));
+        }
+    }
+    out
 }

@@ -51,12 +51,17 @@ impl Derived {
     }
 }
 
-/// A path decimated for figure (f): kappa (1/mm; the path parameter for a load path) and
-/// dbeta_out (rad) at up to 200 points.
+/// A path decimated for figure (f): kappa (1/mm; the path parameter for a load path),
+/// dbeta_out (rad) and stability at up to 200 points.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct PathSummary {
     pub kappa: Vec<f64>,
     pub dbeta_out: Vec<f64>,
+    /// Whether each point is as stable as the start (no more negative pivots than the
+    /// stress-free cap: none for the shell, the pressure constraints' for the solid);
+    /// empty in records written before it was kept.
+    #[serde(default)]
+    pub stable: Vec<bool>,
 }
 
 /// One model's result for one cap: the JSON object of `snapcap shell --json` and

@@ -259,7 +259,7 @@ impl<M: CapModel> CapRun<M> {
         }
     }
 
-    /// (kappa, dbeta_out) at every path point, decimated to at most 200 points.
+    /// (kappa, dbeta_out, stable) at every path point, decimated to at most 200 points.
     pub fn path_summary(&self) -> PathSummary {
         let kpp = self.model.kappa_per_parameter().unwrap_or(1.0);
         let n = self.path.points.len();
@@ -273,6 +273,12 @@ impl<M: CapModel> CapRun<M> {
             dbeta_out: idx
                 .iter()
                 .map(|&i| self.model.observe(&self.path.points[i].u).dbeta_out)
+                .collect(),
+            stable: idx
+                .iter()
+                .map(|&i| {
+                    self.path.points[i].negative_pivots <= self.path.points[0].negative_pivots
+                })
                 .collect(),
         }
     }
