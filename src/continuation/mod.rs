@@ -250,6 +250,18 @@ impl Workspace {
         res
     }
 
+    /// The force of a unit scaled parameter at the point last linearised,
+    /// max_i |R_lambda,i c_i| c_lambda: the scale of the residual criterion.
+    pub fn set_force_scale<P: Equilibrium>(&mut self, p: &P) {
+        self.force_scale = self
+            .rl
+            .iter()
+            .zip(p.unknown_scales())
+            .map(|(r, c)| (r * c).abs())
+            .fold(0.0, f64::max)
+            * p.lambda_scale();
+    }
+
     /// Scaled residual norm max_i |R_i c_i| / force_scale.
     pub fn residual_norm<P: Equilibrium>(&self, p: &P) -> f64 {
         self.r
@@ -334,13 +346,7 @@ pub fn follow<P: Equilibrium>(
             Termination::Failed(format!("singular tangent at the start: {e}")),
         );
     }
-    ws.force_scale = ws
-        .rl
-        .iter()
-        .zip(p.unknown_scales())
-        .map(|(r, c)| (r * c).abs())
-        .fold(0.0, f64::max)
-        * p.lambda_scale();
+    ws.set_force_scale(p);
     if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
         return finish(
             path,
@@ -629,13 +635,7 @@ pub fn solve_at<P: Equilibrium>(
     let mut ws = Workspace::new(p);
     let mut u = u0.to_vec();
     ws.linearise(p, &u, lambda).ok()?;
-    ws.force_scale = ws
-        .rl
-        .iter()
-        .zip(p.unknown_scales())
-        .map(|(r, c)| (r * c).abs())
-        .fold(0.0, f64::max)
-        * p.lambda_scale();
+    ws.set_force_scale(p);
     if !(ws.force_scale > 0.0 && ws.force_scale.is_finite()) {
         return None;
     }
@@ -662,13 +662,7 @@ pub fn point_between<P: Equilibrium>(
 ) -> Option<(Vec<f64>, f64)> {
     let mut ws = Workspace::new(p);
     ws.linearise(p, &from.u, from.lambda).ok()?;
-    ws.force_scale = ws
-        .rl
-        .iter()
-        .zip(p.unknown_scales())
-        .map(|(r, c)| (r * c).abs())
-        .fold(0.0, f64::max)
-        * p.lambda_scale();
+    ws.set_force_scale(p);
     if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
         ws.force_scale = 1.0;
     }
