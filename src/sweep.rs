@@ -123,10 +123,12 @@ impl SweepSpec {
                 ("modes", toml::Value::Integer(n)) if (0..=64).contains(&n) => {
                     options.modes = n as usize
                 }
-                (
-                    "models" | "zip" | "error_estimates" | "keep_path" | "after_fold" | "modes",
-                    other,
-                ) => {
+                ("modes", other) => {
+                    return Err(bad(format!(
+                        "sweep.modes = {other}: allowed an integer 0..=64 (the highest harmonic of the shell's symmetry check; 0 = off)"
+                    )));
+                }
+                ("models" | "zip" | "error_estimates" | "keep_path" | "after_fold", other) => {
                     return Err(bad(format!("sweep.{k}: unexpected value {other}")));
                 }
                 (key, toml::Value::Array(a)) => {

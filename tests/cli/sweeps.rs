@@ -442,4 +442,39 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
         }
         assert_eq!(got.shell().unwrap().modes_checked, 0, "modes = 0 honoured");
     }
+    // after_fold = true follows the inverted branch: more points, and every fold.
+    let after = d.join("after.toml");
+    std::fs::write(
+        &after,
+        "[sweep]\n\"cap.h\" = [1.0]\nmodes = 0\nafter_fold = true\n",
+    )
+    .unwrap();
+    let out2 = d.join("r2.jsonl");
+    let (code, _, err) = run(&["sweep", s(&after), "--out", s(&out2)]);
+    assert_eq!(code, 0, "{err}");
+    let full = &snapcap::sweep::read_results(&out2).unwrap().records[0];
+    let full = full.result(Model::Shell).unwrap();
+    let first = recs
+        .iter()
+        .find(|r| r.case.active.config == snapcap::case::ActiveConfig::Edge)
+        .unwrap();
+    assert!(full.shell().unwrap().folds.len() > 1, "past the first fold");
+    assert!(
+        first
+            .result(Model::Shell)
+            .unwrap()
+            .shell()
+            .unwrap()
+            .folds
+            .len()
+            <= 1
+    );
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, "[sweep]\n\"cap.h\" = [1.0]\nmodes = 100\n").unwrap();
+    let (code, _, err) = run(&["sweep", s(&bad), "--out", s(&d.join("r3.jsonl"))]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("sweep.modes") && err.contains("0..=64"),
+        "{err}"
+    );
 }
