@@ -417,16 +417,14 @@ fn bad_sweeps_and_results() {
 /// kappa_c^full of a single run of that case (issue 10: to 1e-12).
 #[test]
 fn a_sweep_gives_each_case_its_single_run_kappa_c() {
+    use crate::common::run_sweep;
     use snapcap::record::Model;
     let d = dir("sweep-single");
-    let sweep = d.join("s.toml");
-    std::fs::write(
-        &sweep,
+    let (code, err, out) = run_sweep(
+        &d,
+        "grid",
         "[sweep]\n\"active.config\" = [\"edge\", \"bulk\"]\n\"active.fraction\" = [0.45, 0.6, 0.8]\n\"cap.h\" = [0.5, 1.0]\nmodes = 0\n",
-    )
-    .unwrap();
-    let out = d.join("r.jsonl");
-    let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out)]);
+    );
     assert_eq!(code, 0, "{err}");
     let recs = snapcap::sweep::read_results(&out).unwrap().records;
     assert_eq!(recs.len(), 12);
@@ -443,14 +441,11 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
         assert_eq!(got.shell().unwrap().modes_checked, 0, "modes = 0 honoured");
     }
     // after_fold = true follows the inverted branch: more points, and every fold.
-    let after = d.join("after.toml");
-    std::fs::write(
-        &after,
+    let (code, err, out2) = run_sweep(
+        &d,
+        "after",
         "[sweep]\n\"cap.h\" = [1.0]\nmodes = 0\nafter_fold = true\n",
-    )
-    .unwrap();
-    let out2 = d.join("r2.jsonl");
-    let (code, _, err) = run(&["sweep", s(&after), "--out", s(&out2)]);
+    );
     assert_eq!(code, 0, "{err}");
     let full = &snapcap::sweep::read_results(&out2).unwrap().records[0];
     let full = full.result(Model::Shell).unwrap();
@@ -469,9 +464,7 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
             .len()
             <= 1
     );
-    let bad = d.join("bad.toml");
-    std::fs::write(&bad, "[sweep]\n\"cap.h\" = [1.0]\nmodes = 100\n").unwrap();
-    let (code, _, err) = run(&["sweep", s(&bad), "--out", s(&d.join("r3.jsonl"))]);
+    let (code, err, _) = run_sweep(&d, "bad", "[sweep]\n\"cap.h\" = [1.0]\nmodes = 100\n");
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("sweep.modes") && err.contains("0..=64"),

@@ -75,3 +75,14 @@ pub fn pvd_times(path: &Path) -> Vec<f64> {
         .map(|t| t.parse().expect("a number"))
         .collect()
 }
+
+/// Writes the sweep file `name`.toml with `text` into `dir` and runs it into a fresh
+/// `name`.jsonl: (exit code, stderr, the results file).
+pub fn run_sweep(dir: &Path, name: &str, text: &str) -> (i32, String, PathBuf) {
+    let sweep = dir.join(format!("{name}.toml"));
+    std::fs::write(&sweep, text).unwrap();
+    let out = dir.join(format!("{name}.jsonl"));
+    let _ = std::fs::remove_file(&out);
+    let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out)]);
+    (code, err, out)
+}
