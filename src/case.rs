@@ -480,6 +480,35 @@ fn typed_error(e: serde_path_to_error::Error<toml::de::Error>, where_: &str) -> 
     invalid(&field, format!("{message} ({where_})"))
 }
 
+/// Case keys with a short name (the command-line flag's): `h` for `cap.h`. Python's
+/// keyword arguments take these (`snapcap.shell(h=0.5)`), like the flags.
+pub const SHORT_KEYS: &[(&str, &str)] = &[
+    ("R", "cap.R"),
+    ("h", "cap.h"),
+    ("theta", "cap.theta"),
+    ("config", "active.config"),
+    ("theta_a", "active.theta_a"),
+    ("fraction", "active.fraction"),
+    ("nu", "material.nu"),
+    ("E_active", "material.E_active"),
+    ("E_passive", "material.E_passive"),
+    ("stimulus", "stimulus.kind"),
+    ("elements", "shell.elements"),
+    ("grading", "shell.grading"),
+    ("gauss_points", "shell.gauss_points"),
+    ("n_thick", "solid.n_thick"),
+    ("n_merid", "solid.n_merid"),
+    ("mesher", "solid.mesher"),
+    ("mesh", "solid.mesh"),
+    ("max_steps", "path.max_steps"),
+    ("kappa_max_R", "path.kappa_max_R"),
+];
+
+/// The dotted key of a short name ([`SHORT_KEYS`]).
+pub fn short_key(name: &str) -> Option<&'static str> {
+    SHORT_KEYS.iter().find(|(s, _)| *s == name).map(|(_, k)| *k)
+}
+
 /// Sets the dotted key `key` ("cap.h") of a TOML table to `v`, creating tables on the way.
 /// Setting one of `active.theta_a` / `active.fraction` removes the other, since they are
 /// two ways of giving one size.

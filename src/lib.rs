@@ -37,6 +37,8 @@ pub mod linalg;
 pub mod model;
 pub mod optimize;
 pub mod output;
+#[cfg(feature = "python")]
+pub mod python;
 pub mod record;
 pub mod run;
 pub mod shell;

@@ -529,63 +529,27 @@ fn report_cmd(results: &Path, out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-struct OptimizeArgs {
-    model: Model,
-    tolerance: f64,
-    precision: f64,
-    min_fraction: f64,
+fn optimize_cmd(
+    args: CaseArgs,
+    settings: snapcap::optimize::OptimizeSettings,
     json: bool,
-}
-
-fn optimize_cmd(args: CaseArgs, o: OptimizeArgs) -> Result<(), Failure> {
+) -> Result<(), Failure> {
     let case = args.load(Vec::new())?;
-    for (flag, ok, allowed) in [
-        (
-            "--precision",
-            (1e-6..0.05).contains(&o.precision),
-            "in [1e-6, 0.05) (kappa_c itself is exact to about 1e-8: finer brackets are noise)",
-        ),
-        (
-            "--min-fraction",
-            o.min_fraction > 0.0 && o.min_fraction < 0.95,
-            "in (0, 0.95)",
-        ),
-        (
-            "--tolerance",
-            (0.0..=10.0).contains(&o.tolerance),
-            "in [0, 10]",
-        ),
-    ] {
-        if !ok {
-            return Err(Failure::BadInput(format!("{flag} must be {allowed}")));
-        }
-    }
-    let kc = |c: &Case| harness::kappa_c(o.model, c);
-    let Some(k_full) = kc(&case.fully_active()) else {
-        return Err(Failure::Solve(
-            "the fully active cap has no fold: there is no kappa_c^full to compare with".into(),
-        ));
-    };
+    settings.validate()?;
     let pb = spinner();
-    let model = o.model.name();
-    let ratio = |f: f64| {
-        let mut c = case.clone();
-        c.active.config = snapcap::case::ActiveConfig::Edge;
-        c.active.theta_a = None;
-        c.active.fraction = Some(f);
+    let model = settings.model.name();
+    let opt = snapcap::optimize::optimize_case(&case, &settings, &|f| {
         pb.set_message(format!("optimize ({model}): theta_a/theta = {f:.4}"));
         pb.tick();
-        kc(&c).map(|k| k / k_full)
-    };
-    let search = snapcap::optimize::optimize(&ratio, o.min_fraction, o.tolerance, o.precision);
+    });
     pb.finish_and_clear();
-    let opt = snapcap::optimize::Optimum::of(&case, k_full, search, o.tolerance, o.precision);
-    if o.json {
+    let opt = opt?;
+    if json {
         println!("{}", serde_json::to_string(&opt).expect("serialisable"));
     } else {
         println!(
             "{}",
-            output::text::optimum(&case, model, &opt, o.min_fraction)
+            output::text::optimum(&case, model, &opt, settings.min_fraction)
         );
     }
     Ok(())
@@ -741,13 +705,13 @@ fn main() -> ExitCode {
             json,
         } => optimize_cmd(
             case,
-            OptimizeArgs {
+            snapcap::optimize::OptimizeSettings {
                 model,
                 tolerance,
                 precision,
                 min_fraction,
-                json,
             },
+            json,
         ),
     })
 }

@@ -140,3 +140,82 @@ impl Optimum {
         }
     }
 }
+
+/// The search's settings (fractions are theta_a / theta).
+#[derive(Clone, Copy, Debug)]
+pub struct OptimizeSettings {
+    pub model: crate::record::Model,
+    /// kappa_c may exceed kappa_c^full by this fraction (0 = not at all), in [0, 10].
+    pub tolerance: f64,
+    /// Width of the brackets, in [1e-6, 0.05).
+    pub precision: f64,
+    /// Smallest fraction searched, in (0, 0.95).
+    pub min_fraction: f64,
+}
+
+impl Default for OptimizeSettings {
+    fn default() -> Self {
+        OptimizeSettings {
+            model: crate::record::Model::Shell,
+            tolerance: 0.0,
+            precision: 1e-3,
+            min_fraction: 0.2,
+        }
+    }
+}
+
+impl OptimizeSettings {
+    /// Refuses settings outside their ranges, naming the setting (as its CLI flag).
+    pub fn validate(&self) -> Result<(), crate::exit::Failure> {
+        for (flag, ok, allowed) in [
+            (
+                "--precision",
+                (1e-6..0.05).contains(&self.precision),
+                "in [1e-6, 0.05) (kappa_c itself is exact to about 1e-8: finer brackets are noise)",
+            ),
+            (
+                "--min-fraction",
+                self.min_fraction > 0.0 && self.min_fraction < 0.95,
+                "in (0, 0.95)",
+            ),
+            (
+                "--tolerance",
+                (0.0..=10.0).contains(&self.tolerance),
+                "in [0, 10]",
+            ),
+        ] {
+            if !ok {
+                return Err(crate::exit::Failure::BadInput(format!(
+                    "{flag} must be {allowed}"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The optimum of `case`'s cap with an active edge: kappa_c^full from the fully active
+/// twin, then [`optimize`] over theta_a / theta; `progress` hears each fraction tried.
+pub fn optimize_case(
+    case: &crate::case::Case,
+    s: &OptimizeSettings,
+    progress: &dyn Fn(f64),
+) -> Result<Optimum, crate::exit::Failure> {
+    s.validate()?;
+    let kc = |c: &crate::case::Case| crate::harness::kappa_c(s.model, c);
+    let Some(k_full) = kc(&case.fully_active()) else {
+        return Err(crate::exit::Failure::Solve(
+            "the fully active cap has no fold: there is no kappa_c^full to compare with".into(),
+        ));
+    };
+    let ratio = |f: f64| {
+        let mut c = case.clone();
+        c.active.config = crate::case::ActiveConfig::Edge;
+        c.active.theta_a = None;
+        c.active.fraction = Some(f);
+        progress(f);
+        kc(&c).map(|k| k / k_full)
+    };
+    let search = optimize(&ratio, s.min_fraction, s.tolerance, s.precision);
+    Ok(Optimum::of(case, k_full, search, s.tolerance, s.precision))
+}

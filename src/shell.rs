@@ -480,14 +480,17 @@ pub struct PathRow {
     pub lowest_eigenvalues: Vec<f64>,
 }
 
-/// The path of a run as rows: observables, energies, the tangent's inertia, and with
-/// `modes` >= 2 the lowest eigenvalue of each harmonic K_n, n = 2..=modes.
+/// The path of a run as rows (every located fold among them, [`Path::points_with_folds`]):
+/// observables, energies, the tangent's inertia, and with `modes` >= 2 the lowest
+/// eigenvalue of each harmonic K_n, n = 2..=modes.
+///
+/// [`Path::points_with_folds`]: crate::continuation::Path::points_with_folds
 pub fn path_table(run: &ShellRun, modes: usize) -> Vec<PathRow> {
     let p = &run.model;
     let m = &p.model;
     let mut check = (modes >= 2).then(|| crate::stability::HarmonicCheck::new(p, modes));
     run.path
-        .points
+        .points_with_folds()
         .iter()
         .map(|q| {
             let kappa = p.loads_at(q.lambda).0;

@@ -189,6 +189,41 @@ impl Path {
     pub fn first_fold(&self) -> Option<&Fold> {
         self.folds.first()
     }
+
+    /// The path's points with every located fold among them, in path order, so that
+    /// `is_fold` marks each fold: a fold found by stepping across it lies between two
+    /// corrected points and is inserted there, its arclength interpolated by its distance
+    /// (in u and lambda) to the two; an anticipated fold already is a point. Folds whose
+    /// augmented system did not converge (cubic estimates) are not inserted.
+    pub fn points_with_folds(&self) -> Vec<PathPoint> {
+        let dist = |u: &[f64], l: f64, q: &PathPoint| {
+            let du: f64 = u.iter().zip(&q.u).map(|(a, b)| (a - b) * (a - b)).sum();
+            (du + (l - q.lambda) * (l - q.lambda)).sqrt()
+        };
+        let mut out = Vec::with_capacity(self.points.len() + self.folds.len());
+        let mut folds = self.folds.iter().peekable();
+        for (i, q) in self.points.iter().enumerate() {
+            while let Some(f) = folds.next_if(|f| f.after <= i) {
+                let crossed = f.after == i && i > 0 && !q.is_fold && f.located;
+                if crossed {
+                    let prev = &self.points[i - 1];
+                    let (a, b) = (dist(&f.u, f.lambda, prev), dist(&f.u, f.lambda, q));
+                    let t = if a + b > 0.0 { a / (a + b) } else { 0.5 };
+                    out.push(PathPoint {
+                        s: prev.s + t * (q.s - prev.s),
+                        lambda: f.lambda,
+                        u: f.u.clone(),
+                        dlambda_ds: 0.0,
+                        negative_pivots: prev.negative_pivots,
+                        newton_iterations: f.iterations,
+                        is_fold: true,
+                    });
+                }
+            }
+            out.push(q.clone());
+        }
+        out
+    }
 }
 
 /// Scratch space and the factorisation, sized once per model.

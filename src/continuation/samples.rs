@@ -226,6 +226,34 @@ mod tests {
         assert!(path.folds.iter().all(|f| f.located));
     }
 
+    /// Every located fold is a point of `points_with_folds`, in path order: on the S-curve
+    /// x grows along the path, so an inserted fold must sit between its neighbours in x
+    /// and in arclength.
+    #[test]
+    fn points_with_folds_holds_every_fold_in_order() {
+        let g = |x: f64| x * x * x - 3.0 * x * x + 2.5 * x;
+        let p = Scalar::new(g, |x| 3.0 * x * x - 6.0 * x + 2.5, 2.5);
+        let mut inserted = 0;
+        for ds in [0.02, 0.1, 0.3, 0.45] {
+            let s = Settings {
+                ds_initial: ds,
+                ds_max: ds,
+                ..Settings::default()
+            };
+            let path = follow(&p, &s, &mut |_| {});
+            let pts = path.points_with_folds();
+            inserted += pts.len() - path.points.len();
+            let folds: Vec<f64> = pts.iter().filter(|q| q.is_fold).map(|q| q.lambda).collect();
+            let expected: Vec<f64> = path.folds.iter().map(|f| f.lambda).collect();
+            assert_eq!(folds, expected, "ds = {ds}");
+            for w in pts.windows(2) {
+                assert!(w[1].s > w[0].s, "ds = {ds}: arclength not increasing");
+                assert!(w[1].u[0] > w[0].u[0], "ds = {ds}: x not increasing");
+            }
+        }
+        assert!(inserted > 0, "no step crossed a fold: the insertion was not exercised");
+    }
+
     #[test]
     fn monotonic_path_has_no_fold() {
         let p = Scalar::new(|x| x + x * x * x, |x| 1.0 + 3.0 * x * x, 2.0);

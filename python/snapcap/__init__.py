@@ -1,0 +1,294 @@
+"""snapcap: when does a spherical cap snap through under a curvature stimulus?
+
+The same solves as the ``snapcap`` command line, from Python. Every function takes a
+case in one of three forms, and keyword overrides on top of it:
+
+- ``None``: the source paper's reference cap (R = 25 mm, h = 1 mm, theta = 0.8 rad,
+  nu = 0.5, fully active);
+- a path to a case file (TOML, the CLI's format);
+- a dict in the case file's structure: ``{"cap": {"h": 0.5}, "active": {"config": "edge"}}``.
+
+Keyword overrides are the CLI's short names (``h=0.5``, ``fraction=0.5``, ``nu=0.3``),
+whole sections as dicts (``active={"config": "edge", "fraction": 0.5}``) or dotted keys
+(``**{"edge.support": "clamped"}``), applied in order, as a sweep's axes are.
+
+Units: lengths in mm, angles in rad, moduli and pressures in MPa, curvatures in 1/mm,
+edge moments in N mm/mm, energies in N mm.
+
+Results are the dicts ``--json`` prints (``kappa_c`` in 1/mm, ``kappa_c_R``,
+``prefactor``, ``dbeta_out``, ...). Bad input raises :class:`CaseError` (a
+``ValueError`` naming the field); a failed solve raises :class:`SolveError`, whose
+``result`` holds what was computed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _snapcap
+from ._snapcap import CaseError, SolveError
+
+__all__ = [
+    "CaseError",
+    "SolveError",
+    "case",
+    "shell",
+    "solid",
+    "compare",
+    "sweep",
+    "optimize",
+    "to_dataframe",
+]
+
+CaseLike = Union[None, str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def _plain(v: Any) -> Any:
+    """numpy scalars and arrays as plain Python values for JSON."""
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, os.PathLike):
+        return os.fspath(v)
+    raise TypeError(f"{type(v).__name__} is not a case value")
+
+
+def _dumps(v: Any, what: str) -> str:
+    try:
+        return json.dumps(v, default=_plain)
+    except (TypeError, ValueError) as e:
+        err = CaseError(f"{what}: {e}")
+        err.field = what
+        raise err from None
+
+
+def _overrides(keys: Mapping[str, Any]) -> List[Tuple[str, str]]:
+    """(dotted or short key, JSON value) pairs; a dict value is a section to flatten."""
+    out: List[Tuple[str, str]] = []
+
+    def walk(prefix: str, value: Any) -> None:
+        if isinstance(value, Mapping):
+            for k, v in value.items():
+                walk(f"{prefix}.{k}", v)
+        else:
+            out.append((prefix, _dumps(value, prefix)))
+
+    for name, value in keys.items():
+        walk(name, value)
+    return out
+
+
+def _case_args(case: CaseLike, keys: Mapping[str, Any]) -> Dict[str, Any]:
+    """The native functions' case arguments."""
+    args: Dict[str, Any] = {"overrides": _overrides(keys)}
+    if case is None:
+        pass
+    elif isinstance(case, (str, os.PathLike)):
+        path = os.fspath(case)
+        if not os.path.exists(path):
+            err = CaseError(f"case file {path} does not exist")
+            err.field = None
+            raise err
+        args["case_file"] = path
+    elif isinstance(case, Mapping):
+        args["case_table"] = _dumps(dict(case), "case")
+    else:
+        err = CaseError(
+            f"case: {type(case).__name__} is not a case: give None, a file path or a dict"
+        )
+        err.field = "case"
+        raise err
+    return args
+
+
+def _arrays(columns: str) -> Dict[str, np.ndarray]:
+    """Path columns as numpy arrays (null -> nan in float columns)."""
+    out: Dict[str, np.ndarray] = {}
+    for name, values in json.loads(columns).items():
+        if values and isinstance(values[0], bool):
+            out[name] = np.asarray(values, dtype=bool)
+        elif name == "negative_pivots":
+            out[name] = np.asarray(values, dtype=np.int64)
+        else:
+            out[name] = np.asarray(values, dtype=float)
+    return out
+
+
+def _solve(model: str, case: CaseLike, path: bool, modes: Optional[int],
+           error_estimates: bool, vtk: Union[None, str, "os.PathLike[str]"],
+           keys: Mapping[str, Any]) -> Dict[str, Any]:
+    record, failed, columns = _snapcap.solve(
+        model,
+        path=path,
+        modes=modes,
+        error_estimates=error_estimates,
+        vtk=None if vtk is None else os.fspath(vtk),
+        **_case_args(case, keys),
+    )
+    result: Dict[str, Any] = json.loads(record)
+    if columns is not None:
+        result["path"] = _arrays(columns)
+    if failed is not None:
+        err = SolveError(failed)
+        err.result = result
+        raise err
+    return result
+
+
+def case(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
+    """The validated case as a dict, every key with its value (defaults filled in)."""
+    return json.loads(_snapcap.case(**_case_args(case, keys)))
+
+
+def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = None,
+          error_estimates: bool = True, vtk: Union[None, str, "os.PathLike[str]"] = None,
+          **keys: Any) -> Dict[str, Any]:
+    """The 1D Koiter shell's snap-through of a cap: the dict ``snapcap shell --json`` prints.
+
+    ``kappa_c`` (1/mm; None without a fold), ``kappa_c_R``, ``prefactor``
+    C = kappa_c R (1 + nu) sqrt(h/R) / theta, ``depth`` theta/sqrt(h/R), ``dbeta_out``,
+    ``dbeta_in`` (rad), ``apex_deflection`` (mm), ``kappa_c_full``, ``kappa_c_error``,
+    ``bifurcation`` ({value, n, before_fold} or None), ...
+
+    path: also return the followed path as numpy arrays under ``"path"``: ``s``
+        (arclength), ``parameter`` (the path parameter), ``kappa`` (1/mm; nan on a load
+        path), ``dbeta_out``, ``dbeta_in`` (rad), ``apex_deflection`` (mm),
+        ``negative_pivots``, ``stable``, ``fold`` (bool), ``membrane_energy``,
+        ``bending_energy`` (N mm), ``lambda_n2``.. (lowest eigenvalue of each harmonic).
+    modes: the symmetry check's highest harmonic (default 16; 0: off).
+    error_estimates: estimate kappa_c's discretisation error (two refined runs).
+    vtk: a directory to write the ParaView files into (as ``--vtk``).
+    """
+    return _solve("shell", case, path, modes, error_estimates, vtk, keys)
+
+
+def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = True,
+          vtk: Union[None, str, "os.PathLike[str]"] = None, **keys: Any) -> Dict[str, Any]:
+    """The 2D axisymmetric finite-strain solid's snap-through: ``snapcap solid --json``.
+
+    As :func:`shell`, plus ``stimulus``, ``eps_c`` (a bilayer's mismatch at the fold) and
+    ``pressure_dofs``; ``path=True`` gives the common path columns (no energies or
+    harmonics).
+    """
+    return _solve("solid", case, path, None, error_estimates, vtk, keys)
+
+
+def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
+    """Both models on one cap: ``snapcap compare --json`` (``shell``, ``solid``, the
+    ratio kappa_c(solid)/kappa_c(shell) with its uncertainty, the thin-shell bound)."""
+    record, failed = _snapcap.compare(**_case_args(case, keys))
+    result: Dict[str, Any] = json.loads(record)
+    if failed is not None:
+        err = SolveError(failed)
+        err.result = result
+        raise err
+    return result
+
+
+def sweep(sweep: Union[str, "os.PathLike[str]", Mapping[str, Any]], jobs: Optional[int] = None,
+          out: Union[None, str, "os.PathLike[str]"] = None,
+          resume: bool = False) -> List[Dict[str, Any]]:
+    """Runs a sweep (a sweep file's path, or a dict of its structure with a ``"sweep"``
+    table) in parallel on ``jobs`` threads (default: all cores) and returns its records,
+    one dict per case in grid order (``case_id``, ``case``, ``shell``/``solid`` results,
+    ``ratio_solid_shell``, ...).
+
+    out: the JSON-lines results file, appended one line per finished case (kept; without
+        it a temporary file is used and removed).
+    resume: skip the cases ``out`` already holds (needs ``out``).
+
+    Progress is shown on a terminal. A failed case is a record with its error, not an
+    exception.
+    """
+    if isinstance(sweep, (str, os.PathLike)):
+        path = os.fspath(sweep)
+        if not os.path.exists(path):
+            err = CaseError(f"sweep file {path} does not exist")
+            err.field = None
+            raise err
+        spec: Dict[str, Any] = {"sweep_file": path}
+    elif isinstance(sweep, Mapping):
+        spec = {"sweep_table": _dumps(dict(sweep), "sweep")}
+    else:
+        err = CaseError(f"sweep: {type(sweep).__name__} is not a sweep: give a path or a dict")
+        err.field = "sweep"
+        raise err
+    if resume and out is None:
+        err = CaseError("resume: needs out=, the results file the earlier run wrote")
+        err.field = "resume"
+        raise err
+    if out is not None:
+        _, lines = _snapcap.sweep(os.fspath(out), resume=resume, jobs=jobs, **spec)
+        return [json.loads(line) for line in lines]
+    with tempfile.TemporaryDirectory(prefix="snapcap-sweep-") as d:
+        _, lines = _snapcap.sweep(os.path.join(d, "results.jsonl"), jobs=jobs, **spec)
+        return [json.loads(line) for line in lines]
+
+
+def optimize(case: CaseLike = None, *, model: str = "shell", tolerance: float = 0.0,
+             precision: float = 1e-3, min_fraction: float = 0.2,
+             **keys: Any) -> Dict[str, Any]:
+    """The active edge's optimum (``snapcap optimize --json``): ``fraction_best`` and
+    ``theta_a_star`` (rad) minimising kappa_c, ``ratio_min`` = kappa_c/kappa_c^full there,
+    and ``fraction_smallest``, the bracket of the smallest theta_a/theta whose kappa_c
+    stays within ``tolerance`` of kappa_c^full; brackets ``precision`` wide in
+    theta_a/theta, searched from ``min_fraction``."""
+    return json.loads(
+        _snapcap.optimize(
+            model=model,
+            tolerance=tolerance,
+            precision=precision,
+            min_fraction=min_fraction,
+            **_case_args(case, keys),
+        )
+    )
+
+
+def _flatten(prefix: str, value: Any, row: Dict[str, Any]) -> None:
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _flatten(f"{prefix}.{k}" if prefix else k, v, row)
+    else:
+        row[prefix] = value
+
+
+def to_dataframe(records: Iterable[Mapping[str, Any]]):
+    """Sweep records as a pandas DataFrame: one row per case and model, with
+    ``case_id``, ``index``, ``model``, the case's keys dotted (``cap.h``,
+    ``active.fraction``, ...), the result's scalar fields (``kappa_c``, ``kappa_c_R``,
+    ``prefactor``, ...; nested ones dotted: ``bifurcation.n``) and ``error`` (None unless
+    the model failed). Lists (``folds``, a kept ``path``) are left out.
+
+    Needs pandas (``pip install pandas``)."""
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("to_dataframe needs pandas: pip install pandas") from e
+    rows = []
+    for r in records:
+        for model in r.get("models", []):
+            part = r.get(model)
+            if part is None:
+                continue
+            row: Dict[str, Any] = {
+                "case_id": r.get("case_id"),
+                "index": r.get("index"),
+                "model": model,
+            }
+            _flatten("", r.get("case", {}), row)
+            row["error"] = part.get("error")
+            for k, v in part.items():
+                if k == "error" or isinstance(v, list):
+                    continue
+                if isinstance(v, Mapping):
+                    _flatten(k, v, row)
+                else:
+                    row[k] = v
+            rows.append(row)
+    return pd.DataFrame(rows)

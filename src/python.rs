@@ -1,0 +1,436 @@
+//! The Python module `snapcap._snapcap` (feature `python`, built by maturin through
+//! `pip install .`; the package `python/snapcap` wraps it with the documented API).
+//!
+//! Every function takes a case as a file path or as a JSON object in the case file's
+//! structure, plus dotted-key overrides whose values are JSON texts (the path a sweep's
+//! axes and the CLI's flags take), and returns the harness's records as JSON text: the
+//! same objects `--json` prints. Bad input raises `CaseError` (a `ValueError`, with the
+//! offending `field` when the message names one); a solve that fails is returned with its
+//! reason so that the wrapper can raise `SolveError` carrying what was computed. The GIL
+//! is released during every solve.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::case::Case;
+use crate::exit::Failure;
+use crate::harness::{self, Model, RunOptions, Solved};
+use crate::model::CapModel;
+use crate::run::CapRun;
+use crate::shell::ShellProblem;
+use crate::solid::SolidProblem;
+
+create_exception!(
+    snapcap,
+    CaseError,
+    PyValueError,
+    "Bad input: a case, key, value, mesh or sweep that cannot be used. `field` names the \
+     offending case key when the message starts with one (else None)."
+);
+create_exception!(
+    snapcap,
+    SolveError,
+    PyRuntimeError,
+    "A solve that failed (no convergence at the start, ...). `result` holds the record of \
+     what was computed (the same dict a successful call returns), when there is one."
+);
+
+/// The dotted field a message starts with ("cap.h: -1 is out of range" -> "cap.h").
+fn field_of(message: &str) -> Option<&str> {
+    let (head, _) = message.split_once(": ")?;
+    let is_key = !head.is_empty()
+        && head
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.' || c == '-');
+    is_key.then_some(head)
+}
+
+fn case_error(py: Python<'_>, message: &str) -> PyErr {
+    let err = CaseError::new_err(message.to_string());
+    // An attribute that cannot be set only costs the convenience.
+    let _ = err.value(py).setattr("field", field_of(message));
+    err
+}
+
+fn to_py(py: Python<'_>, f: Failure) -> PyErr {
+    match f {
+        Failure::BadInput(m) => case_error(py, &m),
+        Failure::Solve(m) => SolveError::new_err(m),
+    }
+}
+
+/// A JSON value as a TOML value (JSON null has no TOML form).
+fn toml_of(json: serde_json::Value, what: &str) -> Result<toml::Value, Failure> {
+    if json.is_null() {
+        return Err(Failure::BadInput(format!(
+            "{what}: None is not a value (leave the key out for its default)"
+        )));
+    }
+    toml::Value::try_from(json).map_err(|e| Failure::BadInput(format!("{what}: {e}")))
+}
+
+fn parse_json(text: &str, what: &str) -> Result<serde_json::Value, Failure> {
+    serde_json::from_str(text).map_err(|e| Failure::BadInput(format!("{what}: {e}")))
+}
+
+/// Dotted overrides from (key, JSON text) pairs; a key without a dot is a short name
+/// ([`crate::case::SHORT_KEYS`]: `h` for `cap.h`).
+fn overrides(pairs: &[(String, String)]) -> Result<Vec<(String, toml::Value)>, Failure> {
+    pairs
+        .iter()
+        .map(|(k, v)| {
+            let key = if k.contains('.') {
+                k.clone()
+            } else {
+                crate::case::short_key(k)
+                    .ok_or_else(|| {
+                        Failure::BadInput(format!(
+                            "{k}: not a case key: use a dotted key (cap.h, or a section as a \
+                             dict: active={{\"config\": \"edge\"}}) or a short name: {}",
+                            crate::case::SHORT_KEYS
+                                .iter()
+                                .map(|(s, _)| *s)
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ))
+                    })?
+                    .to_string()
+            };
+            let value = toml_of(parse_json(v, &key)?, &key)?;
+            Ok((key, value))
+        })
+        .collect()
+}
+
+/// The case: a file, or a table given as JSON, or the reference cap; then the overrides.
+fn load_case(
+    file: Option<&str>,
+    table: Option<&str>,
+    pairs: &[(String, String)],
+) -> Result<Case, Failure> {
+    let o = overrides(pairs)?;
+    match (file, table) {
+        (Some(_), Some(_)) => Err(Failure::BadInput(
+            "case: give a case file or a dict, not both".into(),
+        )),
+        (None, Some(t)) => {
+            let toml::Value::Table(mut t) = toml_of(parse_json(t, "case")?, "case")? else {
+                return Err(Failure::BadInput(
+                    "case: a dict of sections ({\"cap\": {\"h\": 0.5}}) is needed".into(),
+                ));
+            };
+            for (k, v) in o {
+                crate::case::set_dotted(&mut t, &k, v)?;
+            }
+            Ok(Case::from_table(t, "the case dict")?)
+        }
+        (file, None) => Ok(Case::load(file, &o)?),
+    }
+}
+
+/// One model's solve: (record JSON, failure reason, path columns JSON).
+type Reply = (String, Option<String>, Option<String>);
+
+fn reply<M: CapModel>(
+    solved: &Solved<M>,
+    columns: impl FnOnce(&CapRun<M>) -> serde_json::Value,
+    path: bool,
+) -> Reply {
+    (
+        serde_json::to_string(&solved.result).expect("serialisable"),
+        solved.failed(),
+        path.then(|| columns(&solved.run).to_string()),
+    )
+}
+
+/// The columns every model's path has: `s` (arclength, 1), `parameter` (the path
+/// parameter), `kappa` (1/mm, null on a load path), `dbeta_out`, `dbeta_in` (rad, null
+/// without an interface), `apex_deflection` (mm), `negative_pivots`, `stable`, `fold`.
+fn common_columns<M: CapModel>(run: &CapRun<M>) -> serde_json::Map<String, serde_json::Value> {
+    use serde_json::json;
+    let pts = &run.path.points_with_folds();
+    let obs: Vec<_> = pts.iter().map(|q| run.model.observe(&q.u)).collect();
+    let kpp = run.model.kappa_per_parameter();
+    let start_pivots = pts.first().map_or(0, |q| q.negative_pivots);
+    let mut m = serde_json::Map::new();
+    m.insert("s".into(), json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()));
+    m.insert(
+        "parameter".into(),
+        json!(pts.iter().map(|q| q.lambda).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "kappa".into(),
+        json!(
+            pts.iter()
+                .map(|q| kpp.map(|k| k * q.lambda))
+                .collect::<Vec<_>>()
+        ),
+    );
+    m.insert(
+        "dbeta_out".into(),
+        json!(obs.iter().map(|o| o.dbeta_out).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "dbeta_in".into(),
+        json!(obs.iter().map(|o| o.dbeta_in).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "apex_deflection".into(),
+        json!(obs.iter().map(|o| o.apex_deflection).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "negative_pivots".into(),
+        json!(pts.iter().map(|q| q.negative_pivots).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "stable".into(),
+        json!(
+            pts.iter()
+                .map(|q| q.negative_pivots <= start_pivots)
+                .collect::<Vec<_>>()
+        ),
+    );
+    m.insert(
+        "fold".into(),
+        json!(pts.iter().map(|q| q.is_fold).collect::<Vec<_>>()),
+    );
+    m
+}
+
+/// The shell's path: the common columns, the energies (N mm) and `lambda_n2..` (the
+/// lowest eigenvalue of each harmonic K_n, as in the path CSV).
+fn shell_columns(run: &CapRun<ShellProblem>, modes: usize) -> serde_json::Value {
+    use serde_json::json;
+    let mut m = common_columns(run);
+    let rows = crate::shell::path_table(run, modes);
+    m.insert(
+        "membrane_energy".into(),
+        json!(rows.iter().map(|r| r.membrane_energy).collect::<Vec<_>>()),
+    );
+    m.insert(
+        "bending_energy".into(),
+        json!(rows.iter().map(|r| r.bending_energy).collect::<Vec<_>>()),
+    );
+    let harmonics = rows.first().map_or(0, |r| r.lowest_eigenvalues.len());
+    for k in 0..harmonics {
+        m.insert(
+            format!("lambda_n{}", k + 2),
+            json!(
+                rows.iter()
+                    .map(|r| r.lowest_eigenvalues[k])
+                    .collect::<Vec<_>>()
+            ),
+        );
+    }
+    serde_json::Value::Object(m)
+}
+
+#[pymodule(name = "_snapcap")]
+mod snapcap_python {
+    use super::*;
+
+    #[pymodule_export]
+    use super::{CaseError, SolveError};
+
+    /// The validated case as JSON (every key, defaults filled in).
+    #[pyfunction]
+    #[pyo3(signature = (case_file=None, case_table=None, overrides=Vec::new()))]
+    fn case(
+        py: Python<'_>,
+        case_file: Option<String>,
+        case_table: Option<String>,
+        overrides: Vec<(String, String)>,
+    ) -> PyResult<String> {
+        let c = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)
+            .map_err(|f| to_py(py, f))?;
+        Ok(serde_json::to_string(&c).expect("serialisable"))
+    }
+
+    /// One model ("shell" or "solid") on one case: (record JSON, failure reason or None,
+    /// path columns JSON when `path`). `modes` is the shell's symmetry check (None: the
+    /// default); `vtk` a directory for the model's ParaView files.
+    #[pyfunction]
+    #[pyo3(signature = (model, case_file=None, case_table=None, overrides=Vec::new(),
+                        path=false, modes=None, error_estimates=true, vtk=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        py: Python<'_>,
+        model: &str,
+        case_file: Option<String>,
+        case_table: Option<String>,
+        overrides: Vec<(String, String)>,
+        path: bool,
+        modes: Option<usize>,
+        error_estimates: bool,
+        vtk: Option<String>,
+    ) -> PyResult<Reply> {
+        let run = || -> Result<Reply, Failure> {
+            let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
+            let options = RunOptions {
+                modes: modes.unwrap_or(crate::stability::DEFAULT_MODES),
+                error_estimates,
+                ..RunOptions::single()
+            };
+            let dir = vtk.as_deref().map(std::path::Path::new);
+            match model {
+                "shell" => {
+                    let s = harness::solve::<ShellProblem>(&case, &options, &mut |_| {})?;
+                    if let Some(d) = dir {
+                        crate::output::shell_vtk::write_shell_vtk(&s.run, d)
+                            .map_err(|e| Failure::write(d, e))?;
+                    }
+                    Ok(reply(&s, |r| shell_columns(r, options.modes), path))
+                }
+                "solid" => {
+                    let s = harness::solve::<SolidProblem>(&case, &options, &mut |_| {})?;
+                    if let Some(d) = dir {
+                        crate::output::solid_vtk::write_vtk(&s.run, d)
+                            .map_err(|e| Failure::write(d, e))?;
+                    }
+                    Ok(reply(
+                        &s,
+                        |r| serde_json::Value::Object(common_columns(r)),
+                        path,
+                    ))
+                }
+                other => Err(Failure::BadInput(format!(
+                    "model: \"{other}\" is not a model: use \"shell\" or \"solid\""
+                ))),
+            }
+        };
+        py.detach(run).map_err(|f| to_py(py, f))
+    }
+
+    /// Both models on one case and their ratios: (record JSON, failure reason or None).
+    #[pyfunction]
+    #[pyo3(signature = (case_file=None, case_table=None, overrides=Vec::new()))]
+    fn compare(
+        py: Python<'_>,
+        case_file: Option<String>,
+        case_table: Option<String>,
+        overrides: Vec<(String, String)>,
+    ) -> PyResult<(String, Option<String>)> {
+        let run = || -> Result<(String, Option<String>), Failure> {
+            let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
+            let r = harness::compare(&case, RunOptions::single());
+            let failed = [&r.shell, &r.solid]
+                .iter()
+                .find_map(|o| o.error())
+                .map(str::to_string);
+            Ok((serde_json::to_string(&r).expect("serialisable"), failed))
+        };
+        py.detach(run).map_err(|f| to_py(py, f))
+    }
+
+    /// A sweep (a file, or a sweep table as JSON) run into `out`: (summary JSON, the
+    /// sweep's records in `out` as JSON lines).
+    #[pyfunction]
+    #[pyo3(signature = (out, sweep_file=None, sweep_table=None, resume=false, jobs=None))]
+    fn sweep(
+        py: Python<'_>,
+        out: String,
+        sweep_file: Option<String>,
+        sweep_table: Option<String>,
+        resume: bool,
+        jobs: Option<usize>,
+    ) -> PyResult<(String, Vec<String>)> {
+        use crate::sweep::{SweepError, SweepSpec, read_results, run_sweep};
+        use std::io::IsTerminal;
+        let run = || -> Result<(String, Vec<String>), Failure> {
+            let spec = match (&sweep_file, &sweep_table) {
+                (Some(f), None) => SweepSpec::from_file(std::path::Path::new(f)),
+                (None, Some(t)) => {
+                    let text = match toml_of(parse_json(t, "sweep")?, "sweep")? {
+                        toml::Value::Table(t) => toml::to_string(&t)
+                            .map_err(|e| Failure::BadInput(format!("sweep: {e}")))?,
+                        _ => {
+                            return Err(Failure::BadInput(
+                                "sweep: a dict with a \"sweep\" table is needed".into(),
+                            ));
+                        }
+                    };
+                    SweepSpec::from_toml(&text, "the sweep dict")
+                }
+                _ => {
+                    return Err(Failure::BadInput(
+                        "sweep: give one sweep file or one dict".into(),
+                    ));
+                }
+            }
+            .map_err(Failure::bad)?;
+            let out = std::path::Path::new(&out);
+            let summary = run_sweep(
+                &spec,
+                out,
+                resume,
+                None,
+                jobs,
+                std::io::stderr().is_terminal(),
+            )
+            .map_err(|e| match e {
+                SweepError::Io { .. } => Failure::solve(e),
+                _ => Failure::bad(e),
+            })?;
+            let ids: std::collections::BTreeSet<String> = spec
+                .cases()
+                .map_err(Failure::bad)?
+                .iter()
+                .map(|c| c.id.clone())
+                .collect();
+            let mut records = read_results(out).map_err(Failure::bad)?.records;
+            records.retain(|r| ids.contains(&r.case_id));
+            records.sort_by_key(|r| r.index);
+            let records = records
+                .iter()
+                .map(|r| serde_json::to_string(r).expect("serialisable"))
+                .collect();
+            let summary = serde_json::json!({
+                "total": summary.total,
+                "skipped": summary.skipped,
+                "ran": summary.ran,
+                "failed": summary.failed,
+            });
+            Ok((summary.to_string(), records))
+        };
+        py.detach(run).map_err(|f| to_py(py, f))
+    }
+
+    /// `snapcap optimize` on one case: the optimum's JSON.
+    #[pyfunction]
+    #[pyo3(signature = (case_file=None, case_table=None, overrides=Vec::new(),
+                        model="shell", tolerance=0.0, precision=1e-3, min_fraction=0.2))]
+    #[allow(clippy::too_many_arguments)]
+    fn optimize(
+        py: Python<'_>,
+        case_file: Option<String>,
+        case_table: Option<String>,
+        overrides: Vec<(String, String)>,
+        model: &str,
+        tolerance: f64,
+        precision: f64,
+        min_fraction: f64,
+    ) -> PyResult<String> {
+        let run = || -> Result<String, Failure> {
+            let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
+            let model = match model {
+                "shell" => Model::Shell,
+                "solid" => Model::Solid,
+                other => {
+                    return Err(Failure::BadInput(format!(
+                        "model: \"{other}\" is not a model: use \"shell\" or \"solid\""
+                    )));
+                }
+            };
+            let settings = crate::optimize::OptimizeSettings {
+                model,
+                tolerance,
+                precision,
+                min_fraction,
+            };
+            let opt = crate::optimize::optimize_case(&case, &settings, &|_| {})?;
+            Ok(serde_json::to_string(&opt).expect("serialisable"))
+        };
+        py.detach(run).map_err(|f| to_py(py, f))
+    }
+}

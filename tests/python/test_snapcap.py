@@ -1,0 +1,263 @@
+"""The Python package against the command line it wraps, and its own contract: the case
+forms, the exceptions, the path arrays, the GIL, sweeps with resume and the DataFrame.
+
+The CLI binary is `$SNAPCAP_BIN` or target/release/snapcap (scripts/test.sh builds it
+before these tests run). Records are compared key by key with the CLI's `--json`, except
+`seconds`, which is a timing.
+"""
+
+import json
+import math
+import os
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import snapcap
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(os.environ.get("SNAPCAP_BIN", ROOT / "target" / "release" / "snapcap"))
+
+
+def cli(*args):
+    """The CLI's --json record for these arguments."""
+    assert BIN.exists(), f"{BIN} is missing: build it with cargo build --release"
+    out = subprocess.run(
+        [str(BIN), *args, "--json"], capture_output=True, text=True, check=True
+    )
+    return json.loads(out.stdout)
+
+
+def same_record(a, b):
+    """Equal except for timings (`seconds`, at any depth)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        assert set(a) == set(b), set(a) ^ set(b)
+        for k in a:
+            if k != "seconds":
+                same_record(a[k], b[k])
+    else:
+        assert a == b
+
+
+def test_reference_cap_is_the_cli_s():
+    r = snapcap.shell()
+    same_record(r, cli("shell"))
+    assert r["model"] == "shell" and r["fold"] is True
+    # The record's derived figures follow from kappa_c and the cap (MODEL.md): an
+    # independent recomputation, not a copy.
+    R, h, theta, nu = 25.0, 1.0, 0.8, 0.5
+    assert r["kappa_c_R"] == pytest.approx(r["kappa_c"] * R, rel=1e-14)
+    assert r["prefactor"] == pytest.approx(
+        r["kappa_c"] * R * (1 + nu) * math.sqrt(h / R) / theta, rel=1e-14
+    )
+    assert r["depth"] == pytest.approx(theta / math.sqrt(h / R), rel=1e-14)
+
+
+def test_keyword_overrides_are_the_cli_flags():
+    r = snapcap.shell(h=0.5, active={"config": "edge", "fraction": 0.5}, modes=0)
+    same_record(
+        r, cli("shell", "--h", "0.5", "--config", "edge", "--fraction", "0.5", "--modes", "0")
+    )
+    assert r["config"] == "edge"
+    # Dotted keys reach every key, like --set.
+    r = snapcap.shell(**{"edge.support": "hinged", "shell.elements": 40}, modes=0)
+    same_record(
+        r,
+        cli("shell", "--set", "edge.support=hinged", "--elements", "40", "--modes", "0"),
+    )
+    assert r["elements"] == 40
+
+
+def test_case_file_dict_and_reference_agree(tmp_path):
+    text = '[cap]\nh = 0.5\n\n[active]\nconfig = "bulk"\nfraction = 0.8\n'
+    f = tmp_path / "case.toml"
+    f.write_text(text)
+    from_file = snapcap.shell(f, modes=0, error_estimates=False)
+    from_dict = snapcap.shell(
+        {"cap": {"h": 0.5}, "active": {"config": "bulk", "fraction": 0.8}},
+        modes=0,
+        error_estimates=False,
+    )
+    from_keys = snapcap.shell(h=0.5, config="bulk", fraction=0.8, modes=0,
+                              error_estimates=False)
+    for r in (from_dict, from_keys):
+        same_record(r, from_file)
+    # Overrides complete a file, as flags do; case() shows every key.
+    c = snapcap.case(f, nu=0.3)
+    assert c["cap"]["h"] == 0.5 and c["material"]["nu"] == 0.3
+    assert c["active"]["config"] == "bulk"
+
+
+def test_path_arrays():
+    r = snapcap.shell(path=True)
+    p = r["path"]
+    n = len(p["s"])
+    for name in ("s", "parameter", "kappa", "dbeta_out", "apex_deflection", "stable",
+                 "fold", "negative_pivots", "membrane_energy", "bending_energy",
+                 "lambda_n2", "lambda_n16"):
+        assert isinstance(p[name], np.ndarray) and len(p[name]) == n, name
+    assert p["stable"].dtype == bool and p["fold"].dtype == bool
+    assert np.all(np.diff(p["s"]) > 0), "arclength increases along the path"
+    # Every fold of the record is a point of the path (the corrected points plus the
+    # located folds), and the first is kappa_c with the record's dbeta_out.
+    assert n >= r["path_points"]
+    assert np.allclose(p["kappa"][p["fold"]], r["folds"], rtol=1e-14)
+    i = np.flatnonzero(p["fold"])[0]
+    assert p["kappa"][i] == pytest.approx(r["kappa_c"], rel=1e-14)
+    assert p["dbeta_out"][i] == pytest.approx(r["dbeta_out"], rel=1e-12)
+    # Stable before the fold, unstable just after it (the inertia along the path).
+    assert p["stable"][:i].all() and not p["stable"][i + 1]
+    # kappa rises to kappa_c and no stable point before the fold exceeds it.
+    assert p["kappa"][:i].max() <= r["kappa_c"]
+    # The solid's path has the common columns, and its first fold too.
+    s = snapcap.solid(path=True, n_merid=12, n_thick=1, error_estimates=False)
+    q = s["path"]
+    assert len(q["s"]) >= s["path_points"] and np.all(np.diff(q["s"]) > 0)
+    j = np.flatnonzero(q["fold"])[0]
+    assert q["kappa"][j] == pytest.approx(s["kappa_c"], rel=1e-14)
+    assert q["stable"][:j].all() and not q["stable"][j + 1]
+
+
+def test_solid_and_compare_are_the_cli_s():
+    keys = ("--n_merid", "12", "--n_thick", "1")
+    same_record(snapcap.solid(n_merid=12, n_thick=1), cli("solid", *keys))
+    c = snapcap.compare(n_merid=12, n_thick=1)
+    same_record(c, cli("compare", *keys))
+    assert c["ratio_solid_shell"] == pytest.approx(
+        c["solid"]["kappa_c"] / c["shell"]["kappa_c"], rel=1e-15
+    )
+
+
+@pytest.mark.parametrize(
+    "keys, field",
+    [
+        ({"h": -1.0}, "cap.h"),
+        ({"theta_a": 2.0}, "active.theta_a"),
+        ({"config": "rim"}, "active.config"),
+        ({"cap": {"thickness": 1.0}}, "cap.thickness"),
+        ({"nu": "half"}, "material.nu"),
+        ({"h": None}, "cap.h"),
+    ],
+)
+def test_bad_input_raises_case_error_naming_the_field(keys, field):
+    with pytest.raises(snapcap.CaseError) as e:
+        snapcap.shell(**keys)
+    assert isinstance(e.value, ValueError)
+    assert field in str(e.value)
+
+
+def test_case_error_field_attribute_and_other_bad_input(tmp_path):
+    with pytest.raises(snapcap.CaseError) as e:
+        snapcap.shell(h=-1.0)
+    assert e.value.field == "cap.h"
+    with pytest.raises(snapcap.CaseError, match="not a case key"):
+        snapcap.shell(thickness=1.0)
+    with pytest.raises(snapcap.CaseError, match="does not exist"):
+        snapcap.shell(tmp_path / "missing.toml")
+    with pytest.raises(snapcap.CaseError, match="not a case"):
+        snapcap.shell(42)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[cap]\nh = \n")
+    with pytest.raises(snapcap.CaseError, match="bad.toml"):
+        snapcap.shell(bad)
+    with pytest.raises(snapcap.CaseError, match="--precision"):
+        snapcap.optimize(precision=1e-300)
+    with pytest.raises(snapcap.CaseError, match="model"):
+        snapcap.optimize(model="beam")
+
+
+def test_failed_solve_raises_solve_error_with_what_was_computed():
+    # A thin soft outer layer: the path runs to eps ~ 0.95 without a fold and Newton
+    # fails there (docs/VALIDATION.md, the bilayer findings).
+    with pytest.raises(snapcap.SolveError) as e:
+        snapcap.solid(stimulus="bilayer", n_merid=12, n_thick=2, path=True,
+                      **{"stimulus.outer_fraction": 0.3})
+    assert isinstance(e.value, RuntimeError)
+    assert "Newton" in str(e.value)
+    r = e.value.result
+    assert r["fold"] is False and r["path_points"] > 10
+    assert len(r["path"]["s"]) == r["path_points"]  # no fold: nothing inserted
+    assert r["path"]["parameter"][-1] > 0.5
+
+
+def test_the_gil_is_released_during_a_solve():
+    counts = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            counts[0] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.05)
+    before = counts[0]
+    start = time.perf_counter()
+    snapcap.solid(n_merid=24, n_thick=2, error_estimates=False)
+    elapsed = time.perf_counter() - start
+    during = counts[0] - before
+    done.set()
+    t.join()
+    # With the GIL held, the counting thread could not run at all during the solve.
+    rate = before / 0.05
+    assert during > 0.1 * rate * elapsed, (during, rate, elapsed)
+
+
+def _sweep_dict():
+    return {
+        "cap": {"R": 25.0, "h": 1.0, "theta": 0.8},
+        "active": {"config": "edge"},
+        "sweep": {"active.fraction": [0.4, 0.6, 0.8, 1.0], "modes": 0},
+    }
+
+
+def test_sweep_records_and_dataframe():
+    records = snapcap.sweep(_sweep_dict(), jobs=2)
+    assert [r["index"] for r in records] == [0, 1, 2, 3]
+    for r in records:
+        single = snapcap.shell(r["case"], modes=0, error_estimates=False)
+        assert r["shell"]["kappa_c"] == single["kappa_c"]
+    df = snapcap.to_dataframe(records)
+    assert len(df) == 4
+    assert list(df["active.fraction"]) == [0.4, 0.6, 0.8, 1.0]
+    assert (df["model"] == "shell").all() and df["error"].isna().all()
+    assert np.allclose(df["kappa_c_R"], df["kappa_c"] * 25.0, rtol=1e-14)
+    # A fully active twin's kappa_c^full is the last case's kappa_c.
+    assert np.allclose(df["kappa_c_full"], df["kappa_c"].iloc[-1], rtol=1e-12)
+
+
+def test_sweep_from_file_with_resume(tmp_path):
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        '[active]\nconfig = "edge"\n\n[sweep]\n"active.fraction" = [0.5, 0.7, 0.9]\n'
+        '"cap.h" = [0.5, 1.0]\nmodes = 0\n'
+    )
+    out = tmp_path / "results.jsonl"
+    first = snapcap.sweep(spec, out=out)
+    assert len(first) == 6 and len(out.read_text().splitlines()) == 6
+    # A crash after two cases: keep two lines, resume, and the two are not run again.
+    kept = out.read_text().splitlines()[:2]
+    out.write_text("\n".join(kept) + "\n")
+    again = snapcap.sweep(spec, out=out, resume=True)
+    lines = out.read_text().splitlines()
+    assert len(lines) == 6 and lines[:2] == kept
+    assert sorted(r["case_id"] for r in again) == sorted(r["case_id"] for r in first)
+    by_id = {r["case_id"]: r for r in first}
+    for r in again:
+        assert r["shell"]["kappa_c"] == by_id[r["case_id"]]["shell"]["kappa_c"]
+    with pytest.raises(snapcap.CaseError, match="resume"):
+        snapcap.sweep(spec, resume=True)
+    with pytest.raises(snapcap.CaseError):
+        snapcap.sweep({"sweep": {"cap.h": [1.0, 1.0]}})
+
+
+def test_optimize_is_the_cli_s():
+    o = snapcap.optimize(precision=0.01)
+    same_record(o, cli("optimize", "--precision", "0.01"))
+    lo, hi = o["fraction_star"]
+    assert lo <= o["fraction_best"] <= hi and hi - lo <= 0.01 + 1e-12
+    assert o["ratio_min"] <= 1.0
