@@ -1,13 +1,28 @@
 #!/usr/bin/env bash
-# All of snapcap's tests, as a new user runs them: installs gmsh (Debian's package) when
-# it is missing, since the solid's gmsh tests run the binary, then runs the workspace's
-# tests in release (the numerical tests are slow in debug).
+# All of snapcap's tests, as a new user runs them:
+#  1. installs what the tests run when it is missing, from Debian's packages: gmsh (the
+#     solid's gmsh tests run the binary) and ParaView with Xvfb (the rendering test draws
+#     the revolved cap with pvbatch and reads every .pvd series back with ParaView);
+#  2. the workspace's Rust tests, in release (the numerical tests are slow in debug);
+#  3. the Python package: `pip install .` into a fresh virtual environment, then pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v gmsh >/dev/null 2>&1; then
-  echo "gmsh not found: installing Debian's gmsh (apt-get)" >&2
+missing=()
+command -v gmsh >/dev/null 2>&1 || missing+=(gmsh)
+command -v pvbatch >/dev/null 2>&1 || missing+=(paraview python3-paraview)
+command -v xvfb-run >/dev/null 2>&1 || missing+=(xvfb xauth)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing Debian's ${missing[*]} (apt-get)" >&2
   if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq gmsh >/dev/null
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
 fi
 cargo test --release --workspace
+
+# A fresh environment each run, so that a green run proves `pip install .` from a clone.
+venv=target/python-venv
+rm -rf "$venv"
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --disable-pip-version-check ".[test]"
+SNAPCAP_BIN="$PWD/target/release/snapcap" "$venv/bin/python" -m pytest -q tests/python

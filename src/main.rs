@@ -113,6 +113,20 @@ enum Command {
         #[arg(long, default_value = "results")]
         out: PathBuf,
     },
+    /// ParaView pictures (PNG) of a directory written by --vtk or the demo: the revolved
+    /// cap at its reference state and at the fold (needs pvbatch, and xvfb-run without a
+    /// display).
+    Render {
+        /// The VTK directory.
+        vtk: PathBuf,
+        /// Where the PNG files go (default: the VTK directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the script's report (pictures, each state's kappa as ParaView reads it,
+        /// every .pvd series' time steps) as JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// `--shard i/n` with 1 <= i <= n.
@@ -393,8 +407,13 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
     {
         let local = snapcap::stability::bifurcation_mode(&run.model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
-        let kappa = run.model.loads_at(b.value).0;
-        output::shell_vtk::write_mode(file, &run.model.model, &b.state, kappa, b.n, &local)
+        // The bifurcation lies between path points: no arclength of its own.
+        let tag = output::shell_vtk::StateTag {
+            kappa: run.model.loads_at(b.value).0,
+            parameter: b.value,
+            arclength: f64::NAN,
+        };
+        output::shell_vtk::write_mode(file, &run.model.model, &b.state, tag, b.n, &local)
             .map_err(|e| Failure::write(file, e))?;
     }
     if let Some(p) = &args.path {
@@ -671,11 +690,57 @@ fn demo(out: &Path) -> Result<(), Failure> {
     output::csv::write_path(&snapcap::shell::path_table(&ref_shell.run, 0), &csv)
         .map_err(|e| Failure::write(&csv, e))?;
     output::solid_vtk::write_vtk(&ref_solid.run, &vtk).map_err(|e| Failure::write(&vtk, e))?;
+    let solved = t0.elapsed().as_secs_f64();
+    let pictures = match output::render::render(&vtk, &figures) {
+        Ok(r) => format!(
+            "; ParaView pictures of the snap: {}",
+            r.pictures
+                .iter()
+                .filter_map(|p| p["file"].as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Err(output::render::RenderError::NotInstalled(what)) => {
+            eprintln!(
+                "ParaView pictures not drawn: {what} was not found; {}",
+                output::render::INSTALL_HINT.replace("DIR", &vtk.display().to_string())
+            );
+            String::new()
+        }
+        Err(e) => {
+            eprintln!("warning: ParaView pictures not drawn: {e}");
+            String::new()
+        }
+    };
     println!(
-        "results in {}: demo.jsonl (JSON lines), figures/ (PNG, SVG, cases.csv, cases.md), vtk/ (ParaView: path.pvd, shell_surface.pvd), reference_shell_path.csv; {:.1} s",
+        "results in {}: demo.jsonl (JSON lines), figures/ (PNG, SVG, cases.csv, cases.md), vtk/ (ParaView: path.pvd, shell_surface.pvd), reference_shell_path.csv; solved in {solved:.1} s{pictures}",
         out.display(),
-        t0.elapsed().as_secs_f64()
     );
+    Ok(())
+}
+
+/// `snapcap render`: ParaView's pictures of a VTK directory.
+fn render_cmd(vtk: &Path, out: Option<&Path>, json: bool) -> Result<(), Failure> {
+    if !vtk.is_dir() {
+        return Err(Failure::BadInput(format!(
+            "{} is not a directory: give the directory `--vtk` or the demo wrote",
+            vtk.display()
+        )));
+    }
+    let out = out.unwrap_or(vtk);
+    let r = output::render::render(vtk, out).map_err(|e| match e {
+        output::render::RenderError::NotInstalled(_) => Failure::BadInput(e.to_string()),
+        output::render::RenderError::Failed(_) => Failure::Solve(e.to_string()),
+    })?;
+    if json {
+        println!("{}", serde_json::to_string(&r).expect("serialisable"));
+        return Ok(());
+    }
+    for p in &r.pictures {
+        if let Some(f) = p["file"].as_str() {
+            println!("{f}");
+        }
+    }
     Ok(())
 }
 
@@ -686,6 +751,7 @@ fn main() -> ExitCode {
         Command::Shell(a) => shell(*a),
         Command::Solid(a) => solid(*a),
         Command::Demo { out } => demo(&out),
+        Command::Render { vtk, out, json } => render_cmd(&vtk, out.as_deref(), json),
         Command::Compare { case, solid, json } => compare(case, solid, json),
         Command::Sweep {
             sweep,

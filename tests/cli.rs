@@ -15,5 +15,7 @@ mod commands;
 mod hostile;
 #[path = "cli/json_keys.rs"]
 mod json_keys;
+#[path = "cli/render.rs"]
+mod render;
 #[path = "cli/sweeps.rs"]
 mod sweeps;

@@ -12,6 +12,7 @@ use vtkio::model::{
     UnstructuredGridPiece, VertexNumbers,
 };
 
+pub use super::vtk::StateTag;
 use super::vtk::{SeriesEntry, scalars, write_path_series, write_piece};
 use crate::shell::ShellRun;
 
@@ -56,8 +57,13 @@ fn point_data(
     ]
 }
 
-fn write(path: &Path, piece: UnstructuredGridPiece) -> Result<(), String> {
-    write_piece(path, piece, "snapcap shell")
+fn write(
+    path: &Path,
+    m: &ShellModel,
+    piece: UnstructuredGridPiece,
+    tag: StateTag,
+) -> Result<(), String> {
+    write_piece(path, piece, "snapcap shell", &tag.field(m.params.radius))
 }
 
 /// The quadrilaterals of a meridian of `n` samples revolved in [`AZIMUTH`] copies (the
@@ -80,8 +86,9 @@ fn revolved_quads(n: usize) -> Cells {
     }
 }
 
-/// The meridian of state `u` under `kappa` as a VTU polyline.
-pub fn write_meridian(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Result<(), String> {
+/// The meridian of state `u` (at `tag`) as a VTU polyline.
+pub fn write_meridian(path: &Path, m: &ShellModel, u: &[f64], tag: StateTag) -> Result<(), String> {
+    let kappa = tag.kappa;
     let f = m.field_samples(u, kappa, PER_ELEMENT);
     let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
     let n = f.len();
@@ -99,11 +106,12 @@ pub fn write_meridian(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Res
             cell: vec![],
         },
     };
-    write(path, piece)
+    write(path, m, piece, tag)
 }
 
-/// The revolved surface of state `u` as a VTU of quadrilaterals.
-pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Result<(), String> {
+/// The revolved surface of state `u` (at `tag`) as a VTU of quadrilaterals.
+pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], tag: StateTag) -> Result<(), String> {
+    let kappa = tag.kappa;
     let f = m.field_samples(u, kappa, PER_ELEMENT);
     let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
     let n = f.len();
@@ -122,7 +130,7 @@ pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Resu
             cell: vec![],
         },
     };
-    write(path, piece)
+    write(path, m, piece, tag)
 }
 
 /// Writes the shell's files of a run into `dir`: `shell_meridian_NNNN.vtu` for every path
@@ -133,19 +141,20 @@ pub fn write_surface(path: &Path, m: &ShellModel, u: &[f64], kappa: f64) -> Resu
 pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let m = &run.model.model;
-    // The stimulus at a path point (0 on a load path).
-    let kappa = |lambda: f64| run.model.loads_at(lambda).0;
+    // The state at path parameter lambda, arclength s (kappa = 0 on a load path).
+    let tag = |lambda: f64, s: f64| StateTag {
+        kappa: run.model.loads_at(lambda).0,
+        parameter: lambda,
+        arclength: s,
+    };
     let u0 = m.reference_state();
-    write_meridian(&dir.join("shell_meridian_reference.vtu"), m, &u0, 0.0)?;
-    write_surface(&dir.join("shell_surface_reference.vtu"), m, &u0, 0.0)?;
+    let start = StateTag::START;
+    write_meridian(&dir.join("shell_meridian_reference.vtu"), m, &u0, start)?;
+    write_surface(&dir.join("shell_surface_reference.vtu"), m, &u0, start)?;
     if let Some(s) = &run.snap {
-        write_meridian(
-            &dir.join("shell_meridian_fold.vtu"),
-            m,
-            &s.u,
-            kappa(s.value),
-        )?;
-        write_surface(&dir.join("shell_surface_fold.vtu"), m, &s.u, kappa(s.value))?;
+        let at = tag(s.value, super::vtk::fold_arclength(&run.path));
+        write_meridian(&dir.join("shell_meridian_fold.vtu"), m, &s.u, at)?;
+        write_surface(&dir.join("shell_surface_fold.vtu"), m, &s.u, at)?;
     }
     let pts = &run.path.points;
     let every = pts.len().div_ceil(40).max(1);
@@ -159,11 +168,11 @@ pub fn write_shell_vtk(run: &ShellRun, dir: &Path) -> Result<(), String> {
             before_fold: fold_after.is_none_or(|a| i < a),
         };
         let name = format!("shell_meridian_{i:04}.vtu");
-        write_meridian(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
+        write_meridian(&dir.join(&name), m, &q.u, tag(q.lambda, q.s))?;
         mer.push(entry(name));
         if i % every == 0 || i + 1 == pts.len() {
             let name = format!("shell_surface_{i:04}.vtu");
-            write_surface(&dir.join(&name), m, &q.u, kappa(q.lambda))?;
+            write_surface(&dir.join(&name), m, &q.u, tag(q.lambda, q.s))?;
             sur.push(entry(name));
         }
     }
@@ -178,10 +187,11 @@ pub fn write_mode(
     path: &Path,
     m: &ShellModel,
     u: &[f64],
-    kappa: f64,
+    tag: StateTag,
     n: usize,
     local: &[Vec<f64>],
 ) -> Result<(), String> {
+    let kappa = tag.kappa;
     let f = m.field_samples(u, kappa, PER_ELEMENT);
     let reference = m.field_samples(&m.reference_state(), 0.0, PER_ELEMENT);
     let np = f.len();
@@ -232,5 +242,5 @@ pub fn write_mode(
             cell: vec![],
         },
     };
-    write(path, piece)
+    write(path, m, piece, tag)
 }

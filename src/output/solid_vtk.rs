@@ -16,12 +16,22 @@ use vtkio::model::{
     UnstructuredGridPiece, VertexNumbers,
 };
 
-use super::vtk::{SeriesEntry, scalars, write_path_series, write_piece};
+use super::vtk::{
+    SeriesEntry, StateTag, fold_arclength, scalars, write_path_series, write_piece,
+};
 use crate::solid::SolidRun;
 
-/// Writes state `u` (growth parameter `s`, natural curvature `kappa` in 1/mm) of `m` as a
-/// VTU file.
-pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64, kappa: f64) -> Result<(), String> {
+/// Writes state `u` of `m` (a cap of midsurface radius `radius`, mm) at `tag` (growth
+/// parameter = `tag.parameter`, natural curvature `tag.kappa` in 1/mm) as a VTU file, with
+/// the tag as field data ([`StateTag::field`]).
+pub fn write_vtu(
+    path: &Path,
+    m: &SolidModel,
+    u: &[f64],
+    tag: StateTag,
+    radius: f64,
+) -> Result<(), String> {
+    let (s, kappa) = (tag.parameter, tag.kappa);
     let f = nodal_fields(m, u, s);
     let points: Vec<f64> = m
         .mesh
@@ -99,7 +109,7 @@ pub fn write_vtu(path: &Path, m: &SolidModel, u: &[f64], s: f64, kappa: f64) -> 
             ],
         },
     };
-    write_piece(path, piece, "snapcap solid")
+    write_piece(path, piece, "snapcap solid", &tag.field(radius))
 }
 
 /// Writes `reference.vtu`, `fold.vtu` (if any), `path_NNNN.vtu` for every path point, and
@@ -110,21 +120,23 @@ pub fn write_vtk(run: &SolidRun, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let m = &run.model.cap.model;
     let k = run.model.cap.params.kappa_per_parameter();
-    write_vtu(
-        &dir.join("reference.vtu"),
-        m,
-        &m.reference_state(),
-        0.0,
-        0.0,
-    )?;
+    let radius = run.model.cap.params.radius;
+    let tag = |lambda: f64, s: f64| StateTag {
+        kappa: lambda * k,
+        parameter: lambda,
+        arclength: s,
+    };
+    let start = StateTag::START;
+    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), start, radius)?;
     let fold_after = run.path.first_fold().map(|f| f.after);
     if let Some(f) = run.path.first_fold() {
-        write_vtu(&dir.join("fold.vtu"), m, &f.u, f.lambda, f.lambda * k)?;
+        let at = tag(f.lambda, fold_arclength(&run.path));
+        write_vtu(&dir.join("fold.vtu"), m, &f.u, at, radius)?;
     }
     let mut series = Vec::new();
     for (i, q) in run.path.points.iter().enumerate() {
         let name = format!("path_{i:04}.vtu");
-        write_vtu(&dir.join(&name), m, &q.u, q.lambda, q.lambda * k)?;
+        write_vtu(&dir.join(&name), m, &q.u, tag(q.lambda, q.s), radius)?;
         series.push(SeriesEntry {
             s: q.s,
             kappa: q.lambda * k,

@@ -22,8 +22,44 @@ pub fn scalars(name: &str, data: Vec<f64>) -> Attribute {
     })
 }
 
-/// Writes one unstructured-grid piece as a zlib-compressed VTU file.
-pub fn write_piece(path: &Path, piece: UnstructuredGridPiece, title: &str) -> Result<(), String> {
+/// Where a written state lies on its path, for its field data: `kappa` (1/mm),
+/// `kappa_R`, `parameter` (the path parameter: kappa, eps, p in MPa or M in N mm/mm) and
+/// `arclength` (the path's s; NaN, and so left out, for a state between path points).
+#[derive(Clone, Copy, Debug)]
+pub struct StateTag {
+    pub kappa: f64,
+    pub parameter: f64,
+    pub arclength: f64,
+}
+
+impl StateTag {
+    /// The stress-free start.
+    pub const START: StateTag = StateTag {
+        kappa: 0.0,
+        parameter: 0.0,
+        arclength: 0.0,
+    };
+
+    /// The field data of a cap of midsurface radius `radius` (mm).
+    pub fn field(&self, radius: f64) -> [(&'static str, f64); 4] {
+        [
+            ("kappa", self.kappa),
+            ("kappa_R", self.kappa * radius),
+            ("parameter", self.parameter),
+            ("arclength", self.arclength),
+        ]
+    }
+}
+
+/// Writes one unstructured-grid piece as a zlib-compressed VTU file, with `field` as the
+/// grid's field data (one value per name: the state's kappa, path parameter, arclength;
+/// values that are not finite are left out).
+pub fn write_piece(
+    path: &Path,
+    piece: UnstructuredGridPiece,
+    title: &str,
+    field: &[(&str, f64)],
+) -> Result<(), String> {
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
         byte_order: ByteOrder::LittleEndian,
@@ -34,7 +70,41 @@ pub fn write_piece(path: &Path, piece: UnstructuredGridPiece, title: &str) -> Re
     let xml = vtk
         .try_into_xml_format(vtkio::xml::Compressor::ZLib, 6)
         .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, xml.to_string()).map_err(|e| format!("{}: {e}", path.display()))
+    let text = with_field_data(&xml.to_string(), field);
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The VTU text with a `<FieldData>` block of one-tuple Float64 arrays at the start of the
+/// grid (vtkio writes no field data; an ASCII array needs no compression header, and the
+/// pieces' arrays are inline, so no offset moves).
+fn with_field_data(xml: &str, field: &[(&str, f64)]) -> String {
+    const GRID: &str = "<UnstructuredGrid>";
+    let Some(at) = xml.find(GRID) else {
+        return xml.to_string();
+    };
+    if field.is_empty() {
+        return xml.to_string();
+    }
+    let mut block = String::from("<FieldData>");
+    // VTK parses ASCII arrays with C++ streams, which do not read nan or inf: a value
+    // that is not finite is left out rather than written unreadably.
+    for (name, v) in field.iter().filter(|(_, v)| v.is_finite()) {
+        block.push_str(&format!(
+            "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfTuples=\"1\" \
+             format=\"ascii\">{v:e}</DataArray>"
+        ));
+    }
+    block.push_str("</FieldData>");
+    let cut = at + GRID.len();
+    format!("{}{}{}", &xml[..cut], block, &xml[cut..])
+}
+
+/// The path's arclength at its first fold (NaN without one).
+pub fn fold_arclength(path: &crate::continuation::Path) -> f64 {
+    path.points_with_folds()
+        .iter()
+        .find(|q| q.is_fold)
+        .map_or(f64::NAN, |q| q.s)
 }
 
 /// Writes a .pvd collection of (time, file name relative to the .pvd) entries.

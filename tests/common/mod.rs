@@ -86,3 +86,17 @@ pub fn run_sweep(dir: &Path, name: &str, text: &str) -> (i32, String, PathBuf) {
     let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out)]);
     (code, err, out)
 }
+
+/// Runs the snapcap binary with `args` and the environment's PATH set to `path`.
+pub fn bin_with_path(path: &str, args: &[&str]) -> (i32, String, String) {
+    let out = bin()
+        .env("PATH", path)
+        .args(args)
+        .output()
+        .expect("the snapcap binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
