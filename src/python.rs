@@ -154,7 +154,10 @@ fn common_columns<M: CapModel>(run: &CapRun<M>) -> serde_json::Map<String, serde
     let kpp = run.model.kappa_per_parameter();
     let start_pivots = pts.first().map_or(0, |q| q.negative_pivots);
     let mut m = serde_json::Map::new();
-    m.insert("s".into(), json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()));
+    m.insert(
+        "s".into(),
+        json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()),
+    );
     m.insert(
         "parameter".into(),
         json!(pts.iter().map(|q| q.lambda).collect::<Vec<_>>()),

@@ -251,7 +251,10 @@ mod tests {
                 assert!(w[1].u[0] > w[0].u[0], "ds = {ds}: x not increasing");
             }
         }
-        assert!(inserted > 0, "no step crossed a fold: the insertion was not exercised");
+        assert!(
+            inserted > 0,
+            "no step crossed a fold: the insertion was not exercised"
+        );
     }
 
     #[test]

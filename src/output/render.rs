@@ -57,14 +57,16 @@ pub fn render(vtk_dir: &Path, out: &Path) -> Result<RenderReport, RenderError> {
         c.args(["-a", "-s", "-screen 0 1920x1080x24"]).arg(&pvbatch);
         c
     };
-    std::fs::create_dir_all(out).map_err(|e| RenderError::Failed(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| RenderError::Failed(format!("{}: {e}", out.display())))?;
     let script = out.join(format!(".snapcap_render_{}.py", std::process::id()));
     std::fs::write(&script, SCRIPT)
         .map_err(|e| RenderError::Failed(format!("{}: {e}", script.display())))?;
     // The script's output goes to files: a pipe left unread would fill and stall it.
     let log = |ext: &str| out.join(format!(".snapcap_render_{}.{ext}", std::process::id()));
     let (out_log, err_log) = (log("out"), log("err"));
-    let files = std::fs::File::create(&out_log).and_then(|o| Ok((o, std::fs::File::create(&err_log)?)));
+    let files =
+        std::fs::File::create(&out_log).and_then(|o| Ok((o, std::fs::File::create(&err_log)?)));
     let result = match files {
         Ok((o, e)) => match cmd
             .arg(&script)

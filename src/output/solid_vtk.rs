@@ -16,9 +16,7 @@ use vtkio::model::{
     UnstructuredGridPiece, VertexNumbers,
 };
 
-use super::vtk::{
-    SeriesEntry, StateTag, fold_arclength, scalars, write_path_series, write_piece,
-};
+use super::vtk::{SeriesEntry, StateTag, fold_arclength, scalars, write_path_series, write_piece};
 use crate::solid::SolidRun;
 
 /// Writes state `u` of `m` (a cap of midsurface radius `radius`, mm) at `tag` (growth
@@ -127,7 +125,13 @@ pub fn write_vtk(run: &SolidRun, dir: &Path) -> Result<(), String> {
         arclength: s,
     };
     let start = StateTag::START;
-    write_vtu(&dir.join("reference.vtu"), m, &m.reference_state(), start, radius)?;
+    write_vtu(
+        &dir.join("reference.vtu"),
+        m,
+        &m.reference_state(),
+        start,
+        radius,
+    )?;
     let fold_after = run.path.first_fold().map(|f| f.after);
     if let Some(f) = run.path.first_fold() {
         let at = tag(f.lambda, fold_arclength(&run.path));

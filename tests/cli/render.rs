@@ -29,7 +29,10 @@ fn render_refuses_without_paraview_saying_how_to_get_it() {
     let (code, _, err) = crate::common::bin_with_path("/nonexistent", &["render", s(&d)]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("pvbatch was not found"), "{err}");
-    assert!(err.contains("apt-get install paraview python3-paraview xvfb"), "{err}");
+    assert!(
+        err.contains("apt-get install paraview python3-paraview xvfb"),
+        "{err}"
+    );
     let (code, _, err) = run(&["render", s(&d.join("missing"))]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("is not a directory"), "{err}");
@@ -38,7 +41,9 @@ fn render_refuses_without_paraview_saying_how_to_get_it() {
 #[test]
 fn render_draws_both_models_and_paraview_reads_the_series_in_path_order() {
     if !paraview_installed() {
-        eprintln!("pvbatch or xvfb-run not on PATH: the rendering is not checked here (scripts/test.sh installs them)");
+        eprintln!(
+            "pvbatch or xvfb-run not on PATH: the rendering is not checked here (scripts/test.sh installs them)"
+        );
         return;
     }
     let d = tmp("render");
@@ -46,7 +51,14 @@ fn render_draws_both_models_and_paraview_reads_the_series_in_path_order() {
     let (code, shell, err) = run(&["shell", "--modes", "0", "--json", "--vtk", s(&vtk)]);
     assert_eq!(code, 0, "{err}");
     let (code, solid, err) = run(&[
-        "solid", "--n_merid", "12", "--n_thick", "1", "--json", "--vtk", s(&vtk),
+        "solid",
+        "--n_merid",
+        "12",
+        "--n_thick",
+        "1",
+        "--json",
+        "--vtk",
+        s(&vtk),
     ]);
     assert_eq!(code, 0, "{err}");
     let out = d.join("pictures");
@@ -61,21 +73,36 @@ fn render_draws_both_models_and_paraview_reads_the_series_in_path_order() {
         let bytes = std::fs::read(&file).expect("the picture is written");
         assert_eq!(png_size(&bytes), Some((1600, 760)), "{}", file.display());
         // A drawn picture, not a blank one: a white 1600 x 760 PNG is about 10 kB.
-        assert!(bytes.len() > 50_000, "{}: {} bytes", file.display(), bytes.len());
+        assert!(
+            bytes.len() > 50_000,
+            "{}: {} bytes",
+            file.display(),
+            bytes.len()
+        );
         let p = pictures
             .iter()
-            .find(|p| p["file"].as_str().is_some_and(|f| f.ends_with(&format!("render_{kind}.png"))))
+            .find(|p| {
+                p["file"]
+                    .as_str()
+                    .is_some_and(|f| f.ends_with(&format!("render_{kind}.png")))
+            })
             .unwrap_or_else(|| panic!("no {kind} picture in {report}"));
         // ParaView reads each state's kappa from the pieces' field data: 0 at the
         // reference state and the record's kappa_c at the fold.
         let kappa = p["kappa"].as_array().unwrap();
         assert_eq!(kappa[0].as_f64(), Some(0.0));
         let kc = rec["kappa_c"].as_f64().unwrap();
-        assert!((kappa[1].as_f64().unwrap() - kc).abs() <= 1e-12 * kc, "{kind}: {kappa:?} vs {kc}");
+        assert!(
+            (kappa[1].as_f64().unwrap() - kc).abs() <= 1e-12 * kc,
+            "{kind}: {kappa:?} vs {kc}"
+        );
         let range = p["range"].as_array().unwrap();
         assert!(range[0].as_f64().unwrap() <= range[1].as_f64().unwrap());
         if kind == "solid" {
-            assert!(range[0].as_f64().unwrap() >= 0.0, "von Mises is never negative: {range:?}");
+            assert!(
+                range[0].as_f64().unwrap() >= 0.0,
+                "von Mises is never negative: {range:?}"
+            );
         }
     }
     let series = r["series"].as_object().unwrap();
@@ -89,7 +116,10 @@ fn render_draws_both_models_and_paraview_reads_the_series_in_path_order() {
     ] {
         let v = &series[name];
         assert_eq!(v["strictly_increasing"], true, "{name}: {v}");
-        assert_eq!(v["steps"], v["paraview_steps"], "{name}: ParaView sees every step: {v}");
+        assert_eq!(
+            v["steps"], v["paraview_steps"],
+            "{name}: ParaView sees every step: {v}"
+        );
         assert!(v["steps"].as_u64().unwrap() > 2, "{name}: {v}");
     }
 }

@@ -183,7 +183,12 @@ fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
     );
     assert!(rq.abs() < 1e-6 * diag);
     let file = std::env::temp_dir().join(format!("snapcap-mode-{}.vtu", std::process::id()));
-    snapcap::output::shell_vtk::write_mode(&file, m, &b.state, b.value, b.n, &local).unwrap();
+    let tag = snapcap::output::shell_vtk::StateTag {
+        kappa: b.value,
+        parameter: b.value,
+        arclength: f64::NAN,
+    };
+    snapcap::output::shell_vtk::write_mode(&file, m, &b.state, tag, b.n, &local).unwrap();
     let vtk = vtkio::Vtk::import(&file).unwrap();
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         panic!()
