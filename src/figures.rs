@@ -28,6 +28,8 @@ pub struct Series {
     pub legend: bool,
     /// Colour index (series of one model share it).
     pub color: Option<usize>,
+    /// Vertical error bars: a half-width per point (empty: none).
+    pub y_errors: Vec<f64>,
 }
 
 impl Series {
@@ -42,8 +44,73 @@ impl Series {
             dashed: false,
             legend: true,
             color: None,
+            y_errors: vec![],
         }
     }
+}
+
+/// The series colours: Okabe and Ito's colour-blind-safe set without its yellow (too
+/// pale on white), then black.
+const COLORS: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+];
+
+fn color(i: usize) -> RGBColor {
+    COLORS[i % COLORS.len()]
+}
+
+/// Font sizes (px) of a figure's caption, axis descriptions, tick labels, legend and mark
+/// labels: readable at the default size (900 x 630, panels 560 x 440).
+const CAPTION: u32 = 24;
+const AXIS_DESC: u32 = 19;
+const TICKS: u32 = 17;
+const LEGEND: u32 = 17;
+const MARK_TEXT: u32 = 16;
+
+/// The legend's corner: the one whose box (60 % by 32 % of the plot, about a legend's
+/// size, in data coordinates) covers the fewest data points, a marked point (a fold, a
+/// minimum) counting as many, so that the legend hides as little as it can.
+fn legend_corner(
+    points: &[(f64, f64)],
+    marks: &[(f64, f64)],
+    x: (f64, f64),
+    y: (f64, f64),
+) -> SeriesLabelPosition {
+    let (wx, wy) = (0.6 * (x.1 - x.0), 0.32 * (y.1 - y.0));
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, x.0, x.0 + wx, y.1 - wy, y.1),
+        (
+            SeriesLabelPosition::UpperRight,
+            x.1 - wx,
+            x.1,
+            y.1 - wy,
+            y.1,
+        ),
+        (
+            SeriesLabelPosition::LowerRight,
+            x.1 - wx,
+            x.1,
+            y.0,
+            y.0 + wy,
+        ),
+        (SeriesLabelPosition::LowerLeft, x.0, x.0 + wx, y.0, y.0 + wy),
+    ];
+    let inside = |(_, a, b, c, d): &(SeriesLabelPosition, f64, f64, f64, f64), p: &&(f64, f64)| {
+        p.0 >= *a && p.0 <= *b && p.1 >= *c && p.1 <= *d
+    };
+    corners
+        .into_iter()
+        .min_by_key(|c| {
+            points.iter().filter(|p| inside(c, p)).count()
+                + 1000 * marks.iter().filter(|p| inside(c, p)).count()
+        })
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
 }
 
 /// A figure: title, axis labels with units, series.
@@ -93,11 +160,17 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
     root.fill(&WHITE).map_err(err)?;
+    let bars = fig.series.iter().flat_map(|s| {
+        s.points
+            .iter()
+            .zip(&s.y_errors)
+            .flat_map(|(p, e)| [(p.0, p.1 - e), (p.0, p.1 + e)])
+    });
     let all: Vec<(f64, f64)> = fig
         .series
         .iter()
-        .flat_map(|s| s.points.iter().chain(&s.marks))
-        .copied()
+        .flat_map(|s| s.points.iter().chain(&s.marks).copied())
+        .chain(bars)
         .filter(|p| p.0.is_finite() && p.1.is_finite())
         .collect();
     let (mut x0, mut x1, mut y0, mut y1) = all
@@ -113,21 +186,31 @@ where
     pad(&mut x0, &mut x1);
     pad(&mut y0, &mut y1);
     let mut chart = ChartBuilder::on(&root)
-        .caption(&fig.title, ("sans-serif", 22))
+        .caption(&fig.title, ("sans-serif", CAPTION))
         .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+        .x_label_area_size(55)
+        .y_label_area_size(85)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     chart
         .configure_mesh()
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
-        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", AXIS_DESC))
+        .label_style(("sans-serif", TICKS))
+        .light_line_style(BLACK.mix(0.06))
+        .bold_line_style(BLACK.mix(0.2))
         .draw()
         .map_err(err)?;
     for (i, s) in fig.series.iter().enumerate() {
-        let color = Palette99::pick(s.color.unwrap_or(i)).to_rgba();
+        let color = color(s.color.unwrap_or(i)).to_rgba();
+        if !s.y_errors.is_empty() {
+            chart
+                .draw_series(s.points.iter().zip(&s.y_errors).map(|(&(x, y), &e)| {
+                    ErrorBar::new_vertical(x, y - e, y, y + e, color.stroke_width(2), 10)
+                }))
+                .map_err(err)?;
+        }
         if s.line && s.points.len() > 1 && s.dashed {
             let drawn = chart
                 .draw_series(DashedLineSeries::new(
@@ -179,15 +262,30 @@ where
             .map_err(err)?;
         chart
             .draw_series(s.marks.iter().zip(&s.mark_labels).map(|(&p, t)| {
-                Text::new(t.clone(), p, ("sans-serif", 15).into_font().color(&BLACK))
+                // Beside the cross, not under it (pixel offsets from the mark).
+                EmptyElement::at(p)
+                    + Text::new(
+                        t.trim().to_string(),
+                        (12, -22),
+                        ("sans-serif", MARK_TEXT).into_font().color(&BLACK),
+                    )
             }))
             .map_err(err)?;
     }
     chart
         .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
+        .position(legend_corner(
+            &all,
+            &fig.series
+                .iter()
+                .flat_map(|s| s.marks.clone())
+                .collect::<Vec<_>>(),
+            (x0, x1),
+            (y0, y1),
+        ))
+        .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
-        .label_font(("sans-serif", 14))
+        .label_font(("sans-serif", LEGEND))
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
@@ -212,7 +310,7 @@ pub fn write_panels(dir: &Path, file: &str, title: &str, panels: &[Figure]) -> R
     {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
         root.fill(&WHITE).map_err(err)?;
-        let body = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+        let body = root.titled(title, ("sans-serif", CAPTION)).map_err(err)?;
         for (area, fig) in body.split_evenly((rows, cols)).into_iter().zip(panels) {
             draw(area, fig)?;
         }
@@ -436,7 +534,8 @@ pub fn report(
         written.push(fig.file.to_string());
     }
     // (e) the thin-shell map.
-    let mut map: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    // (h/R, ratio, its uncertainty) per stimulus and depth.
+    let mut map: BTreeMap<String, Vec<(f64, f64, f64)>> = BTreeMap::new();
     for r in records {
         let (radius, h, theta, _, config) = geometry(r);
         let Some(ratio) = r.ratio_solid_shell() else {
@@ -446,12 +545,13 @@ pub fn report(
             continue;
         }
         let kind = r.case.stimulus.kind;
+        let uncertainty = r.ratio.and_then(|q| q.ratio_uncertainty).unwrap_or(0.0);
         map.entry(format!("{kind}, depth {}", depth_key(radius, h, theta)))
             .or_default()
-            .push((h / radius, ratio));
+            .push((h / radius, ratio, uncertainty));
     }
     let mut thin_rows = Vec::new();
-    let series: Vec<Series> = map
+    let mut series: Vec<Series> = map
         .into_iter()
         .map(|(name, mut pts)| {
             pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
@@ -462,13 +562,28 @@ pub fn report(
                     format!("{:.5}", p.1),
                 ]);
             }
-            Series::line(name, pts)
+            Series {
+                y_errors: pts.iter().map(|p| p.2).collect(),
+                ..Series::line(name, pts.iter().map(|p| (p.0, p.1)).collect())
+            }
         })
         .collect();
+    let h_max = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold(0.0, f64::max);
+    if h_max > 0.0 {
+        // The thin-shell limit the ratio should approach as h/R -> 0.
+        series.push(Series {
+            dashed: true,
+            color: Some(COLORS.len() - 1),
+            ..Series::line("thin-shell limit: 1", vec![(0.0, 1.0), (h_max, 1.0)])
+        });
+    }
     summary["thin_shell_map"] = json!(thin_rows);
     let fig_e = Figure {
         file: "e_thin_shell_map",
-        title: "(e) thin-shell map: kappa_c(solid) / kappa_c(shell), fully active caps".into(),
+        title: "(e) thin-shell map: kappa_c(solid) / kappa_c(shell), fully active".into(),
         x_label: "h / R".into(),
         y_label: "kappa_c(solid) / kappa_c(shell)".into(),
         series,
