@@ -1,11 +1,12 @@
 //! Criterion benchmarks of the solid model: kappa_c of the reference cap on the default
 //! mesh (target: within 1e-4 of the converged value in under 1 s), and one Newton
-//! iteration (assembly, factorisation, solve) on a cap mesh of about 20 000 unknowns.
+//! iteration (assembly, factorisation with each solver, solve) on a thick cap at about
+//! 20 000 to 120 000 unknowns, structured and unstructured.
 //!
 //!     cargo bench --bench solid
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use snapcap::linalg::SkylineLdlt;
+use snapcap::linalg::{SkylineLdlt, SparseLdlt, SymmetricSolver};
 use snapcap::solid::{default_settings, run_solid};
 use solid2d::cap::{SolidCap, SolidCapParams};
 use std::hint::black_box;
@@ -46,44 +47,90 @@ fn bench_kappa_c(c: &mut Criterion) {
     group.finish();
 }
 
-fn bench_newton_iteration(c: &mut Criterion) {
+/// The thick cap of issue 10 (R = 10, h = 1.35, theta = 1), structured (built-in Qua9) or
+/// unstructured (gmsh Frontal-Delaunay Tri6), with `n_thick` x `n_merid` cells.
+fn thick_cap(tri6: bool, n_thick: usize, n_merid: usize) -> SolidCap {
     let p = SolidCapParams {
-        n_thick: 4,
-        n_merid: 420,
+        radius: 10.0,
+        h: 1.35,
+        theta: 1.0,
+        n_thick,
+        n_merid,
         ..SolidCapParams::reference_cap()
     };
-    let cap = SolidCap::new(p).unwrap();
-    let m = &cap.model;
-    let n = m.ndof();
-    eprintln!("Newton iteration mesh: 4 x 420 cells, {n} unknowns");
-    let mut u = m.reference_state();
-    for (i, v) in u.iter_mut().enumerate() {
-        *v += 1e-4 * (i as f64).sin();
+    if tri6 {
+        let mesh = p
+            .gmsh_mesh(solid2d::cap::GmshElements::Tri6)
+            .expect("gmsh runs (apt-get install gmsh)");
+        SolidCap::with_mesh(p, mesh).unwrap()
+    } else {
+        SolidCap::new(p).unwrap()
     }
-    let mut r = vec![0.0; n];
-    let mut rl = vec![0.0; n];
-    let mut k = vec![0.0; m.tangent_pattern().len()];
-    let mut ldlt = SkylineLdlt::from_pattern(n, m.tangent_pattern());
-    let mut group = c.benchmark_group("solid_20k");
-    group.sample_size(10);
-    group.bench_function("assembly", |b| {
-        b.iter(|| black_box(m.assemble(&u, 0.05, Some(&mut r), Some(&mut k), Some(&mut rl))))
-    });
-    group.bench_function("factorisation", |b| {
-        b.iter(|| {
-            ldlt.load(&k);
-            ldlt.factor().unwrap();
-        })
-    });
-    let mut x = r.clone();
-    group.bench_function("solve", |b| {
-        b.iter(|| {
-            x.copy_from_slice(&r);
-            ldlt.solve_in_place(&mut x);
-            black_box(&x);
-        })
-    });
-    group.finish();
+}
+
+/// One Newton iteration's parts (assembly, factorisation, solve) with both solvers on the
+/// thick cap at about 20 000 and 100 000 unknowns, structured and unstructured (the
+/// 300 000-unknown sizes and the whole table: `cargo run --release --example
+/// solver_scaling`, docs/VALIDATION.md).
+fn bench_newton_iteration(c: &mut Criterion) {
+    let sizes: [(&str, bool, usize, usize); 4] = [
+        ("structured_20k", false, 4, 420),
+        ("tri6_30k", true, 4, 420),
+        ("structured_80k", false, 8, 840),
+        ("tri6_120k", true, 8, 840),
+    ];
+    for (name, tri6, nt, nm) in sizes {
+        let cap = thick_cap(tri6, nt, nm);
+        let m = &cap.model;
+        let n = m.ndof();
+        let pattern = m.tangent_pattern();
+        let mut u = m.reference_state();
+        for (i, v) in u.iter_mut().enumerate() {
+            *v += 1e-7 * m.unknown_scales()[i] * (i as f64).sin();
+        }
+        let mut r = vec![0.0; n];
+        let mut rl = vec![0.0; n];
+        let mut k = vec![0.0; pattern.len()];
+        m.assemble(&u, 0.05, Some(&mut r), Some(&mut k), Some(&mut rl));
+        let skyline = SkylineLdlt::from_pattern(n, pattern);
+        let sparse = SparseLdlt::new(n, pattern, &m.pressure_flags()).unwrap();
+        eprintln!(
+            "{name}: {n} unknowns; factor memory: skyline {:.1} MB, sparse {:.1} MB",
+            SkylineLdlt::profile_len(n, pattern) as f64 * 8.0 / 1048576.0,
+            sparse.factor_len() as f64 * 8.0 / 1048576.0
+        );
+        let mut group = c.benchmark_group(format!("solid_{name}"));
+        group.sample_size(10);
+        group.bench_function("assembly", |b| {
+            b.iter(|| black_box(m.assemble(&u, 0.05, Some(&mut r), Some(&mut k), Some(&mut rl))))
+        });
+        for (solver, mut f) in [
+            (
+                "skyline",
+                Box::new(skyline.clone()) as Box<dyn SymmetricSolver>,
+            ),
+            ("sparse", Box::new(sparse) as Box<dyn SymmetricSolver>),
+        ] {
+            group.bench_function(format!("factorisation_{solver}"), |b| {
+                b.iter(|| {
+                    f.load(&k);
+                    f.factor().unwrap();
+                })
+            });
+            let mut x = r.clone();
+            group.bench_function(format!("solve_{solver}"), |b| {
+                b.iter(|| {
+                    x.copy_from_slice(&r);
+                    f.solve_in_place(&mut x);
+                    black_box(&x);
+                })
+            });
+        }
+        group.bench_function("symbolic_sparse", |b| {
+            b.iter(|| black_box(SparseLdlt::new(n, pattern, &m.pressure_flags()).unwrap()))
+        });
+        group.finish();
+    }
 }
 
 criterion_group!(benches, bench_kappa_c, bench_newton_iteration);

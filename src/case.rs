@@ -132,6 +132,21 @@ choice!(
     }
 );
 choice!(
+    /// The factorisation of the solid's tangent (`crate::linalg`).
+    #[derive(Default)]
+    SolverChoice {
+        /// faer's sparse LDL^T from [`crate::solid::AUTO_SPARSE_DIM`] unknowns on or where
+        /// the skyline's profile is large ([`crate::solid::AUTO_PROFILE_RATIO`]), else the
+        /// skyline.
+        #[default]
+        Auto = "auto",
+        /// Profile LDL^T in the mesh's own numbering.
+        Skyline = "skyline",
+        /// faer's supernodal LDL^T in a fill-reducing order.
+        Sparse = "sparse",
+    }
+);
+choice!(
     /// What the path follows.
     LoadParameter {
         /// The natural-curvature stimulus kappa (1/mm).
@@ -320,6 +335,8 @@ pub struct SolidSection {
     pub grading: f64,
     /// gmsh mesher only: "quad9" | "quad8" | "tri6".
     pub gmsh_elements: GmshElements,
+    /// The tangent's factorisation: "auto" | "skyline" | "sparse" (same answers; speed).
+    pub solver: SolverChoice,
 }
 
 impl Default for SolidSection {
@@ -331,6 +348,7 @@ impl Default for SolidSection {
             n_merid: None,
             grading: 4.0,
             gmsh_elements: GmshElements::Quad9,
+            solver: SolverChoice::Auto,
         }
     }
 }
@@ -500,6 +518,7 @@ pub const SHORT_KEYS: &[(&str, &str)] = &[
     ("n_merid", "solid.n_merid"),
     ("mesher", "solid.mesher"),
     ("mesh", "solid.mesh"),
+    ("solver", "solid.solver"),
     ("max_steps", "path.max_steps"),
     ("kappa_max_R", "path.kappa_max_R"),
 ];

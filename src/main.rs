@@ -217,6 +217,9 @@ struct SolidFlags {
     /// [solid] mesh: a MSH 4.1 file of the cap section (overrides the mesher).
     #[arg(long)]
     mesh: Option<String>,
+    /// [solid] solver: auto | skyline | sparse (the tangent's factorisation).
+    #[arg(long)]
+    solver: Option<String>,
 }
 
 #[derive(Args)]
@@ -333,6 +336,7 @@ impl SolidFlags {
             ("stimulus.kind", &self.stimulus),
             ("solid.mesher", &self.mesher),
             ("solid.mesh", &self.mesh),
+            ("solid.solver", &self.solver),
         ] {
             if let Some(v) = v {
                 o.push((key.into(), toml::Value::String(v.clone())));

@@ -138,6 +138,9 @@ pub struct SolidExtras {
     /// Bilayer only: the layer mismatch strain at the fold.
     pub eps_c: Option<f64>,
     pub pressure_dofs: usize,
+    /// The factorisation that ran: "skyline" | "sparse" (`[solid] solver`, `auto` resolved).
+    #[serde(default)]
+    pub solver: crate::case::SolverChoice,
 }
 
 impl CapResult {

@@ -8,6 +8,7 @@ use solid2d::model::SolidError;
 use crate::case::{self, Case, GmshElements, Mesher, StimulusKind};
 use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
 use crate::exit::Failure;
+use crate::linalg::{LinalgError, SkylineLdlt, SparseLdlt, SymmetricSolver};
 use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
 use crate::record::{ModelExtras, SolidExtras};
 use crate::run::{CapRun, STIMULUS_SCALE};
@@ -17,6 +18,61 @@ use crate::run::{CapRun, STIMULUS_SCALE};
 /// ([`crate::run::end_of_path`]) measured on the midsurface.
 pub struct SolidProblem {
     pub cap: SolidCap,
+    /// The factorisation of the tangent (`[solid] solver`).
+    pub solver: case::SolverChoice,
+}
+
+/// `auto` takes faer's sparse LDL^T from this many unknowns on: measured on a thick cap
+/// (R = 10, h = 1.35, theta = 1), structured and gmsh Tri6, the two tie at 20 000 unknowns
+/// and the sparse factorisation is 1.3 to 1.6 times faster at 30 000 to 45 000 and 2.4 to 5
+/// times at 77 000 to 124 000 (docs/VALIDATION.md, "Linear solvers";
+/// `cargo run --release --example solver_scaling`).
+pub const AUTO_SPARSE_DIM: usize = 30_000;
+
+/// Below [`AUTO_SPARSE_DIM`], `auto` still takes the sparse factorisation when the
+/// skyline's profile (its factor's size in the mesh's numbering) exceeds this many times
+/// the sparse factor's: a numbering that is poor for a profile (a body that is not a
+/// strip along the meridian).
+pub const AUTO_PROFILE_RATIO: f64 = 2.0;
+
+/// The factorisation `choice` means for the solid `model`: `auto` resolved by the
+/// size and profile rules ([`AUTO_SPARSE_DIM`], [`AUTO_PROFILE_RATIO`]; below the size it
+/// builds the sparse symbolic factorisation to measure the profile rule), the others as
+/// given.
+pub fn resolve_solver(
+    model: &solid2d::model::SolidModel,
+    choice: case::SolverChoice,
+) -> Result<case::SolverChoice, LinalgError> {
+    if choice != case::SolverChoice::Auto {
+        return Ok(choice);
+    }
+    let (n, pattern) = (model.ndof(), model.tangent_pattern());
+    if n >= AUTO_SPARSE_DIM {
+        return Ok(case::SolverChoice::Sparse);
+    }
+    let sparse = SparseLdlt::new(n, pattern, &model.pressure_flags())?;
+    let profile = SkylineLdlt::profile_len(n, pattern);
+    Ok(
+        if profile as f64 > AUTO_PROFILE_RATIO * sparse.factor_len() as f64 {
+            case::SolverChoice::Sparse
+        } else {
+            case::SolverChoice::Skyline
+        },
+    )
+}
+
+/// The factorisation of the solid `model`'s tangent (`auto` resolved first).
+pub fn solid_solver(
+    model: &solid2d::model::SolidModel,
+    choice: case::SolverChoice,
+) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
+    let (n, pattern) = (model.ndof(), model.tangent_pattern());
+    Ok(match resolve_solver(model, choice)? {
+        case::SolverChoice::Sparse => {
+            Box::new(SparseLdlt::new(n, pattern, &model.pressure_flags())?)
+        }
+        _ => Box::new(SkylineLdlt::from_pattern(n, pattern)),
+    })
 }
 
 /// One followed solid path.
@@ -54,6 +110,9 @@ impl Equilibrium for SolidProblem {
     fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
         let p = &self.cap.params;
         crate::run::end_of_path(self, u, p.radius, p.theta)
+    }
+    fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
+        solid_solver(&self.cap.model, self.solver)
     }
 }
 
@@ -101,9 +160,10 @@ impl CapModel for SolidProblem {
             )));
         }
         let params = solid_params(case);
-        Ok(SolidProblem {
-            cap: build_cap(case, &params)?,
-        })
+        let cap = build_cap(case, &params)?;
+        let solver = resolve_solver(&cap.model, case.solid.solver)
+            .map_err(|e| Failure::Solve(format!("solid.solver: {e}")))?;
+        Ok(SolidProblem { cap, solver })
     }
 
     fn observe(&self, u: &[f64]) -> CapObservables {
@@ -176,6 +236,7 @@ impl CapModel for SolidProblem {
             stimulus: case.stimulus.kind,
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
             pressure_dofs: self.cap.model.n_pressure(),
+            solver: self.solver,
         })
     }
 }
@@ -363,7 +424,14 @@ pub fn run_solid_cap(
     settings: &Settings,
     progress: &mut dyn FnMut(&PathPoint),
 ) -> SolidRun {
-    CapRun::follow(SolidProblem { cap }, settings.clone(), progress)
+    CapRun::follow(
+        SolidProblem {
+            cap,
+            solver: case::SolverChoice::Auto,
+        },
+        settings.clone(),
+        progress,
+    )
 }
 
 /// kappa_c of a solid cap (None without a fold), stopping at the fold.

@@ -8,6 +8,8 @@ mod common;
 mod cap;
 #[path = "solid/gmsh.rs"]
 mod gmsh;
+#[path = "solid/solvers.rs"]
+mod solvers;
 #[path = "solid/sphere.rs"]
 mod sphere;
 #[path = "solid/vtk.rs"]

@@ -219,6 +219,17 @@ impl SolidModel {
         &self.pattern
     }
 
+    /// Which unknowns are pressures (the saddle point's constrained block).
+    pub fn pressure_flags(&self) -> Vec<bool> {
+        let mut flags = vec![false; self.ndof];
+        for &p0 in &self.pressure_dofs {
+            for k in 0..NP {
+                flags[p0 + k] = true;
+            }
+        }
+        flags
+    }
+
     pub fn unknown_scales(&self) -> &[f64] {
         &self.scales
     }

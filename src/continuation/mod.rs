@@ -32,7 +32,7 @@ pub mod illinois;
 #[cfg(test)]
 mod samples;
 
-use crate::linalg::{LinalgError, SkylineLdlt};
+use crate::linalg::{LinalgError, SkylineLdlt, SymmetricSolver};
 
 /// What a model gives the path follower: residual R(u, lambda), its symmetric tangent
 /// K = dR/du as a stream over a fixed lower-triangle pattern, and R_lambda = dR/dlambda.
@@ -58,6 +58,14 @@ pub trait Equilibrium {
     );
     /// Whether the path may go on from this equilibrium.
     fn check(&self, u: &[f64], lambda: f64) -> Verdict;
+    /// The factorisation of the tangent, its pattern fixed: by default the skyline in
+    /// the pattern's own order (a model numbered along a strip, the shell).
+    fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
+        Ok(Box::new(SkylineLdlt::from_pattern(
+            self.dim(),
+            self.tangent_pattern(),
+        )))
+    }
 }
 
 /// A model's judgement of an equilibrium state.
@@ -228,7 +236,7 @@ impl Path {
 
 /// Scratch space and the factorisation, sized once per model.
 pub(crate) struct Workspace {
-    pub ldlt: SkylineLdlt,
+    pub ldlt: Box<dyn SymmetricSolver>,
     pub k: Vec<f64>,
     pub r: Vec<f64>,
     pub rl: Vec<f64>,
@@ -240,7 +248,7 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
-    pub fn new<P: Equilibrium>(p: &P) -> Self {
+    pub fn new<P: Equilibrium>(p: &P) -> Result<Self, LinalgError> {
         let n = p.dim();
         let w = p
             .unknown_scales()
@@ -248,8 +256,8 @@ impl Workspace {
             .map(|c| 1.0 / (n as f64 * c * c))
             .collect();
         let cl = p.lambda_scale();
-        Workspace {
-            ldlt: SkylineLdlt::from_pattern(n, p.tangent_pattern()),
+        Ok(Workspace {
+            ldlt: p.solver()?,
             k: vec![0.0; p.tangent_pattern().len()],
             r: vec![0.0; n],
             rl: vec![0.0; n],
@@ -258,7 +266,7 @@ impl Workspace {
             force_scale: 1.0,
             timings: Timings::default(),
             factorisations: 0,
-        }
+        })
     }
 
     /// Residual, R_lambda and factorised tangent at (u, lambda).
@@ -354,7 +362,6 @@ pub fn follow<P: Equilibrium>(
     progress: &mut dyn FnMut(&PathPoint),
 ) -> Path {
     let start = std::time::Instant::now();
-    let mut ws = Workspace::new(p);
     let mut path = Path {
         points: Vec::new(),
         folds: Vec::new(),
@@ -363,6 +370,14 @@ pub fn follow<P: Equilibrium>(
         timings: Timings::default(),
         factorisations: 0,
         rejected_steps: 0,
+    };
+    let mut ws = match Workspace::new(p) {
+        Ok(ws) => ws,
+        Err(e) => {
+            path.termination =
+                Termination::Failed(format!("the linear solver could not be set up: {e}"));
+            return path;
+        }
     };
     let finish = |mut path: Path, ws: Workspace, t: Termination| {
         path.termination = t;
@@ -667,7 +682,7 @@ pub fn solve_at<P: Equilibrium>(
     lambda: f64,
     settings: &Settings,
 ) -> Option<Vec<f64>> {
-    let mut ws = Workspace::new(p);
+    let mut ws = Workspace::new(p).ok()?;
     let mut u = u0.to_vec();
     ws.linearise(p, &u, lambda).ok()?;
     ws.set_force_scale(p);
@@ -695,7 +710,7 @@ pub fn point_between<P: Equilibrium>(
     fraction: f64,
     settings: &Settings,
 ) -> Option<(Vec<f64>, f64)> {
-    let mut ws = Workspace::new(p);
+    let mut ws = Workspace::new(p).ok()?;
     ws.linearise(p, &from.u, from.lambda).ok()?;
     ws.set_force_scale(p);
     if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {

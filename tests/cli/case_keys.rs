@@ -160,6 +160,15 @@ const ROWS: &[Row] = &[
         Unchanged,
         Changes,
     ),
+    // The factorisation: the record names it (`solver`); kappa_c agrees to round-off
+    // (tests/solid/solvers.rs).
+    (
+        "solid.solver",
+        &[],
+        &[("solid.solver", "\"sparse\"")],
+        Unchanged,
+        Changes,
+    ),
     (
         "solid.grading",
         &[],

@@ -1,12 +1,26 @@
-//! Sparse symmetric linear algebra for the path follower: a skyline (profile) LDL^T
-//! factorisation whose profile is fixed once from the model's tangent pattern, with a
-//! precomputed stream-to-profile scatter map, and bordered solves.
+//! Sparse symmetric linear algebra for the path follower, behind one interface
+//! ([`SymmetricSolver`]: the pattern fixed once, values loaded and factorised per Newton
+//! step, solves, the inertia, bordered solves) with two factorisations:
 //!
-//! The D of LDL^T gives the inertia (Sylvester's law): the number of negative pivots is
-//! the number of negative eigenvalues, which confirms folds. No pivoting is done: the
-//! tangents are symmetric, positive definite on stable branches and have one or a few
-//! negative eigenvalues elsewhere, where a zero pivot is reported as an error. For the 1D
-//! shell the profile is a band of half-width at most 8, so a factorisation costs O(64 n).
+//! - [`SkylineLdlt`] (`skyline`): profile LDL^T in the pattern's own order, ideal where
+//!   the unknowns are numbered along a thin strip (the shell: a band of half-width 8; the
+//!   structured solid cap: the band is the thickness);
+//! - [`SparseLdlt`] (`sparse`): faer's supernodal LDL^T with a fill-reducing order (AMD on
+//!   the displacement graph, each pressure unknown placed right after the last
+//!   displacement it couples to, so that no pivot of the mixed u-p matrix is zero), for
+//!   meshes of any shape and size.
+//!
+//! Both factorise without pivoting, so D gives the inertia (Sylvester's law): the number
+//! of negative pivots is the number of negative eigenvalues, which confirms folds. The
+//! tangents are symmetric, positive definite on stable branches (up to a mixed
+//! formulation's pressure block) and have one or a few negative eigenvalues elsewhere; a
+//! zero pivot is reported as an error.
+
+mod skyline;
+mod sparse;
+
+pub use skyline::SkylineLdlt;
+pub use sparse::SparseLdlt;
 
 use thiserror::Error;
 
@@ -14,152 +28,30 @@ use thiserror::Error;
 pub enum LinalgError {
     #[error("zero or non-finite pivot {value} at unknown {index}: the tangent is singular")]
     ZeroPivot { index: usize, value: f64 },
+    #[error("sparse factorisation: {0}")]
+    Setup(String),
 }
 
-/// LDL^T of a symmetric matrix in row-profile storage.
-#[derive(Clone, Debug)]
-pub struct SkylineLdlt {
-    n: usize,
-    /// First column of the profile of each row.
-    first: Vec<usize>,
-    /// Start of each row in `a` / `l`.
-    offset: Vec<usize>,
-    /// Profile position of each tangent-stream value.
-    scatter: Vec<usize>,
-    /// Assembled matrix (lower profile, diagonal included).
-    a: Vec<f64>,
-    /// Factor: strictly lower L in the off-diagonal positions, D on the diagonal.
-    l: Vec<f64>,
-    negative: usize,
-}
+/// A symmetric factorisation whose pattern is fixed once: the interface the path
+/// follower solves with.
+pub trait SymmetricSolver: Send + Sync {
+    fn dim(&self) -> usize;
 
-impl SkylineLdlt {
-    /// Fixes the profile from a stream of lower-triangle positions (row >= col).
-    pub fn from_pattern(n: usize, pattern: &[(usize, usize)]) -> Self {
-        let mut first: Vec<usize> = (0..n).collect();
-        for &(i, j) in pattern {
-            assert!(
-                i >= j && i < n,
-                "pattern entry ({i},{j}) not lower triangle of {n}"
-            );
-            first[i] = first[i].min(j);
-        }
-        let mut offset = vec![0; n + 1];
-        for i in 0..n {
-            offset[i + 1] = offset[i] + (i - first[i] + 1);
-        }
-        let scatter = pattern
-            .iter()
-            .map(|&(i, j)| offset[i] + (j - first[i]))
-            .collect();
-        let len = offset[n];
-        SkylineLdlt {
-            n,
-            first,
-            offset,
-            scatter,
-            a: vec![0.0; len],
-            l: vec![0.0; len],
-            negative: 0,
-        }
-    }
-
-    pub fn dim(&self) -> usize {
-        self.n
-    }
-
-    /// Sums a tangent stream (in pattern order) into the matrix, replacing its values.
-    pub fn load(&mut self, stream: &[f64]) {
-        assert_eq!(
-            stream.len(),
-            self.scatter.len(),
-            "stream length (programmer error)"
-        );
-        self.a.fill(0.0);
-        for (&p, &v) in self.scatter.iter().zip(stream) {
-            self.a[p] += v;
-        }
-    }
+    /// Sums a tangent stream (values in the pattern's order, duplicates added) into the
+    /// matrix, replacing its values.
+    fn load(&mut self, stream: &[f64]);
 
     /// y = A x with the loaded (unfactored) matrix.
-    pub fn matvec(&self, x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
-        for i in 0..self.n {
-            let (fi, off) = (self.first[i], self.offset[i]);
-            let row = &self.a[off..off + (i - fi + 1)];
-            let mut acc = 0.0;
-            for (k, &v) in row.iter().enumerate() {
-                let j = fi + k;
-                acc += v * x[j];
-                if j != i {
-                    y[j] += v * x[i];
-                }
-            }
-            y[i] += acc;
-        }
-    }
+    fn matvec(&self, x: &[f64], y: &mut [f64]);
 
-    /// Factorises the loaded matrix: A = L D L^T (row-oriented Crout).
-    pub fn factor(&mut self) -> Result<(), LinalgError> {
-        self.l.copy_from_slice(&self.a);
-        self.negative = 0;
-        for i in 0..self.n {
-            let (fi, oi) = (self.first[i], self.offset[i]);
-            // g_ij = a_ij - sum_{k<j} g_ik l_jk, stored in place; then l_ij = g_ij / d_j.
-            for j in fi..i {
-                let (fj, oj) = (self.first[j], self.offset[j]);
-                let k0 = fi.max(fj);
-                let mut s = 0.0;
-                for k in k0..j {
-                    s += self.l[oi + (k - fi)] * self.l[oj + (k - fj)];
-                }
-                self.l[oi + (j - fi)] -= s;
-            }
-            let mut d = self.l[oi + (i - fi)];
-            for j in fi..i {
-                let g = self.l[oi + (j - fi)];
-                let dj = self.l[self.offset[j] + (j - self.first[j])];
-                let lij = g / dj;
-                d -= g * lij;
-                self.l[oi + (j - fi)] = lij;
-            }
-            if d == 0.0 || !d.is_finite() {
-                return Err(LinalgError::ZeroPivot { index: i, value: d });
-            }
-            if d < 0.0 {
-                self.negative += 1;
-            }
-            self.l[oi + (i - fi)] = d;
-        }
-        Ok(())
-    }
+    /// Factorises the loaded matrix, A = L D L^T.
+    fn factor(&mut self) -> Result<(), LinalgError>;
 
     /// Number of negative pivots of the last factorisation (= negative eigenvalues).
-    pub fn negative_pivots(&self) -> usize {
-        self.negative
-    }
+    fn negative_pivots(&self) -> usize;
 
     /// Solves A x = b in place with the last factorisation.
-    pub fn solve_in_place(&self, b: &mut [f64]) {
-        for i in 0..self.n {
-            let (fi, oi) = (self.first[i], self.offset[i]);
-            let mut s = b[i];
-            for k in fi..i {
-                s -= self.l[oi + (k - fi)] * b[k];
-            }
-            b[i] = s;
-        }
-        for i in 0..self.n {
-            b[i] /= self.l[self.offset[i] + (i - self.first[i])];
-        }
-        for i in (0..self.n).rev() {
-            let (fi, oi) = (self.first[i], self.offset[i]);
-            let xi = b[i];
-            for k in fi..i {
-                b[k] -= self.l[oi + (k - fi)] * xi;
-            }
-        }
-    }
+    fn solve_in_place(&self, b: &mut [f64]);
 
     /// Solves the bordered system
     ///
@@ -172,15 +64,8 @@ impl SkylineLdlt {
     /// on the whole bordered system. Block elimination alone loses accuracy when A is
     /// nearly singular (at a fold); the refinement step restores it as long as the bordered
     /// matrix itself is well conditioned (Govaerts 2000, ch. 3).
-    pub fn solve_bordered(
-        &self,
-        b: &[f64],
-        c: &[f64],
-        d: f64,
-        f: &[f64],
-        g: f64,
-    ) -> (Vec<f64>, f64) {
-        let n = self.n;
+    fn solve_bordered(&self, b: &[f64], c: &[f64], d: f64, f: &[f64], g: f64) -> (Vec<f64>, f64) {
+        let n = self.dim();
         let mut ab = b.to_vec();
         self.solve_in_place(&mut ab);
         let schur = d - dot(c, &ab);
@@ -240,7 +125,7 @@ pub struct InverseIteration {
 /// zero), that of the Rayleigh quotient like its square. None when K^-1 x is not finite
 /// (a singular factor).
 pub fn inverse_iteration(
-    ldlt: &SkylineLdlt,
+    ldlt: &dyn SymmetricSolver,
     n: usize,
     tolerance: f64,
     max_iterations: usize,
