@@ -28,6 +28,7 @@ fn peak_memory_mb() -> f64 {
 }
 
 fn main() {
+    env_logger::Builder::from_env(env_logger::Env::new().filter("SNAPCAP_LOG")).init();
     let args: Vec<String> = std::env::args().collect();
     if args.len() < 5 {
         eprintln!(
