@@ -15,13 +15,14 @@
 //! | [`record`] | the result records (JSON contract), serialised and read back |
 //! | [`harness`] | a case solved by its models into records; compare |
 //! | [`continuation`] | pseudo-arclength path following, fold detection and location |
-//! | [`linalg`] | skyline LDL^T with inertia, inverse iteration |
+//! | [`linalg`] | the solver interface: skyline and faer sparse LDL^T with inertia, inverse iteration |
 //! | [`stability`] | the shell's symmetry check (harmonics K_n along a path) |
 //! | [`sweep`] | sweep grids, resumable sharded runs, merge, results files |
 //! | [`figures`] | the source paper's figures and tables from records |
 //! | [`optimize`] | the active-edge search for theta_a* |
 //! | [`classical`] | published clamped-cap tables and their driver |
-//! | [`output`] | VTU/PVD, CSV and text writers |
+//! | [`output`] | VTU/PVD, CSV and text writers, ParaView's pictures |
+//! | `python` | the Python module `snapcap._snapcap` (feature `python`) |
 //! | [`exit`] | exit statuses |
 
 // Index loops mirror the index notation of the algorithms they implement.
