@@ -476,11 +476,7 @@ fn sweep_cmd(
         shard,
         jobs,
         std::io::stderr().is_terminal(),
-    )
-    .map_err(|e| match e {
-        snapcap::sweep::SweepError::Io { .. } => Failure::solve(e),
-        _ => Failure::bad(e),
-    })?;
+    )?;
     eprintln!(
         "sweep: {} cases, {} in this shard, {} already done, {} run ({} with a failed model) -> {}",
         s.total,

@@ -148,54 +148,45 @@ fn reply<M: CapModel>(
 /// parameter), `kappa` (1/mm, null on a load path), `dbeta_out`, `dbeta_in` (rad, null
 /// without an interface), `apex_deflection` (mm), `negative_pivots`, `stable`, `fold`.
 fn common_columns<M: CapModel>(run: &CapRun<M>) -> serde_json::Map<String, serde_json::Value> {
-    use serde_json::json;
     let pts = &run.path.points_with_folds();
     let obs: Vec<_> = pts.iter().map(|q| run.model.observe(&q.u)).collect();
     let kpp = run.model.kappa_per_parameter();
     let start_pivots = pts.first().map_or(0, |q| q.negative_pivots);
     let mut m = serde_json::Map::new();
-    m.insert(
-        "s".into(),
-        json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()),
-    );
-    m.insert(
-        "parameter".into(),
+    let mut column = |name: &str, values: serde_json::Value| {
+        m.insert(name.into(), values);
+    };
+    use serde_json::json;
+    column("s", json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()));
+    column(
+        "parameter",
         json!(pts.iter().map(|q| q.lambda).collect::<Vec<_>>()),
     );
-    m.insert(
-        "kappa".into(),
-        json!(
-            pts.iter()
-                .map(|q| kpp.map(|k| k * q.lambda))
-                .collect::<Vec<_>>()
-        ),
-    );
-    m.insert(
-        "dbeta_out".into(),
+    let kappa: Vec<_> = pts.iter().map(|q| kpp.map(|k| k * q.lambda)).collect();
+    column("kappa", json!(kappa));
+    column(
+        "dbeta_out",
         json!(obs.iter().map(|o| o.dbeta_out).collect::<Vec<_>>()),
     );
-    m.insert(
-        "dbeta_in".into(),
+    column(
+        "dbeta_in",
         json!(obs.iter().map(|o| o.dbeta_in).collect::<Vec<_>>()),
     );
-    m.insert(
-        "apex_deflection".into(),
-        json!(obs.iter().map(|o| o.apex_deflection).collect::<Vec<_>>()),
-    );
-    m.insert(
-        "negative_pivots".into(),
-        json!(pts.iter().map(|q| q.negative_pivots).collect::<Vec<_>>()),
-    );
-    m.insert(
-        "stable".into(),
+    let apex: Vec<_> = obs.iter().map(|o| o.apex_deflection).collect();
+    column("apex_deflection", json!(apex));
+    let pivots: Vec<_> = pts.iter().map(|q| q.negative_pivots).collect();
+    column(
+        "stable",
         json!(
-            pts.iter()
-                .map(|q| q.negative_pivots <= start_pivots)
+            pivots
+                .iter()
+                .map(|&n| n <= start_pivots)
                 .collect::<Vec<_>>()
         ),
     );
-    m.insert(
-        "fold".into(),
+    column("negative_pivots", json!(pivots));
+    column(
+        "fold",
         json!(pts.iter().map(|q| q.is_fold).collect::<Vec<_>>()),
     );
     m
@@ -338,7 +329,7 @@ mod snapcap_python {
         resume: bool,
         jobs: Option<usize>,
     ) -> PyResult<(String, Vec<String>)> {
-        use crate::sweep::{SweepError, SweepSpec, read_results, run_sweep};
+        use crate::sweep::{SweepSpec, read_results, run_sweep};
         use std::io::IsTerminal;
         let run = || -> Result<(String, Vec<String>), Failure> {
             let spec = match (&sweep_file, &sweep_table) {
@@ -370,11 +361,7 @@ mod snapcap_python {
                 None,
                 jobs,
                 std::io::stderr().is_terminal(),
-            )
-            .map_err(|e| match e {
-                SweepError::Io { .. } => Failure::solve(e),
-                _ => Failure::bad(e),
-            })?;
+            )?;
             let ids: std::collections::BTreeSet<String> = spec
                 .cases()
                 .map_err(Failure::bad)?

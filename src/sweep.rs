@@ -43,6 +43,17 @@ pub enum SweepError {
     Merge(String),
 }
 
+impl From<SweepError> for crate::exit::Failure {
+    /// A results file that cannot be written is a failed run (exit 3); everything else
+    /// about a sweep is bad input (exit 2).
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::Io { .. } => crate::exit::Failure::solve(e),
+            _ => crate::exit::Failure::bad(e),
+        }
+    }
+}
+
 /// The most cases one sweep file may hold (a grid is built in memory before it runs).
 pub const MAX_CASES: usize = 100_000;
 

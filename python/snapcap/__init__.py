@@ -84,18 +84,23 @@ def _overrides(keys: Mapping[str, Any]) -> List[Tuple[str, str]]:
     return out
 
 
+def _existing(path: Union[str, "os.PathLike[str]"], what: str) -> str:
+    """The path as a string, or CaseError when there is no such file."""
+    p = os.fspath(path)
+    if not os.path.exists(p):
+        err = CaseError(f"{what} {p} does not exist")
+        err.field = None
+        raise err
+    return p
+
+
 def _case_args(case: CaseLike, keys: Mapping[str, Any]) -> Dict[str, Any]:
     """The native functions' case arguments."""
     args: Dict[str, Any] = {"overrides": _overrides(keys)}
     if case is None:
         pass
     elif isinstance(case, (str, os.PathLike)):
-        path = os.fspath(case)
-        if not os.path.exists(path):
-            err = CaseError(f"case file {path} does not exist")
-            err.field = None
-            raise err
-        args["case_file"] = path
+        args["case_file"] = _existing(case, "case file")
     elif isinstance(case, Mapping):
         args["case_table"] = _dumps(dict(case), "case")
     else:
@@ -207,12 +212,7 @@ def sweep(sweep: Union[str, "os.PathLike[str]", Mapping[str, Any]], jobs: Option
     exception.
     """
     if isinstance(sweep, (str, os.PathLike)):
-        path = os.fspath(sweep)
-        if not os.path.exists(path):
-            err = CaseError(f"sweep file {path} does not exist")
-            err.field = None
-            raise err
-        spec: Dict[str, Any] = {"sweep_file": path}
+        spec: Dict[str, Any] = {"sweep_file": _existing(sweep, "sweep file")}
     elif isinstance(sweep, Mapping):
         spec = {"sweep_table": _dumps(dict(sweep), "sweep")}
     else:
