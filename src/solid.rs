@@ -424,14 +424,11 @@ pub fn run_solid_cap(
     settings: &Settings,
     progress: &mut dyn FnMut(&PathPoint),
 ) -> SolidRun {
-    CapRun::follow(
-        SolidProblem {
-            cap,
-            solver: case::SolverChoice::Auto,
-        },
-        settings.clone(),
-        progress,
-    )
+    // `auto` resolved once here, not at every workspace the follower sets up; if it
+    // cannot be, the follower's own setup reports why.
+    let solver =
+        resolve_solver(&cap.model, case::SolverChoice::Auto).unwrap_or(case::SolverChoice::Auto);
+    CapRun::follow(SolidProblem { cap, solver }, settings.clone(), progress)
 }
 
 /// kappa_c of a solid cap (None without a fold), stopping at the fold.
