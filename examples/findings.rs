@@ -19,20 +19,9 @@ fn snap(p: ShellParams) -> Option<(f64, f64, f64)> {
     })
 }
 
-fn cap(radius: f64, h: f64, theta: f64, nu: f64) -> ShellParams {
-    let mut p = ShellParams::reference_cap();
-    p.radius = radius;
-    p.h = h;
-    p.theta = theta;
-    p.theta_a = theta;
-    p.nu = nu;
-    p.elements = shell1d::default_elements(radius, h, theta);
-    p
-}
-
 fn main() {
     for (radius, h, theta) in [(25.0, 1.0, 0.8), (25.0, 0.5, 0.85), (45.25, 0.5, 0.85)] {
-        let base = cap(radius, h, theta, 0.5);
+        let base = ShellParams::full_cap(radius, h, theta, 0.5);
         let sq = (h / radius).sqrt();
         let full = snap(base.clone()).expect("full cap snaps").0;
         println!(
@@ -76,7 +65,7 @@ fn main() {
         (30.0, 1.2, 0.6, 0.25),
         (40.0, 0.6, 0.9, 0.5),
     ] {
-        let p = cap(radius, h, theta, nu);
+        let p = ShellParams::full_cap(radius, h, theta, nu);
         let sq = (h / radius).sqrt();
         match snap(p) {
             Some((kc, _, _)) => println!(

@@ -83,13 +83,12 @@ pub fn clamped_cap(lambda: f64, nu: f64, elements: Option<usize>) -> ShellParams
     let (radius, h) = (RADIUS_OVER_THICKNESS, 1.0);
     let rise = lambda * lambda * h / (4.0 * (3.0 * (1.0 - nu * nu)).sqrt());
     let theta = (1.0 - rise / radius).acos();
-    let mut p = ShellParams::reference_cap();
-    (p.radius, p.h, p.theta, p.theta_a, p.nu) = (radius, h, theta, theta, nu);
+    let mut p = ShellParams::full_cap(radius, h, theta, nu);
     (p.e_active, p.e_passive) = (1.0, 1.0);
     p.support = Support::Clamped;
     p.parameter = LoadParameter::Pressure;
     p.pressure_kind = PressureKind::Follower;
-    p.elements = elements.unwrap_or(48.max(shell1d::default_elements(radius, h, theta)));
+    p.elements = elements.unwrap_or(48.max(p.elements));
     p
 }
 

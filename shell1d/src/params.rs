@@ -122,6 +122,21 @@ impl ShellParams {
     }
 
     /// The same cap with another active region; `fraction` = theta_a / theta.
+    /// The fully active cap of midsurface radius `radius`, thickness `h` (mm), opening
+    /// angle `theta` (rad) and Poisson ratio `nu` on its default mesh
+    /// ([`default_elements`]); every other key the reference cap's.
+    pub fn full_cap(radius: f64, h: f64, theta: f64, nu: f64) -> Self {
+        ShellParams {
+            radius,
+            h,
+            theta,
+            theta_a: theta,
+            nu,
+            elements: default_elements(radius, h, theta),
+            ..Self::reference_cap()
+        }
+    }
+
     pub fn with_active(mut self, config: Config, fraction: f64) -> Self {
         self.config = config;
         self.theta_a = if config == Config::Full {

@@ -16,9 +16,8 @@ use snapcap::linalg::SkylineLdlt;
 /// Linear responses (per unit kappa) of the fully active cap and of the passive cap under
 /// the edge moment D (1 + nu); returns (edge rotations, relative field difference).
 fn responses(h: f64) -> ((f64, f64), f64) {
-    let mut p = ShellParams::reference_cap();
-    p.h = h;
-    p.elements = shell1d::default_elements(p.radius, h, p.theta);
+    let r = ShellParams::reference_cap();
+    let p = ShellParams::full_cap(r.radius, h, r.theta, r.nu);
     let m = ShellModel::new(p.clone()).unwrap();
     let u0 = m.reference_state();
     let n = m.ndof();

@@ -11,17 +11,6 @@
 use shell1d::{Assembly, Config, NodeDofs, ShellModel, ShellParams};
 use snapcap::shell::{default_settings, run_shell};
 
-fn cap(radius: f64, h: f64, theta: f64, nu: f64) -> ShellParams {
-    let mut p = ShellParams::reference_cap();
-    p.radius = radius;
-    p.h = h;
-    p.theta = theta;
-    p.theta_a = theta;
-    p.nu = nu;
-    p.elements = shell1d::default_elements(radius, h, theta);
-    p
-}
-
 fn kappa_c(p: ShellParams) -> Option<f64> {
     snapcap::shell::kappa_c(p).unwrap()
 }
@@ -63,7 +52,7 @@ fn edge_curve(base: &ShellParams, fractions: &[f64]) -> Vec<Option<f64>> {
 fn active_edge_minimum_below_one_near_theta_a_2_5_sqrt_h_over_r() {
     let fractions: Vec<f64> = (0..=8).map(|k| 0.5 + 0.05 * k as f64).collect();
     for (radius, h, theta) in [(25.0, 1.0, 0.8), (25.0, 0.5, 0.85)] {
-        let base = cap(radius, h, theta, 0.5);
+        let base = ShellParams::full_cap(radius, h, theta, 0.5);
         let sq = (h / radius).sqrt();
         let fr: Vec<f64> = if theta / sq > 5.0 {
             fractions.iter().map(|f| f - 0.2).collect()
@@ -101,7 +90,7 @@ fn how_far_theta_a_can_shrink_depends_on_depth() {
     // only. Reference cap (depth 4): above 1 already at 0.45; deeper cap (depth 6): below
     // 1 at 0.35.
     let shallow = edge_curve(&ShellParams::reference_cap(), &[0.45])[0].unwrap();
-    let deep = edge_curve(&cap(25.0, 0.5, 0.85, 0.5), &[0.35])[0].unwrap();
+    let deep = edge_curve(&ShellParams::full_cap(25.0, 0.5, 0.85, 0.5), &[0.35])[0].unwrap();
     println!("ratio at 0.45 (depth 4): {shallow:.4}; at 0.35 (depth 6): {deep:.4}");
     assert!(shallow > 1.0 && deep < 1.0);
 }
@@ -147,7 +136,7 @@ fn prefactor_follows_the_pezzulla_scaling() {
     let mut kr = Vec::new();
     let mut c = Vec::new();
     for (radius, h, theta, nu) in caps {
-        let k = kappa_c(cap(radius, h, theta, nu)).unwrap() * radius;
+        let k = kappa_c(ShellParams::full_cap(radius, h, theta, nu)).unwrap() * radius;
         let pref = k * (1.0 + nu) * (h / radius).sqrt() / theta;
         println!("R {radius} h {h} theta {theta} nu {nu}: kappa_c R = {k:.4}, C = {pref:.4}");
         kr.push(k);

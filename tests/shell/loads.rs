@@ -8,13 +8,8 @@ use shell1d::{PressureKind, ShellModel, ShellParams, Support};
 use snapcap::linalg::SkylineLdlt;
 
 fn apex_deflection(kind: PressureKind, support: Support, h: f64) -> (f64, f64) {
-    let mut p = ShellParams::reference_cap();
-    p.h = h;
-    p.theta = 1.0;
-    p.theta_a = 1.0;
-    p.nu = 0.3;
+    let mut p = ShellParams::full_cap(25.0, h, 1.0, 0.3);
     p.support = support;
-    p.elements = shell1d::default_elements(p.radius, h, p.theta);
     let m = ShellModel::new(p.clone()).unwrap();
     let u0 = m.reference_state();
     let n = m.ndof();
@@ -73,16 +68,7 @@ fn hinged_deep_cap_under_pressure_matches_the_membrane_sphere() {
 /// A clamped shallow cap of rise parameter `lam` (lambda^2 = 4 sqrt(3 (1 - nu^2)) H/h),
 /// h/R = 1e-4, nu = 0.3, under follower pressure: p_cr / p_cl at the first fold, if any.
 fn clamped_snap(lam: f64, ds_max: f64) -> Option<f64> {
-    use shell1d::LoadParameter;
-    let nu: f64 = 0.3;
-    let (radius, h) = (1.0e4, 1.0);
-    let rise = lam * lam * h / (4.0 * (3.0 * (1.0 - nu * nu)).sqrt());
-    let theta = (1.0 - rise / radius).acos();
-    let mut p = ShellParams::reference_cap();
-    (p.radius, p.h, p.theta, p.theta_a, p.nu) = (radius, h, theta, theta, nu);
-    p.support = Support::Clamped;
-    p.parameter = LoadParameter::Pressure;
-    p.elements = 48;
+    let p = snapcap::classical::clamped_cap(lam, 0.3, Some(48));
     let mut s = snapcap::shell::default_settings(&p);
     s.stop_at_first_fold = true;
     s.ds_max = ds_max;
@@ -114,16 +100,7 @@ fn clamped_shallow_caps_snap_only_above_the_rise_threshold() {
 
 /// (axisymmetric snap p_cr/p_cl, first bifurcation (n, p_b/p_cl, before the fold)).
 fn clamped_stability(lam: f64) -> (Option<f64>, Option<(usize, f64, bool)>) {
-    use shell1d::LoadParameter;
-    let nu: f64 = 1.0 / 3.0;
-    let (radius, h) = (1.0e4, 1.0);
-    let rise = lam * lam * h / (4.0 * (3.0 * (1.0 - nu * nu)).sqrt());
-    let theta = (1.0 - rise / radius).acos();
-    let mut p = ShellParams::reference_cap();
-    (p.radius, p.h, p.theta, p.theta_a, p.nu) = (radius, h, theta, theta, nu);
-    p.support = Support::Clamped;
-    p.parameter = LoadParameter::Pressure;
-    p.elements = 48;
+    let p = snapcap::classical::clamped_cap(lam, 1.0 / 3.0, Some(48));
     let mut s = snapcap::shell::default_settings(&p);
     s.stop_at_first_fold = true;
     let pcl = snapcap::shell::classical_pressure(&p);
