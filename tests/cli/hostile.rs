@@ -71,6 +71,17 @@ fn each_finding_is_refused_with_its_reason() {
             vec!["cap.R", "1e300", "overflow"],
         ),
         (args(&["solid", "--R", "1e300"]), 2, vec!["cap.R", "1e300"]),
+        // The factorisation key: only its three names.
+        (
+            args(&["solid", "--solver", "fast"]),
+            2,
+            vec!["solid.solver", "\"auto\", \"skyline\" or \"sparse\""],
+        ),
+        (
+            args(&["solid", "--set", "solid.solver=3"]),
+            2,
+            vec!["solid.solver", "expected a string"],
+        ),
         (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "h/R >="]),
         // Held loads panicked (an empty path indexed) or failed with "initial state": they
         // are now preloaded, and a held load beyond the cap's own fold is refused.

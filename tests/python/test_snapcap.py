@@ -141,6 +141,7 @@ def test_solid_and_compare_are_the_cli_s():
         ({"cap": {"thickness": 1.0}}, "cap.thickness"),
         ({"nu": "half"}, "material.nu"),
         ({"h": None}, "cap.h"),
+        ({"solver": "fast"}, "solid.solver"),
     ],
 )
 def test_bad_input_raises_case_error_naming_the_field(keys, field):
