@@ -45,19 +45,33 @@ pub(crate) struct Augmented {
     pub residual: f64,
 }
 
-/// Newton on (6) from (u0, lambda0) with the initial border `t_u` (a path tangent's u part).
+/// Newton on (6) from (u0, lambda0) with the initial border `t_u` (a path tangent's u part),
+/// abandoned (None) as soon as an iterate lies farther than `radius` (in the metric (1))
+/// from the start.
+///
+/// Why the radius: off the path, at fixed lambda, the lowest eigenvalue of K is not the
+/// only small one. In the solid's mixed u-p tangent the pressure modes' eigenvalues are
+/// small too (their size falls with the mesh), so g of (6) stays linear only within a
+/// short distance of the fold: on the thick cap's Tri6 mesh (8 404 unknowns) g is
+/// linear to 2 % within 1e-3 of the fold and K is singular again 2e-2 away. A Newton
+/// step that leaves the neighbourhood where the fold was predicted is heading for another
+/// singularity; the caller then narrows the bracket along the path instead, which costs
+/// one corrector per evaluation rather than a wasted series of augmented iterations.
 pub(crate) fn solve_augmented<P: Equilibrium>(
     p: &P,
     ws: &mut Workspace,
     u0: &[f64],
     lambda0: f64,
     t_u: &[f64],
+    radius: f64,
     settings: &Settings,
 ) -> Option<Augmented> {
     let n = p.dim();
     let mut u = u0.to_vec();
     let mut lambda = lambda0;
-    let mut border: Vec<f64> = t_u.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
+    // The border stays fixed during the iteration, so that it is Newton's method on one
+    // system (6) (updating it to the latest null vector changes g from step to step).
+    let border: Vec<f64> = t_u.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
     let pattern = p.tangent_pattern();
     let mut kp = vec![0.0; pattern.len()];
     let mut km = vec![0.0; pattern.len()];
@@ -129,36 +143,43 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         }
         let g_scale = *g_scale.get_or_insert(g.abs().max(1e-300));
         let full = ws.norm(&du, dl);
+        // A Newton step that puts the fold beyond the radius contradicts the prediction
+        // that brought us here: abandoned before any line search is paid for.
+        let reach: Vec<f64> = (0..n).map(|i| u[i] + du[i] - u0[i]).collect();
+        if !(ws.norm(&reach, lambda + dl - lambda0) <= radius) {
+            log::debug!("fold location: the Newton step leaves the radius {radius:e}");
+            return None;
+        }
         // Far from the fold the augmented Newton step can overshoot: backtrack on the
         // merit |R|^2 + (g/g_0)^2 while the steps are large (quadratic regime left alone).
         let mut alpha = 1.0;
         if full > 1e-3 {
             let merit0 = res * res + (g / g_scale).powi(2);
-            let new_border: Vec<f64> = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
             for _ in 0..8 {
                 let ut: Vec<f64> = u.iter().zip(&du).map(|(a, d)| a + alpha * d).collect();
-                if let Some(mt) = merit(
-                    p,
-                    ws,
-                    &ut,
-                    lambda + alpha * dl,
-                    &new_border,
-                    g_scale,
-                    &zeros,
-                ) && mt < merit0
+                if let Some(mt) = merit(p, ws, &ut, lambda + alpha * dl, &border, g_scale, &zeros)
+                    && mt < merit0
                 {
                     break;
                 }
                 alpha *= 0.5;
             }
         }
+        // Once in the quadratic regime (steps below 1e-3), each step must be well below
+        // the previous one; a step that is not is the sign that g is no longer linear
+        // over it (see the radius above): abandoned rather than iterated linearly.
+        if last_step < 1e-3 && alpha * full > 0.25 * last_step {
+            log::debug!("fold location: not converging quadratically");
+            return None;
+        }
         last_step = alpha * full;
         for i in 0..n {
             u[i] += alpha * du[i];
         }
         lambda += alpha * dl;
-        border = vh.iter().zip(&ws.w).map(|(x, w)| x * w).collect();
-        if last_step > 1.0 {
+        let away: Vec<f64> = u.iter().zip(u0).map(|(a, b)| a - b).collect();
+        if !(ws.norm(&away, lambda - lambda0) <= radius) {
+            log::debug!("fold location: left the radius {radius:e} of the start");
             return None;
         }
     }
@@ -220,7 +241,12 @@ pub(crate) fn locate<P: Equilibrium>(
     } else {
         (b, tb)
     };
-    if let Some(f) = solve_augmented(p, ws, &start.u, start.lambda, t_start.0, settings)
+    // The fold lies between a and b: no farther from either than their distance.
+    let chord = {
+        let du: Vec<f64> = b.u.iter().zip(&a.u).map(|(x, y)| x - y).collect();
+        ws.norm(&du, b.lambda - a.lambda)
+    };
+    if let Some(f) = solve_augmented(p, ws, &start.u, start.lambda, t_start.0, chord, settings)
         && inside_bracket(f.lambda, a, b)
     {
         return Fold {
@@ -243,6 +269,7 @@ pub(crate) fn locate<P: Equilibrium>(
     };
     let mut bracket = super::illinois::Illinois::new((0.0, a.dlambda_ds), (sigma_b, b.dlambda_ds));
     let mut best: Option<(PathPoint, (Vec<f64>, f64))> = None;
+    let mut retried = false;
     for _ in 0..60 {
         let sigma = bracket.next();
         let Some(c) = super::correct(p, ws, a, ta, sigma, settings) else {
@@ -258,15 +285,23 @@ pub(crate) fn locate<P: Equilibrium>(
             newton_iterations: c.iterations,
             is_fold: false,
         };
+        log::debug!(
+            "fold bracket: sigma {sigma:.6e} of {sigma_b:.6e} lambda {:.15e} dlambda/ds {tl:.3e} iterations {}",
+            point.lambda,
+            point.newton_iterations
+        );
         bracket.update(sigma, tl, tl * bracket.lo.1 > 0.0);
         let done = tl.abs() < 1e-10 || bracket.width() < 1e-12;
         best = Some((point, (tu, tl)));
         if done {
             break;
         }
-        if tl.abs() < 1e-3 {
+        // One more try of (6) once close: it converges quadratically where the fold is
+        // isolated (the shell); where it is not (the fine mixed solid), the bracket goes on.
+        if tl.abs() < 1e-3 && !retried {
+            retried = true;
             let (pt, t) = best.as_ref().unwrap();
-            if let Some(f) = solve_augmented(p, ws, &pt.u, pt.lambda, &t.0, settings)
+            if let Some(f) = solve_augmented(p, ws, &pt.u, pt.lambda, &t.0, chord, settings)
                 && inside_bracket(f.lambda, a, b)
             {
                 return Fold {
@@ -332,5 +367,113 @@ pub(crate) fn inside_bracket(lambda: f64, a: &PathPoint, b: &PathPoint) -> bool 
         lambda >= a.lambda.max(b.lambda) - tol
     } else {
         lambda <= a.lambda.min(b.lambda) + tol
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! GOAL: the Newton matrix of (6) is the derivative of (6): g_u of (7) and g_lambda of
+    //! (8) against central differences of g itself (the bordered solve at perturbed
+    //! states, border fixed), near the fold of a thick solid cap (mixed u-p, nu = 1/2),
+    //! along the null vector and along an arbitrary direction.
+    use super::*;
+    use crate::solid::{SolidProblem, default_settings};
+    use solid2d::cap::{SolidCap, SolidCapParams};
+
+    #[test]
+    fn g_derivatives_match_differences_of_g() {
+        let params = SolidCapParams {
+            radius: 10.0,
+            h: 1.35,
+            theta: 1.0,
+            n_thick: 2,
+            n_merid: 40,
+            ..SolidCapParams::reference_cap()
+        };
+        let mut settings = default_settings(&params);
+        settings.stop_at_first_fold = true;
+        let p = SolidProblem {
+            cap: SolidCap::new(params).unwrap(),
+            solver: crate::case::SolverChoice::Skyline,
+        };
+        let path = super::super::follow(&p, &settings, &mut |_| {});
+        let fold = path.first_fold().expect("the thick cap folds").clone();
+        assert!(fold.located);
+        let n = p.dim();
+        let mut ws = Workspace::new(&p).unwrap();
+        ws.linearise(&p, &fold.u, fold.lambda).unwrap();
+        let border: Vec<f64> = fold
+            .null_vector
+            .iter()
+            .zip(&ws.w)
+            .map(|(t, w)| t * w)
+            .collect();
+        let zeros = vec![0.0; n];
+        let g_at = |ws: &mut Workspace, u: &[f64], l: f64| {
+            ws.linearise(&p, u, l).unwrap();
+            ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0)
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let arbitrary: Vec<f64> = (0..n)
+            .map(|i| {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                ((seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0) * p.unknown_scales()[i]
+            })
+            .collect();
+        for delta in [1e-3, -1e-4] {
+            // (7) and (8) as solve_augmented forms them, at a state off the fold.
+            let u0: Vec<f64> = fold
+                .u
+                .iter()
+                .zip(&fold.null_vector)
+                .map(|(a, b)| a + delta * b)
+                .collect();
+            let (v, _) = g_at(&mut ws, &u0, fold.lambda);
+            let nv = ws.dot_u(&v, &v).sqrt();
+            let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
+            let pattern = p.tangent_pattern();
+            let eps = 1e-6;
+            let (mut kp, mut km) = (vec![0.0; pattern.len()], vec![0.0; pattern.len()]);
+            let (mut rlp, mut rlm) = (vec![0.0; n], vec![0.0; n]);
+            let up: Vec<f64> = u0.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
+            let um: Vec<f64> = u0.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
+            p.evaluate(&up, fold.lambda, None, Some(&mut kp), Some(&mut rlp));
+            p.evaluate(&um, fold.lambda, None, Some(&mut km), Some(&mut rlm));
+            let (mut mvp, mut mvm) = (vec![0.0; n], vec![0.0; n]);
+            stream_matvec(pattern, &kp, &vh, &mut mvp);
+            stream_matvec(pattern, &km, &vh, &mut mvm);
+            let g_u: Vec<f64> = (0..n)
+                .map(|i| -nv * nv * (mvp[i] - mvm[i]) / (2.0 * eps))
+                .collect();
+            let g_l: f64 = -nv
+                * nv
+                * (0..n)
+                    .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
+                    .sum::<f64>();
+            let h = 1e-5;
+            for (name, d) in [
+                ("null vector", &fold.null_vector),
+                ("arbitrary", &arbitrary),
+            ] {
+                let analytic: f64 = g_u.iter().zip(d).map(|(a, b)| a * b).sum();
+                let a: Vec<f64> = u0.iter().zip(d).map(|(x, y)| x + h * y).collect();
+                let b: Vec<f64> = u0.iter().zip(d).map(|(x, y)| x - h * y).collect();
+                let fd = (g_at(&mut ws, &a, fold.lambda).1 - g_at(&mut ws, &b, fold.lambda).1)
+                    / (2.0 * h);
+                let err = (fd - analytic).abs() / analytic.abs();
+                assert!(
+                    err < 1e-3,
+                    "delta {delta}, {name}: g_u.d {analytic:e}, fd {fd:e}"
+                );
+            }
+            let hl = 1e-5 * fold.lambda;
+            let fd = (g_at(&mut ws, &u0, fold.lambda + hl).1
+                - g_at(&mut ws, &u0, fold.lambda - hl).1)
+                / (2.0 * hl);
+            let err = (fd - g_l).abs() / g_l.abs();
+            assert!(err < 1e-4, "delta {delta}: g_lambda {g_l:e}, fd {fd:e}");
+        }
     }
 }

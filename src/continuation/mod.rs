@@ -305,13 +305,20 @@ impl Workspace {
             * p.lambda_scale();
     }
 
-    /// Scaled residual norm max_i |R_i c_i| / force_scale.
+    /// Scaled residual norm max_i |R_i c_i| / force_scale; NaN when any component is
+    /// (an inverted element: `f64::max` alone would drop the NaN and report 0).
     pub fn residual_norm<P: Equilibrium>(&self, p: &P) -> f64 {
         self.r
             .iter()
             .zip(p.unknown_scales())
             .map(|(r, c)| (r * c).abs())
-            .fold(0.0, f64::max)
+            .fold(0.0, |m: f64, x: f64| {
+                if x.is_nan() || m.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(x)
+                }
+            })
             / self.force_scale
     }
 
@@ -427,6 +434,7 @@ pub fn follow<P: Equilibrium>(
     progress(&path.points[0]);
     let mut ds = settings.ds_initial;
     let mut retries_for_unconfirmed = 0;
+    let mut anticipation_failed = false;
 
     for _step in 0..settings.max_steps {
         let prev = path.points.last().unwrap().clone();
@@ -533,21 +541,38 @@ pub fn follow<P: Equilibrium>(
         // Anticipate a fold: when d lambda/ds, extrapolated linearly in s, vanishes within
         // the next step, solve the augmented system from here rather than stepping through
         // the strongly curved stretch of path around the fold.
-        if !fold_here && prev.dlambda_ds * tl > 0.0 && tl.abs() < prev.dlambda_ds.abs() {
+        // After an anticipation failed, the path steps across the fold instead (and the
+        // bracket locates it): where (6) converges only very near the fold (the fine mixed
+        // solid), retrying it at every point on the way costs more than stepping.
+        if fold_here {
+            anticipation_failed = false;
+        }
+        if !fold_here
+            && !anticipation_failed
+            && prev.dlambda_ds * tl > 0.0
+            && tl.abs() < prev.dlambda_ds.abs()
+        {
             let slope = (tl - prev.dlambda_ds) / (path.points[idx].s - prev.s);
             let ahead = -tl / slope;
             if ahead < 1.5 * ds {
                 let t0 = std::time::Instant::now();
                 let here = path.points[idx].clone();
-                let found = fold::solve_augmented(p, &mut ws, &here.u, here.lambda, &tu, settings)
-                    .and_then(|f| {
-                        let du: Vec<f64> = f.u.iter().zip(&here.u).map(|(a, b)| a - b).collect();
-                        let dist = ws.norm(&du, f.lambda - here.lambda);
-                        let ahead_ok =
-                            (f.lambda - here.lambda) * tl >= 0.0 && dist < 3.0 * ahead.max(ds);
-                        (ahead_ok && fold::confirm(p, &mut ws, &f).is_some()).then_some((f, dist))
-                    });
+                // Accepted only within 3 max(ahead, ds) of here (below), so the Newton
+                // iteration is abandoned as soon as it leaves that distance.
+                let radius = 3.0 * ahead.max(ds);
+                let found =
+                    fold::solve_augmented(p, &mut ws, &here.u, here.lambda, &tu, radius, settings)
+                        .and_then(|f| {
+                            let du: Vec<f64> =
+                                f.u.iter().zip(&here.u).map(|(a, b)| a - b).collect();
+                            let dist = ws.norm(&du, f.lambda - here.lambda);
+                            let ahead_ok =
+                                (f.lambda - here.lambda) * tl >= 0.0 && dist < 3.0 * ahead.max(ds);
+                            (ahead_ok && fold::confirm(p, &mut ws, &f).is_some())
+                                .then_some((f, dist))
+                        });
                 ws.timings.fold_location += t0.elapsed().as_secs_f64();
+                anticipation_failed = found.is_none();
                 if let Some((f, dist)) = found {
                     let mut v = f.null_vector.clone();
                     if ws.dot_u(&v, &tu) < 0.0 {
