@@ -146,7 +146,8 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         // A Newton step that puts the fold beyond the radius contradicts the prediction
         // that brought us here: abandoned before any line search is paid for.
         let reach: Vec<f64> = (0..n).map(|i| u[i] + du[i] - u0[i]).collect();
-        if !(ws.norm(&reach, lambda + dl - lambda0) <= radius) {
+        let reach = ws.norm(&reach, lambda + dl - lambda0);
+        if reach.is_nan() || reach > radius {
             log::debug!("fold location: the Newton step leaves the radius {radius:e}");
             return None;
         }
@@ -178,7 +179,8 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         }
         lambda += alpha * dl;
         let away: Vec<f64> = u.iter().zip(u0).map(|(a, b)| a - b).collect();
-        if !(ws.norm(&away, lambda - lambda0) <= radius) {
+        let away = ws.norm(&away, lambda - lambda0);
+        if away.is_nan() || away > radius {
             log::debug!("fold location: left the radius {radius:e} of the start");
             return None;
         }
