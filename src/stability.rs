@@ -40,6 +40,16 @@ pub struct Bifurcation {
     pub state: Vec<f64>,
 }
 
+/// Harmonics kept per thread (a sweep over the active region's size has one interface
+/// node per size; at 15 harmonics and 182 unknowns an entry is some 50 kB).
+const HARMONIC_CACHE_SIZE: usize = 512;
+
+thread_local! {
+    static HARMONICS: std::cell::RefCell<
+        std::collections::HashMap<shell1d::fourier::HarmonicKey, (Harmonic, SkylineLdlt)>,
+    > = Default::default();
+}
+
 /// K_n factors for n = 2..=n_max.
 pub struct HarmonicCheck {
     pub harmonics: Vec<Harmonic>,
@@ -55,14 +65,30 @@ impl HarmonicCheck {
         Self::of(problem, (2..=n_max.max(2)).collect())
     }
 
-    /// The check restricted to the harmonics `ns`.
+    /// The check restricted to the harmonics `ns`. Each harmonic's dof map and its
+    /// factorisation's symbolic structure are built once per thread and key
+    /// ([`shell1d::fourier::HarmonicKey`]) and copied for later models of the same
+    /// structure: the caps of a sweep, or the bracket of a bifurcation.
     pub fn of(problem: &ShellProblem, ns: Vec<usize>) -> Self {
         let m = &problem.model;
-        let harmonics: Vec<Harmonic> = ns.into_iter().map(|n| m.harmonic(n)).collect();
-        let factors = harmonics
-            .iter()
-            .map(|h| SkylineLdlt::from_pattern(h.ndof, &h.pattern))
-            .collect();
+        let (harmonics, factors): (Vec<Harmonic>, Vec<SkylineLdlt>) = ns
+            .into_iter()
+            .map(|n| {
+                HARMONICS.with_borrow_mut(|cache| {
+                    if cache.len() >= HARMONIC_CACHE_SIZE {
+                        cache.clear();
+                    }
+                    cache
+                        .entry(m.harmonic_key(n))
+                        .or_insert_with(|| {
+                            let h = m.harmonic(n);
+                            let f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
+                            (h, f)
+                        })
+                        .clone()
+                })
+            })
+            .unzip();
         let values = harmonics
             .iter()
             .map(|h| vec![0.0; h.pattern.len()])

@@ -87,6 +87,17 @@ impl Default for InterfaceFactors {
 /// (local p, local q, stream index, coefficient, factor of p, factor of q).
 type ScatterEntry = (usize, usize, usize, f64, usize, usize);
 
+/// The inputs of [`ShellModel::harmonic`]: the harmonic, the number of nodes, the edge
+/// support, the split-stretch interface node and the opening angle (its bits).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct HarmonicKey {
+    pub n: usize,
+    pub nodes: usize,
+    pub support: crate::params::Support,
+    pub split: Option<usize>,
+    pub theta_bits: u64,
+}
+
 /// The operator K_n of one harmonic on the model's mesh.
 #[derive(Clone, Debug)]
 pub struct Harmonic {
@@ -306,7 +317,23 @@ impl ShellModel {
         InterfaceFactors([1.0, c, -s, -lm * s, -lm * c, -lp * s, -lp * c])
     }
 
-    /// The dof map and tangent pattern of harmonic `n`.
+    /// Everything [`ShellModel::harmonic`]`(n)` depends on: models with equal keys have
+    /// equal harmonics, whatever their node positions, material or loads (so a sweep can
+    /// build each once).
+    pub fn harmonic_key(&self, n: usize) -> HarmonicKey {
+        HarmonicKey {
+            n,
+            nodes: self.nodes_s.len(),
+            support: self.params.support,
+            split: self
+                .interface_node
+                .filter(|_| !self.params.continuous_stretch),
+            theta_bits: self.params.theta.to_bits(),
+        }
+    }
+
+    /// The dof map and tangent pattern of harmonic `n` (a function of
+    /// [`ShellModel::harmonic_key`] only).
     pub fn harmonic(&self, n: usize) -> Harmonic {
         let nn = self.nodes_s.len();
         let mut count = 0;

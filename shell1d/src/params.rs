@@ -24,7 +24,7 @@ impl Config {
 }
 
 /// How the edge S = L is supported.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Support {
     /// Free (the default): then the pole's z is held against rigid translation.
     Free,
