@@ -629,3 +629,37 @@ fn the_edge_moment_stiffness_of_kn_matches_differences_of_its_potential() {
         );
     }
 }
+
+/// The harmonic's structure depends on its key alone (so a sweep may build it once per
+/// key): caps of other size, thickness, material and node positions with the same key
+/// have the same dof map, pattern and scatter tables; another support or active region
+/// (interface node) changes the key.
+#[test]
+fn harmonics_with_equal_keys_are_equal() {
+    use shell1d::params::{Config, Support};
+    let build = |radius: f64, h: f64, nu: f64, fraction: f64, support: Support| {
+        let mut p = ShellParams::reference_cap().with_active(Config::Edge, fraction);
+        (p.radius, p.h, p.nu, p.support, p.elements) = (radius, h, nu, support, 40);
+        ShellModel::new(p).unwrap()
+    };
+    let a = build(25.0, 1.0, 0.5, 0.5, Support::Free);
+    let b = build(12.0, 0.3, 0.3, 0.5, Support::Free);
+    assert_ne!(a.nodes_s, b.nodes_s, "the two meshes differ in their nodes");
+    for n in [0, 1, 2, 3, 7] {
+        assert_eq!(a.harmonic_key(n), b.harmonic_key(n));
+        assert_eq!(
+            format!("{:?}", a.harmonic(n)),
+            format!("{:?}", b.harmonic(n)),
+            "n = {n}"
+        );
+    }
+    let clamped = build(25.0, 1.0, 0.5, 0.5, Support::Clamped);
+    let other_region = build(25.0, 1.0, 0.5, 0.3, Support::Free);
+    for other in [&clamped, &other_region] {
+        assert_ne!(a.harmonic_key(3), other.harmonic_key(3));
+        assert_ne!(
+            format!("{:?}", a.harmonic(3)),
+            format!("{:?}", other.harmonic(3))
+        );
+    }
+}
