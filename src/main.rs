@@ -45,6 +45,8 @@ enum Command {
         case: CaseArgs,
         #[command(flatten)]
         solid: SolidFlags,
+        #[command(flatten)]
+        run: RunFlags,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -226,6 +228,8 @@ struct SolidFlags {
 struct ShellArgs {
     #[command(flatten)]
     case: CaseArgs,
+    #[command(flatten)]
+    run: RunFlags,
     /// Print one JSON object on stdout (everything else goes to stderr).
     #[arg(long)]
     json: bool,
@@ -252,6 +256,8 @@ struct SolidArgs {
     case: CaseArgs,
     #[command(flatten)]
     solid: SolidFlags,
+    #[command(flatten)]
+    run: RunFlags,
     /// Write VTU files of the reference state, the fold and every path point, with .pvd
     /// series (kappa as time; arclength as time) into this directory.
     #[arg(long)]
@@ -316,6 +322,28 @@ impl CaseArgs {
         o.extend(extra);
         let file = self.case.as_ref().map(|p| p.display().to_string());
         Ok(Case::load(file.as_deref(), &o)?)
+    }
+}
+
+/// What a single run computes beyond kappa_c (both on by default; sweeps have their own
+/// defaults, both off).
+#[derive(clap::Args, Debug)]
+struct RunFlags {
+    /// Skip kappa_c's discretisation-error estimate (the refined runs): kappa_c alone.
+    #[arg(long)]
+    no_error_estimate: bool,
+    /// Stop the path once the first fold is located (no inverted branch).
+    #[arg(long)]
+    stop_at_fold: bool,
+}
+
+impl RunFlags {
+    fn options(&self, base: RunOptions) -> RunOptions {
+        RunOptions {
+            error_estimates: base.error_estimates && !self.no_error_estimate,
+            after_fold: base.after_fold && !self.stop_at_fold,
+            ..base
+        }
     }
 }
 
@@ -400,10 +428,10 @@ fn finish<M: snapcap::model::CapModel>(
 
 fn shell(args: ShellArgs) -> Result<(), Failure> {
     let case = args.case.load(Vec::new())?;
-    let options = RunOptions {
+    let options = args.run.options(RunOptions {
         modes: args.modes,
         ..RunOptions::single()
-    };
+    });
     let solved = solve_with_progress::<ShellProblem>(&case, &options)?;
     let (run, result) = (&solved.run, &solved.result);
     if let Some(file) = &args.mode
@@ -436,19 +464,20 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
 
 fn solid(args: SolidArgs) -> Result<(), Failure> {
     let case = args.case.load(args.solid.overrides())?;
-    let solved = solve_with_progress::<SolidProblem>(&case, &RunOptions::single())?;
+    let solved =
+        solve_with_progress::<SolidProblem>(&case, &args.run.options(RunOptions::single()))?;
     if let Some(dir) = &args.vtk {
         output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
     }
     finish(&case, &solved, args.json)
 }
 
-fn compare(args: CaseArgs, solid: SolidFlags, json: bool) -> Result<(), Failure> {
+fn compare(args: CaseArgs, solid: SolidFlags, run: RunFlags, json: bool) -> Result<(), Failure> {
     let case = args.load(solid.overrides())?;
     let pb = spinner();
     pb.set_message("compare: shell and solid, with refinement pairs");
     pb.enable_steady_tick(std::time::Duration::from_millis(200));
-    let r = harness::compare(&case, RunOptions::single());
+    let r = harness::compare(&case, run.options(RunOptions::single()));
     pb.finish_and_clear();
     if json {
         println!("{}", serde_json::to_string(&r).expect("serialisable"));
@@ -752,7 +781,12 @@ fn main() -> ExitCode {
         Command::Solid(a) => solid(*a),
         Command::Demo { out } => demo(&out),
         Command::Render { vtk, out, json } => render_cmd(&vtk, out.as_deref(), json),
-        Command::Compare { case, solid, json } => compare(case, solid, json),
+        Command::Compare {
+            case,
+            solid,
+            run,
+            json,
+        } => compare(case, solid, run, json),
         Command::Sweep {
             sweep,
             out,

@@ -5,6 +5,8 @@
 //! point it is located on the corrector's path (not the step) by an Illinois regula falsi
 //! on the lowest eigenvalue of the harmonics unstable there, the bracket kept by the
 //! inertia, to 1e-10 of the step.
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 use shell1d::fourier::Harmonic;
 
@@ -40,19 +42,48 @@ pub struct Bifurcation {
     pub state: Vec<f64>,
 }
 
-/// Harmonics kept per thread (a sweep over the active region's size has one interface
-/// node per size; at 15 harmonics and 182 unknowns an entry is some 50 kB).
-const HARMONIC_CACHE_SIZE: usize = 512;
+/// Harmonics kept per thread, the oldest dropped first: the caps of a sweep that share a
+/// structure (cap size, material and load varied at a fixed active region) run one after
+/// another on a thread, so a few structures' worth (15 harmonics each) is enough, and
+/// bounds the memory (an entry, dof map and skyline, is some 0.5 to 1 MB at 182
+/// axisymmetric unknowns; the dof map is shared, the skyline copied).
+const HARMONIC_CACHE_SIZE: usize = 64;
+
+/// The per-thread cache of [`HarmonicCheck::of`]: entries by key, and the keys in the
+/// order they were added.
+#[derive(Default)]
+struct HarmonicCache {
+    entries: std::collections::HashMap<shell1d::fourier::HarmonicKey, (Arc<Harmonic>, SkylineLdlt)>,
+    order: std::collections::VecDeque<shell1d::fourier::HarmonicKey>,
+}
+
+impl HarmonicCache {
+    fn get(&mut self, model: &shell1d::ShellModel, n: usize) -> (Arc<Harmonic>, SkylineLdlt) {
+        let key = model.harmonic_key(n);
+        if let Some((h, f)) = self.entries.get(&key) {
+            return (Arc::clone(h), f.clone());
+        }
+        let h = Arc::new(model.harmonic(n));
+        let f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
+        if self.order.len() >= HARMONIC_CACHE_SIZE
+            && let Some(old) = self.order.pop_front()
+        {
+            self.entries.remove(&old);
+        }
+        self.order.push_back(key);
+        self.entries.insert(key, (Arc::clone(&h), f.clone()));
+        (h, f)
+    }
+}
 
 thread_local! {
-    static HARMONICS: std::cell::RefCell<
-        std::collections::HashMap<shell1d::fourier::HarmonicKey, (Harmonic, SkylineLdlt)>,
-    > = Default::default();
+    static HARMONICS: std::cell::RefCell<HarmonicCache> = Default::default();
 }
 
 /// K_n factors for n = 2..=n_max.
 pub struct HarmonicCheck {
-    pub harmonics: Vec<Harmonic>,
+    /// Shared with the thread's cache (and other checks of the same structure).
+    pub harmonics: Vec<Arc<Harmonic>>,
     factors: Vec<SkylineLdlt>,
     /// K_n's stream values at the last state checked.
     values: Vec<Vec<f64>>,
@@ -71,23 +102,9 @@ impl HarmonicCheck {
     /// structure: the caps of a sweep, or the bracket of a bifurcation.
     pub fn of(problem: &ShellProblem, ns: Vec<usize>) -> Self {
         let m = &problem.model;
-        let (harmonics, factors): (Vec<Harmonic>, Vec<SkylineLdlt>) = ns
+        let (harmonics, factors): (Vec<Arc<Harmonic>>, Vec<SkylineLdlt>) = ns
             .into_iter()
-            .map(|n| {
-                HARMONICS.with_borrow_mut(|cache| {
-                    if cache.len() >= HARMONIC_CACHE_SIZE {
-                        cache.clear();
-                    }
-                    cache
-                        .entry(m.harmonic_key(n))
-                        .or_insert_with(|| {
-                            let h = m.harmonic(n);
-                            let f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
-                            (h, f)
-                        })
-                        .clone()
-                })
-            })
+            .map(|n| HARMONICS.with_borrow_mut(|cache| cache.get(m, n)))
             .unzip();
         let values = harmonics
             .iter()

@@ -456,23 +456,26 @@ impl ShellModel {
     /// projection on the meridian plane at azimuth t, atan2(-z_S, r_S): its second
     /// variation under (a', c') cos(nt) is (2 pi or pi) r0 M (a', c') phi'' (a', c')^T
     /// (n = 0 / n >= 1); b' (the in-plane shear) does not rotate it.
-    pub fn harmonic_tangents_with(
+    pub fn harmonic_tangents_with<H: std::borrow::Borrow<Harmonic>>(
         &self,
-        hs: &[Harmonic],
+        hs: &[H],
         u: &[f64],
         kappa: f64,
         loads: &Loads,
     ) -> Vec<Vec<f64>> {
-        let mut all: Vec<Vec<f64>> = hs.iter().map(|h| vec![0.0; h.pattern.len()]).collect();
+        let mut all: Vec<Vec<f64>> = hs
+            .iter()
+            .map(|h| vec![0.0; h.borrow().pattern.len()])
+            .collect();
         self.harmonic_tangents_into(hs, u, kappa, loads, &mut all);
         all
     }
 
     /// As [`ShellModel::harmonic_tangents_with`], into existing streams (one per
     /// harmonic, of its pattern's length; overwritten).
-    pub fn harmonic_tangents_into(
+    pub fn harmonic_tangents_into<H: std::borrow::Borrow<Harmonic>>(
         &self,
-        hs: &[Harmonic],
+        hs: &[H],
         u: &[f64],
         kappa: f64,
         loads: &Loads,
@@ -481,7 +484,7 @@ impl ShellModel {
         assert_eq!(hs.len(), out.len(), "one stream per harmonic");
         let state = self.state_moments(u, kappa, loads, hs);
         for (h, vals) in hs.iter().zip(out.iter_mut()) {
-            self.harmonic_tangent_from(h, &state, vals);
+            self.harmonic_tangent_from(h.borrow(), &state, vals);
         }
     }
 
@@ -489,12 +492,12 @@ impl ShellModel {
     /// harmonics `hs`: each element's polynomial-in-n coefficients (and, as harmonics
     /// n >= 3 share one dof map, their five coefficient streams), the interface factors
     /// and constraint multiplier, the edge moment's stiffness.
-    pub fn state_moments(
+    pub fn state_moments<H: std::borrow::Borrow<Harmonic>>(
         &self,
         u: &[f64],
         kappa: f64,
         loads: &Loads,
-        hs: &[Harmonic],
+        hs: &[H],
     ) -> StateMoments {
         let mut state = StateMoments::default();
         self.state_moments_into(u, kappa, loads, hs, &mut state);
@@ -502,15 +505,15 @@ impl ShellModel {
     }
 
     /// As [`ShellModel::state_moments`], reusing `state`'s storage.
-    pub fn state_moments_into(
+    pub fn state_moments_into<H: std::borrow::Borrow<Harmonic>>(
         &self,
         u: &[f64],
         kappa: f64,
         loads: &Loads,
-        hs: &[Harmonic],
+        hs: &[H],
         state: &mut StateMoments,
     ) {
-        let with_n0 = hs.iter().any(|h| h.n == 0);
+        let with_n0 = hs.iter().any(|h| h.borrow().n == 0);
         let pressure = if loads.pressure_kind == crate::params::PressureKind::Follower {
             loads.pressure
         } else {
@@ -544,7 +547,7 @@ impl ShellModel {
         state.edge_moment = edge_moment;
         // The n >= 3 family's coefficient streams: sum over elements of c f f P_m.
         state.powers.clear();
-        if let Some(h) = hs.iter().find(|h| h.n >= 3) {
+        if let Some(h) = hs.iter().map(|h| h.borrow()).find(|h| h.n >= 3) {
             state.powers.resize(h.pattern.len(), [0.0; 5]);
             let f = &state.factors.0;
             for (e, mom) in state.elements.iter().enumerate() {

@@ -694,8 +694,6 @@ fn push_point(
     progress(path.points.last().unwrap());
 }
 
-/// The equilibrium on the path between two nearby path points: the corrector (3) from
-/// `from` along the unit chord towards `to`, at the fraction `fraction` of the chord.
 /// The equilibrium at the fixed parameter `lambda` near `u0`, by Newton's method on
 /// R(u, lambda) = 0 (load control: valid away from folds, where K is regular), converged
 /// by the criteria of [`Settings`] with the force scale of a unit scaled parameter at
@@ -728,6 +726,8 @@ pub fn solve_at<P: Equilibrium>(
     None
 }
 
+/// The equilibrium on the path between two nearby path points: the corrector (3) from
+/// `from` along the unit chord towards `to`, at the fraction `fraction` of the chord.
 pub fn point_between<P: Equilibrium>(
     p: &P,
     from: &PathPoint,

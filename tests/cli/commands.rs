@@ -329,3 +329,36 @@ fn the_clamped_example_case_reports_pressures_in_their_units() {
     let ratio = b["value"].as_f64().unwrap() / pcl;
     assert!((ratio / 0.790 - 1.0).abs() < 3e-3, "p_b/p_cl = {ratio}");
 }
+
+/// `--no-error-estimate` and `--stop-at-fold` (shell, solid, compare) compute kappa_c alone:
+/// the same kappa_c bit for bit (the path up to the first fold is the same path), no error
+/// estimate, and a path that ends at the fold (the fold its last folds entry).
+#[test]
+fn kappa_c_alone_is_the_same_kappa_c() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let (code, out, err) = snapcap(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    for model in ["shell", "solid"] {
+        let full = json(&[model, "--json"]);
+        let quick = json(&[model, "--json", "--no-error-estimate", "--stop-at-fold"]);
+        assert_eq!(
+            full["kappa_c"].as_f64().unwrap().to_bits(),
+            quick["kappa_c"].as_f64().unwrap().to_bits(),
+            "{model}"
+        );
+        assert!(full["kappa_c_error"].as_f64().unwrap() > 0.0, "{model}");
+        assert!(quick["kappa_c_error"].is_null(), "{model}");
+        // The shell lists every fold of its path (the solid's record has none).
+        if let (Some(f), Some(q)) = (full["folds"].as_array(), quick["folds"].as_array()) {
+            assert!(f.len() > 1 && q.len() == 1, "{model}: {f:?} {q:?}");
+        }
+        assert!(
+            quick["path_points"].as_u64().unwrap() < full["path_points"].as_u64().unwrap(),
+            "{model}"
+        );
+    }
+    let c = json(&["compare", "--json", "--no-error-estimate", "--stop-at-fold"]);
+    assert!(c["shell"]["kappa_c_error"].is_null() && c["solid"]["kappa_c_error"].is_null());
+}
