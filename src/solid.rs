@@ -149,11 +149,6 @@ impl CapModel for SolidProblem {
     /// has no edge supports, mechanical loads or stimulus profiles yet: a case asking for
     /// one is refused, naming the key.
     fn from_case(case: &Case) -> Result<Self, Failure> {
-        if case.material.nu == 0.0 {
-            return Err(Failure::BadInput(
-                "material.nu = 0: the solid model's mixed pressure term p^2 / (2 lambda_L) is singular where lambda_L = E nu / ((1 + nu)(1 - 2 nu)) vanishes; every other nu in (-1, 0.5] works (e.g. nu = 0.001), or use the shell".into(),
-            ));
-        }
         if let Some((key, value)) = unsupported(case) {
             return Err(Failure::BadInput(format!(
                 "{key} = {value}: the solid model does not support it yet (it has a free edge, the stimulus as its only load, and a uniform stimulus); use the shell, or leave {key} at its default"

@@ -15,12 +15,25 @@
 //! Axisymmetric kinematics: q = (F_rR, F_rZ, F_zR, F_zZ, F_tt) with F_tt = r / R_ref, so
 //! I1e = |q|^2 / g^2 and ln Je = ln(F_rR F_zZ - F_rZ F_zR) + ln F_tt - 3 ln g.
 //! p is the Kirchhoff pressure of the elastic part (MPa): the Cauchy pressure is p / Je.
+//!
+//! Where lambda_L <= 0 (nu <= 0) the perturbed Lagrangian is singular (nu = 0) or no longer
+//! a saddle point (nu < 0), and nothing locks: there the volumetric term stays in the
+//! displacement and p is decoupled (its equation gives p = 0),
+//!
+//! ```text
+//! Pi(F, p; g) = g^3 [ mu/2 (I1e - 3) - mu ln Je + lambda_L/2 (ln Je)^2 + p^2 / (2 mu) ]   (2)
+//! ```
+//!
+//! so the unknowns, the pattern and the ordering are those of (1), and the tangent's
+//! inertia along a path still changes only where the displacement block's does.
 
-/// Lame parameters of one region (MPa); `inv_lambda` = 1/lambda_L (0 when incompressible).
+/// Lame parameters of one region (MPa); `inv_lambda` = 1/lambda_L (0 when incompressible),
+/// `lambda` = lambda_L (infinite when incompressible).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NeoHookean {
     pub mu: f64,
     pub inv_lambda: f64,
+    pub lambda: f64,
 }
 
 impl NeoHookean {
@@ -33,7 +46,21 @@ impl NeoHookean {
         } else {
             (1.0 + nu) * (1.0 - 2.0 * nu) / (e * nu)
         };
-        NeoHookean { mu, inv_lambda }
+        let lambda = if nu == 0.5 {
+            f64::INFINITY
+        } else {
+            e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+        };
+        NeoHookean {
+            mu,
+            inv_lambda,
+            lambda,
+        }
+    }
+
+    /// Whether the mixed form (1) applies (lambda_L > 0); else (2).
+    pub fn is_mixed(&self) -> bool {
+        self.lambda > 0.0
     }
 }
 
@@ -83,6 +110,31 @@ pub fn mixed_density(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> Option<Mix
     let (g2, g3) = (g * g, g * g * g);
     let ln_je = l - 3.0 * g.ln();
     let mu = m.mu;
+    if !m.is_mixed() {
+        // (2): the volumetric part in the displacement, p decoupled.
+        let lam = m.lambda;
+        let c = lam * ln_je - mu;
+        let mut out = MixedDensity {
+            w: 0.5 * mu * (g * s - 3.0 * g3)
+                + g3 * (-mu * ln_je + 0.5 * lam * ln_je * ln_je)
+                + 0.5 * g3 * p * p / mu,
+            w_p: g3 * p / mu,
+            w_pp: g3 / mu,
+            w_pg: 3.0 * g2 * p / mu,
+            ..Default::default()
+        };
+        for i in 0..5 {
+            out.w_q[i] = mu * g * q[i] + c * g3 * l_q[i];
+            // d ln Je / dg = -3/g.
+            out.w_qg[i] = mu * q[i] + 3.0 * g2 * (c - lam) * l_q[i];
+            for j in 0..5 {
+                out.w_qq[i][j] = c * g3 * l_qq[i][j]
+                    + lam * g3 * l_q[i] * l_q[j]
+                    + if i == j { mu * g } else { 0.0 };
+            }
+        }
+        return Some(out);
+    }
     let il = m.inv_lambda;
     let pm = p - mu;
     let mut out = MixedDensity {
@@ -108,6 +160,8 @@ pub fn mixed_density(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> Option<Mix
 pub fn cauchy_stress(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> [f64; 4] {
     let [a, b, c, d, t] = q.map(|v| v / g);
     let je = (a * d - b * c) * t;
+    // In (2) the Kirchhoff pressure is lambda_L ln Je, not the decoupled p.
+    let p = if m.is_mixed() { p } else { m.lambda * je.ln() };
     let brr = a * a + b * b;
     let bzz = c * c + d * d;
     let brz = a * c + b * d;
@@ -130,7 +184,7 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        for nu in [0.3, 0.5] {
+        for nu in [0.3, 0.5, 0.0, -0.3] {
             let m = NeoHookean::from_young(1.7, nu);
             let q = [1.1, 0.2, -0.15, 0.93, 1.05];
             let (p, g) = (0.37, 1.08);
@@ -190,5 +244,21 @@ mod tests {
         let i1: f64 = q.iter().map(|v| v * v).sum();
         let w_c = 0.5 * m.mu * (i1 - 3.0 - 2.0 * je.ln()) + 0.5 * lam * je.ln().powi(2);
         assert!((d.w - w_c).abs() < 1e-13 && d.w_p.abs() < 1e-13);
+        // nu <= 0, form (2): at p = 0 it is the compressible energy itself, with the
+        // compressible stress (the Kirchhoff pressure lambda ln Je).
+        for nu in [0.0, -0.3] {
+            let m = NeoHookean::from_young(2.0, nu);
+            assert!(!m.is_mixed());
+            let d = mixed_density(&m, &q, 0.0, 1.0).unwrap();
+            let w_c = 0.5 * m.mu * (i1 - 3.0 - 2.0 * je.ln()) + 0.5 * m.lambda * je.ln().powi(2);
+            assert!(
+                (d.w - w_c).abs() < 1e-13 && d.w_p.abs() < 1e-13,
+                "nu = {nu}"
+            );
+            let sr = cauchy_stress(&m, &q, 0.0, 1.0);
+            let brr = q[0] * q[0] + q[1] * q[1];
+            let expect = (m.mu * (brr - 1.0) + m.lambda * je.ln()) / je;
+            assert!((sr[0] - expect).abs() < 1e-13, "nu = {nu}");
+        }
     }
 }

@@ -165,6 +165,14 @@ fn derivatives_incompressible_with_growth() {
     check(&cap_model(0.5, true, false), 0.08);
 }
 
+/// nu = 0 and nu < 0: the displacement form of the volumetric term (material (2)).
+#[test]
+fn derivatives_displacement_form_with_growth() {
+    check(&cap_model(0.0, true, false), 0.08);
+    check(&cap_model(-0.3, true, false), 0.08);
+    check(&model_on(0.0, true, false, true, false), 0.08);
+}
+
 #[test]
 fn derivatives_triangles_compressible_and_incompressible() {
     check(&model_on(0.3, true, false, true, false), 0.08);
@@ -178,7 +186,7 @@ fn derivatives_triangles_compressible_and_incompressible() {
 #[test]
 fn patch_test_on_distorted_meshes() {
     for triangles in [false, true] {
-        for nu in [0.3, 0.5] {
+        for nu in [0.3, 0.5, 0.0, -0.3] {
             let m = model_on(nu, true, false, triangles, true);
             // No shear: a constant sigma_rz would leave the hoop term sigma_rz / r unbalanced.
             let (a, c, d) = (1.06, 0.93, 0.0);
@@ -202,7 +210,8 @@ fn patch_test_on_distorted_meshes() {
             // Compressible: p = lambda ln J. At nu = 1/2, J = 1 and p is a Lagrange multiplier:
             // a homogeneous state is an interior equilibrium for any constant p; take 0.
             let mat = m.element(0).material;
-            let p_exact = if mat.inv_lambda == 0.0 {
+            // In the displacement form (nu <= 0) the decoupled p is 0.
+            let p_exact = if mat.inv_lambda == 0.0 || !mat.is_mixed() {
                 0.0
             } else {
                 je.ln() / mat.inv_lambda

@@ -162,12 +162,6 @@ fn each_finding_is_refused_with_its_reason() {
             2,
             vec!["active.fraction", "0.001"],
         ),
-        // The solid at nu = 0 failed with a singular tangent.
-        (
-            args(&["solid", "--nu", "0"]),
-            2,
-            vec!["material.nu", "singular", "nu = 0.001"],
-        ),
         // The solid's error estimate on a 2-element meridian was 5 times too small.
         (
             args(&["solid", "--n_merid", "2"]),

@@ -313,3 +313,36 @@ fn a_bilayer_gets_one_element_per_layer_at_least() {
     let k2 = snapcap::solid::kappa_c(p(2)).unwrap().unwrap();
     assert_eq!(k1, k2);
 }
+
+/// Every Poisson ratio the case accepts works in the solid and approaches the shell as
+/// h/R falls: nu = 0 and nu = -0.3 take the displacement form of the volumetric term
+/// (solid2d::material (2)), nu in (0, 1/2] the mixed form. The thin-shell reduction's
+/// error is O(h/R) (Koiter), so |1 - kappa_c(solid)/kappa_c(shell)| must fall when h/R
+/// is quartered (depth theta/sqrt(h/R) = 4 kept) and stay below h/R.
+#[test]
+fn every_poisson_ratio_approaches_the_shell() {
+    use snapcap::case::Case;
+    use snapcap::harness::{Model, kappa_c};
+    for nu in [0.0, 0.25, 0.45, 0.5, -0.3] {
+        let departure = |h: f64| {
+            let theta = 4.0 * (h / 25.0_f64).sqrt();
+            let case = Case::load(
+                None,
+                &[
+                    ("cap.h".into(), toml::Value::Float(h)),
+                    ("cap.theta".into(), toml::Value::Float(theta)),
+                    ("material.nu".into(), toml::Value::Float(nu)),
+                ],
+            )
+            .unwrap();
+            let solid = kappa_c(Model::Solid, &case).expect("the solid snaps");
+            let shell = kappa_c(Model::Shell, &case).expect("the shell snaps");
+            (1.0 - solid / shell).abs()
+        };
+        let (thick, thin) = (departure(1.0), departure(0.25));
+        assert!(
+            thin < thick / 1.5 && thick < 0.04 && thin < 0.01,
+            "nu = {nu}: |1 - ratio| = {thick:.2e} at h/R = 0.04, {thin:.2e} at 0.01"
+        );
+    }
+}
