@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the solid model: kappa_c of the reference cap on the default
 //! mesh (target: within 1e-4 of the converged value in under 1 s), and one Newton
 //! iteration (assembly, factorisation with each solver, solve) on a thick cap at about
-//! 20 000 to 120 000 unknowns, structured and unstructured.
+//! 20 000 to 300 000 unknowns, structured and unstructured.
 //!
 //!     cargo bench --bench solid
 
@@ -68,16 +68,20 @@ fn thick_cap(tri6: bool, n_thick: usize, n_merid: usize) -> SolidCap {
     }
 }
 
-/// One Newton iteration's parts (assembly, factorisation, solve) with both solvers on the
-/// thick cap at about 20 000 and 100 000 unknowns, structured and unstructured (the
-/// 300 000-unknown sizes and the whole table: `cargo run --release --example
-/// solver_scaling`, docs/VALIDATION.md).
+/// One Newton iteration's parts (assembly, factorisation, solve) on the thick cap at about
+/// 20 000, 100 000 and 300 000 unknowns, structured and unstructured: both solvers up to
+/// 120 000, the sparse one alone at 300 000 (the skyline takes 5 to 11 s per
+/// factorisation there). The whole kappa_c and its peak memory at each size, one process
+/// per size: `cargo run --release --example solver_scaling -- MESH N_THICK N_MERID
+/// sparse --kappa-c` (docs/VALIDATION.md, "Linear solvers").
 fn bench_newton_iteration(c: &mut Criterion) {
-    let sizes: [(&str, bool, usize, usize); 4] = [
+    let sizes: [(&str, bool, usize, usize); 6] = [
         ("structured_20k", false, 4, 420),
         ("tri6_30k", true, 4, 420),
         ("structured_80k", false, 8, 840),
         ("tri6_120k", true, 8, 840),
+        ("structured_300k", false, 12, 1260),
+        ("tri6_280k", true, 12, 1260),
     ];
     for (name, tri6, nt, nm) in sizes {
         let cap = thick_cap(tri6, nt, nm);
@@ -104,13 +108,11 @@ fn bench_newton_iteration(c: &mut Criterion) {
         group.bench_function("assembly", |b| {
             b.iter(|| black_box(m.assemble(&u, 0.05, Some(&mut r), Some(&mut k), Some(&mut rl))))
         });
-        for (solver, mut f) in [
-            (
-                "skyline",
-                Box::new(skyline.clone()) as Box<dyn SymmetricSolver>,
-            ),
-            ("sparse", Box::new(sparse) as Box<dyn SymmetricSolver>),
-        ] {
+        let mut solvers = vec![("sparse", Box::new(sparse) as Box<dyn SymmetricSolver>)];
+        if n < 200_000 {
+            solvers.insert(0, ("skyline", Box::new(skyline.clone())));
+        }
+        for (solver, mut f) in solvers {
             group.bench_function(format!("factorisation_{solver}"), |b| {
                 b.iter(|| {
                     f.load(&k);

@@ -329,3 +329,20 @@ pub struct CompareRecord {
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub bilayer: Option<BilayerComparison>,
 }
+
+#[cfg(test)]
+mod tests {
+    /// Results files are read back (resume, merge, report, Python's sweep): every float must
+    /// come back bit for bit (serde_json's default parser may be off by one ulp; the
+    /// `float_roundtrip` feature makes it exact). 0.11686326615184163 is a kappa_c that
+    /// the default parser read back as ...164.
+    #[test]
+    fn floats_round_trip_through_json_exactly() {
+        let mut x = 0.11686326615184163_f64;
+        for _ in 0..2000 {
+            let back: f64 = serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap();
+            assert_eq!(back.to_bits(), x.to_bits(), "{x:e}");
+            x = x * 1.000_000_7 + 1e-9;
+        }
+    }
+}
