@@ -72,18 +72,11 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
     // The border stays fixed during the iteration, so that it is Newton's method on one
     // system (6) (updating it to the latest null vector changes g from step to step).
     let border: Vec<f64> = t_u.iter().zip(&ws.w).map(|(t, w)| t * w).collect();
-    let pattern = p.tangent_pattern();
-    let mut kp = vec![0.0; pattern.len()];
-    let mut km = vec![0.0; pattern.len()];
-    let mut rlp = vec![0.0; n];
-    let mut rlm = vec![0.0; n];
-    let mut mv_p = vec![0.0; n];
-    let mut mv_m = vec![0.0; n];
+    let mut scratch = DerivativeScratch::new(p);
     let zeros = vec![0.0; n];
     let mut last_step = f64::INFINITY;
     let mut null = vec![0.0; n];
     let mut g_scale: Option<f64> = None;
-    let eps = 1e-6;
     for it in 0..MAX_ITERATIONS {
         let singular = ws.linearise(p, &u, lambda).is_err();
         let res = ws.residual_norm(p);
@@ -120,21 +113,7 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
                 residual: res,
             });
         }
-        // (7) and (8) by central differences along the unit null direction.
-        let up: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
-        let um: Vec<f64> = u.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
-        p.evaluate(&up, lambda, None, Some(&mut kp), Some(&mut rlp));
-        p.evaluate(&um, lambda, None, Some(&mut km), Some(&mut rlm));
-        stream_matvec(pattern, &kp, &vh, &mut mv_p);
-        stream_matvec(pattern, &km, &vh, &mut mv_m);
-        let g_u: Vec<f64> = (0..n)
-            .map(|i| -nv * nv * (mv_p[i] - mv_m[i]) / (2.0 * eps))
-            .collect();
-        let g_l: f64 = -nv
-            * nv
-            * (0..n)
-                .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
-                .sum::<f64>();
+        let (g_u, g_l) = g_derivatives(p, &u, lambda, &vh, nv, &mut scratch);
         let rhs: Vec<f64> = ws.r.iter().map(|x| -x).collect();
         let rl = ws.rl.clone();
         let (du, dl) = ws.ldlt.solve_bordered(&rl, &g_u, g_l, &rhs, -g);
@@ -186,6 +165,61 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         }
     }
     None
+}
+
+/// Storage for [`g_derivatives`]: two tangent streams, two R_lambda, two products.
+pub(crate) struct DerivativeScratch {
+    kp: Vec<f64>,
+    km: Vec<f64>,
+    rlp: Vec<f64>,
+    rlm: Vec<f64>,
+    mv_p: Vec<f64>,
+    mv_m: Vec<f64>,
+}
+
+impl DerivativeScratch {
+    pub fn new<P: Equilibrium>(p: &P) -> Self {
+        let (n, nk) = (p.dim(), p.tangent_pattern().len());
+        DerivativeScratch {
+            kp: vec![0.0; nk],
+            km: vec![0.0; nk],
+            rlp: vec![0.0; n],
+            rlm: vec![0.0; n],
+            mv_p: vec![0.0; n],
+            mv_m: vec![0.0; n],
+        }
+    }
+}
+
+/// g_u of (7) and g_lambda of (8) at (u, lambda) for the bordered solution v = nv vh (vh
+/// unit in (1)), by central differences of the exact tangent and R_lambda along vh
+/// (step 1e-6 in the metric (1)).
+pub(crate) fn g_derivatives<P: Equilibrium>(
+    p: &P,
+    u: &[f64],
+    lambda: f64,
+    vh: &[f64],
+    nv: f64,
+    s: &mut DerivativeScratch,
+) -> (Vec<f64>, f64) {
+    let eps = 1e-6;
+    let n = p.dim();
+    let pattern = p.tangent_pattern();
+    let up: Vec<f64> = u.iter().zip(vh).map(|(x, d)| x + eps * d).collect();
+    let um: Vec<f64> = u.iter().zip(vh).map(|(x, d)| x - eps * d).collect();
+    p.evaluate(&up, lambda, None, Some(&mut s.kp), Some(&mut s.rlp));
+    p.evaluate(&um, lambda, None, Some(&mut s.km), Some(&mut s.rlm));
+    stream_matvec(pattern, &s.kp, vh, &mut s.mv_p);
+    stream_matvec(pattern, &s.km, vh, &mut s.mv_m);
+    let g_u = (0..n)
+        .map(|i| -nv * nv * (s.mv_p[i] - s.mv_m[i]) / (2.0 * eps))
+        .collect();
+    let g_l = -nv
+        * nv
+        * (0..n)
+            .map(|i| vh[i] * (s.rlp[i] - s.rlm[i]) / (2.0 * eps))
+            .sum::<f64>();
+    (g_u, g_l)
 }
 
 /// The merit |R|^2 + (g / g_scale)^2 of the augmented system (6) at (u, lambda).
@@ -425,7 +459,7 @@ mod tests {
             })
             .collect();
         for delta in [1e-3, -1e-4] {
-            // (7) and (8) as solve_augmented forms them, at a state off the fold.
+            // A state off the fold.
             let u0: Vec<f64> = fold
                 .u
                 .iter()
@@ -435,25 +469,9 @@ mod tests {
             let (v, _) = g_at(&mut ws, &u0, fold.lambda);
             let nv = ws.dot_u(&v, &v).sqrt();
             let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
-            let pattern = p.tangent_pattern();
-            let eps = 1e-6;
-            let (mut kp, mut km) = (vec![0.0; pattern.len()], vec![0.0; pattern.len()]);
-            let (mut rlp, mut rlm) = (vec![0.0; n], vec![0.0; n]);
-            let up: Vec<f64> = u0.iter().zip(&vh).map(|(x, d)| x + eps * d).collect();
-            let um: Vec<f64> = u0.iter().zip(&vh).map(|(x, d)| x - eps * d).collect();
-            p.evaluate(&up, fold.lambda, None, Some(&mut kp), Some(&mut rlp));
-            p.evaluate(&um, fold.lambda, None, Some(&mut km), Some(&mut rlm));
-            let (mut mvp, mut mvm) = (vec![0.0; n], vec![0.0; n]);
-            stream_matvec(pattern, &kp, &vh, &mut mvp);
-            stream_matvec(pattern, &km, &vh, &mut mvm);
-            let g_u: Vec<f64> = (0..n)
-                .map(|i| -nv * nv * (mvp[i] - mvm[i]) / (2.0 * eps))
-                .collect();
-            let g_l: f64 = -nv
-                * nv
-                * (0..n)
-                    .map(|i| vh[i] * (rlp[i] - rlm[i]) / (2.0 * eps))
-                    .sum::<f64>();
+            // (7) and (8) as solve_augmented forms them.
+            let mut scratch = DerivativeScratch::new(&p);
+            let (g_u, g_l) = g_derivatives(&p, &u0, fold.lambda, &vh, nv, &mut scratch);
             let h = 1e-5;
             for (name, d) in [
                 ("null vector", &fold.null_vector),
