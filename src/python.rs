@@ -243,10 +243,12 @@ mod snapcap_python {
 
     /// One model ("shell" or "solid") on one case: (record JSON, failure reason or None,
     /// path columns JSON when `path`). `modes` is the shell's symmetry check (None: the
-    /// default); `vtk` a directory for the model's ParaView files.
+    /// default); `vtk` a directory for the model's ParaView files; `stop_at_fold` ends the
+    /// path at the first fold.
     #[pyfunction]
     #[pyo3(signature = (model, case_file=None, case_table=None, overrides=Vec::new(),
-                        path=false, modes=None, error_estimates=true, vtk=None))]
+                        path=false, modes=None, error_estimates=true, vtk=None,
+                        stop_at_fold=false))]
     #[allow(clippy::too_many_arguments)]
     fn solve(
         py: Python<'_>,
@@ -258,12 +260,14 @@ mod snapcap_python {
         modes: Option<usize>,
         error_estimates: bool,
         vtk: Option<String>,
+        stop_at_fold: bool,
     ) -> PyResult<Reply> {
         let run = || -> Result<Reply, Failure> {
             let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
             let options = RunOptions {
                 modes: modes.unwrap_or(crate::stability::DEFAULT_MODES),
                 error_estimates,
+                after_fold: !stop_at_fold,
                 ..RunOptions::single()
             };
             let dir = vtk.as_deref().map(std::path::Path::new);

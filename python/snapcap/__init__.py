@@ -126,13 +126,15 @@ def _arrays(columns: str) -> Dict[str, np.ndarray]:
 
 
 def _solve(model: str, case: CaseLike, path: bool, modes: Optional[int],
-           error_estimates: bool, vtk: Union[None, str, "os.PathLike[str]"],
+           error_estimates: bool, stop_at_fold: bool,
+           vtk: Union[None, str, "os.PathLike[str]"],
            keys: Mapping[str, Any]) -> Dict[str, Any]:
     record, failed, columns = _snapcap.solve(
         model,
         path=path,
         modes=modes,
         error_estimates=error_estimates,
+        stop_at_fold=stop_at_fold,
         vtk=None if vtk is None else os.fspath(vtk),
         **_case_args(case, keys),
     )
@@ -152,7 +154,8 @@ def case(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
 
 
 def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = None,
-          error_estimates: bool = True, vtk: Union[None, str, "os.PathLike[str]"] = None,
+          error_estimates: bool = True, stop_at_fold: bool = False,
+          vtk: Union[None, str, "os.PathLike[str]"] = None,
           **keys: Any) -> Dict[str, Any]:
     """The 1D Koiter shell's snap-through of a cap: the dict ``snapcap shell --json`` prints.
 
@@ -167,21 +170,24 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
         ``negative_pivots``, ``stable``, ``fold`` (bool), ``membrane_energy``,
         ``bending_energy`` (N mm), ``lambda_n2``.. (lowest eigenvalue of each harmonic).
     modes: the symmetry check's highest harmonic (default 16; 0: off).
-    error_estimates: estimate kappa_c's discretisation error (two refined runs).
+    error_estimates: estimate kappa_c's discretisation error (two refined runs;
+        ``--no-error-estimate`` when False).
+    stop_at_fold: end the path at the first fold (``--stop-at-fold``); kappa_c is the same.
     vtk: a directory to write the ParaView files into (as ``--vtk``).
     """
-    return _solve("shell", case, path, modes, error_estimates, vtk, keys)
+    return _solve("shell", case, path, modes, error_estimates, stop_at_fold, vtk, keys)
 
 
 def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = True,
-          vtk: Union[None, str, "os.PathLike[str]"] = None, **keys: Any) -> Dict[str, Any]:
+          stop_at_fold: bool = False, vtk: Union[None, str, "os.PathLike[str]"] = None,
+          **keys: Any) -> Dict[str, Any]:
     """The 2D axisymmetric finite-strain solid's snap-through: ``snapcap solid --json``.
 
     As :func:`shell`, plus ``stimulus``, ``eps_c`` (a bilayer's mismatch at the fold) and
     ``pressure_dofs``; ``path=True`` gives the common path columns (no energies or
     harmonics).
     """
-    return _solve("solid", case, path, None, error_estimates, vtk, keys)
+    return _solve("solid", case, path, None, error_estimates, stop_at_fold, vtk, keys)
 
 
 def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:

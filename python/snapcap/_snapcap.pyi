@@ -28,6 +28,7 @@ def solve(
     modes: Optional[int] = None,
     error_estimates: bool = True,
     vtk: Optional[str] = None,
+    stop_at_fold: bool = False,
 ) -> Tuple[str, Optional[str], Optional[str]]: ...
 def compare(
     case_file: Optional[str] = None,

@@ -57,6 +57,15 @@ def test_reference_cap_is_the_cli_s():
     assert r["depth"] == pytest.approx(theta / math.sqrt(h / R), rel=1e-14)
 
 
+def test_kappa_c_alone_is_the_cli_s():
+    # error_estimates=False, stop_at_fold=True are --no-error-estimate --stop-at-fold.
+    for fn, model in [(snapcap.shell, "shell"), (snapcap.solid, "solid")]:
+        quick = fn(error_estimates=False, stop_at_fold=True)
+        same_record(quick, cli(model, "--no-error-estimate", "--stop-at-fold"))
+        assert quick["kappa_c_error"] is None
+        assert quick["kappa_c"] == fn(error_estimates=False)["kappa_c"]
+
+
 def test_keyword_overrides_are_the_cli_flags():
     r = snapcap.shell(h=0.5, active={"config": "edge", "fraction": 0.5}, modes=0)
     same_record(
