@@ -123,7 +123,20 @@ pub fn single(case: &Case, r: &CapResult) -> String {
                 value(l)
             ));
         }
-        if s.modes_checked >= 2 {
+        if s.modes_checked >= 2 && !r.fold {
+            // No fold: no kappa_c to compare with; the check covered the whole path.
+            out.push(match &s.bifurcation {
+                Some(b) => format!(
+                    "  no fold; first loss of axisymmetry along the path: harmonic n = {} at {}",
+                    b.n,
+                    value(b.value)
+                ),
+                None => format!(
+                    "  no fold, and no harmonic n = 2..{} goes unstable along the whole path followed",
+                    s.modes_checked
+                ),
+            });
+        } else if s.modes_checked >= 2 {
             out.push(match &s.bifurcation {
                 Some(b) if b.before_fold => format!(
                     "  symmetry breaking BEFORE the fold: harmonic n = {} at {}; the axisymmetric {name}_c is not the snap",

@@ -362,3 +362,16 @@ fn kappa_c_alone_is_the_same_kappa_c() {
     let c = json(&["compare", "--json", "--no-error-estimate", "--stop-at-fold"]);
     assert!(c["shell"]["kappa_c_error"].is_null() && c["solid"]["kappa_c_error"].is_null());
 }
+
+/// A cap without a fold has no kappa_c: the symmetry check's line says what it checked
+/// (the whole path) and never "up to kappa_c" or "before the fold".
+#[test]
+fn a_cap_without_a_fold_is_not_reported_up_to_kappa_c() {
+    let (code, out, err) = snapcap(&["shell", "--R", "25", "--h", "1", "--theta", "0.3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("no fold"), "{out}");
+    assert!(
+        !out.contains("up to kappa_c") && !out.contains("before the fold"),
+        "{out}"
+    );
+}
