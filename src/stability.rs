@@ -239,7 +239,9 @@ pub fn first_bifurcation_among(
     let mut prev = 0;
     for i in 0..=last {
         let q = &path.points[i];
-        let Some(n) = check.unstable(problem, &q.u, q.lambda) else {
+        // Every unstable harmonic at once (the bracket below needs them all).
+        let ns = check.unstable_set(problem, &q.u, q.lambda);
+        let Some(&n) = ns.first() else {
             prev = i;
             continue;
         };
@@ -254,7 +256,6 @@ pub fn first_bifurcation_among(
         // Bisection on the inertia between the last stable point and this one, over the
         // harmonics unstable at this point (one that is stable at both ends but not in
         // between would take two crossings within one step).
-        let ns = check.unstable_set(problem, &q.u, q.lambda);
         let mut check = HarmonicCheck::of(problem, ns);
         let (a, b) = (&path.points[prev], &path.points[i]);
         // Illinois regula falsi on the smallest signed lowest eigenvalue g(t) along the

@@ -92,6 +92,20 @@ pub trait SymmetricSolver: Send + Sync {
     }
 }
 
+/// Sums a tangent stream into a factorisation's value array through its precomputed
+/// scatter map (stream entry k adds to `values[scatter[k]]`), replacing the old values.
+pub(crate) fn scatter_stream(scatter: &[usize], stream: &[f64], values: &mut [f64]) {
+    assert_eq!(
+        stream.len(),
+        scatter.len(),
+        "stream length (programmer error)"
+    );
+    values.fill(0.0);
+    for (&p, &v) in scatter.iter().zip(stream) {
+        values[p] += v;
+    }
+}
+
 /// y = A x for a symmetric matrix given as a lower-triangle stream (duplicates summed).
 pub fn stream_matvec(pattern: &[(usize, usize)], values: &[f64], x: &[f64], y: &mut [f64]) {
     y.fill(0.0);

@@ -67,15 +67,7 @@ impl SkylineLdlt {
 
     /// Sums a tangent stream (in pattern order) into the matrix, replacing its values.
     pub fn load(&mut self, stream: &[f64]) {
-        assert_eq!(
-            stream.len(),
-            self.scatter.len(),
-            "stream length (programmer error)"
-        );
-        self.a.fill(0.0);
-        for (&p, &v) in self.scatter.iter().zip(stream) {
-            self.a[p] += v;
-        }
+        super::scatter_stream(&self.scatter, stream, &mut self.a);
     }
 
     /// y = A x with the loaded (unfactored) matrix.

@@ -232,15 +232,7 @@ impl SymmetricSolver for SparseLdlt {
     }
 
     fn load(&mut self, stream: &[f64]) {
-        assert_eq!(
-            stream.len(),
-            self.scatter.len(),
-            "stream length (programmer error)"
-        );
-        self.values.fill(0.0);
-        for (&p, &v) in self.scatter.iter().zip(stream) {
-            self.values[p] += v;
-        }
+        super::scatter_stream(&self.scatter, stream, &mut self.values);
     }
 
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
