@@ -166,10 +166,7 @@ fn main() {
         s.stop_at_first_fold = true;
         let t = Instant::now();
         let run = snapcap::run::CapRun::follow(
-            snapcap::solid::SolidProblem {
-                cap,
-                solver: choice,
-            },
+            snapcap::solid::SolidProblem::stimulus(cap, choice),
             s,
             &mut |_| {},
         );

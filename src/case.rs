@@ -148,8 +148,10 @@ choice!(
 );
 choice!(
     /// What the path follows.
+    #[derive(Default)]
     LoadParameter {
         /// The natural-curvature stimulus kappa (1/mm).
+        #[default]
         Kappa = "kappa",
         /// The pressure (MPa).
         Pressure = "pressure",
@@ -166,6 +168,17 @@ choice!(
         Follower = "follower",
         /// Vertical, per unit projected reference area.
         Dead = "dead",
+    }
+);
+choice!(
+    /// The face of the cap a pressure acts on.
+    #[derive(Default)]
+    LoadSurface {
+        /// rho = R + h/2: a positive pressure pushes towards the sphere's centre.
+        #[default]
+        Outer = "outer",
+        /// rho = R - h/2: a positive pressure pushes away from it.
+        Inner = "inner",
     }
 );
 choice!(
@@ -359,10 +372,15 @@ impl Default for SolidSection {
 pub struct LoadSection {
     /// What the path follows: "kappa" (default), "pressure" or "edge_moment".
     pub parameter: LoadParameter,
-    /// MPa on the outer surface, positive pushing inward; held when not the parameter.
+    /// MPa on the loaded face, positive pushing into the cap (inward on the outer face);
+    /// held when not the parameter.
     pub pressure: f64,
     /// "follower" (normal, deformed area) or "dead" (vertical, per unit projected area).
     pub pressure_kind: PressureKind,
+    /// The face the pressure acts on: "outer" (default) or "inner". The shell carries it
+    /// on its midsurface, pushing the same way (the faces' offset of h/2 is a thick-shell
+    /// effect the thin-shell reduction neglects).
+    pub surface: LoadSurface,
     /// N mm/mm at the free or hinged edge, positive curling it up; held when not the parameter.
     pub edge_moment: f64,
 }
@@ -373,6 +391,7 @@ impl Default for LoadSection {
             parameter: LoadParameter::Kappa,
             pressure: 0.0,
             pressure_kind: PressureKind::default(),
+            surface: LoadSurface::default(),
             edge_moment: 0.0,
         }
     }
@@ -1017,6 +1036,50 @@ impl Case {
                 "load.edge_moment",
                 "a clamped edge takes no edge moment: use edge.support = \"free\" or \"hinged\"",
             ));
+        }
+        self.validate_loads()
+    }
+
+    /// The `[load]` rules both models share: the load that is the path parameter is
+    /// followed from 0, so it has no value of its own; a pressure kind or surface needs a
+    /// pressure to act on. (A load held at a non-zero value while another parameter is
+    /// followed is applied first, by each model's preload path.)
+    fn validate_loads(&self) -> Result<(), CaseError> {
+        let l = &self.load;
+        for (key, value, parameter) in [
+            ("load.pressure", l.pressure, LoadParameter::Pressure),
+            ("load.edge_moment", l.edge_moment, LoadParameter::EdgeMoment),
+        ] {
+            if value != 0.0 && l.parameter == parameter {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "{} is given, but {key} is the path parameter (load.parameter = \"{parameter}\"), followed from 0; remove {key}",
+                        short(value)
+                    ),
+                ));
+            }
+        }
+        let pressure_acts = l.parameter == LoadParameter::Pressure || l.pressure != 0.0;
+        for (key, set) in [
+            (
+                "load.pressure_kind",
+                (l.pressure_kind != PressureKind::default()).then(|| l.pressure_kind.to_string()),
+            ),
+            (
+                "load.surface",
+                (l.surface != LoadSurface::default()).then(|| l.surface.to_string()),
+            ),
+        ] {
+            if let Some(value) = set.filter(|_| !pressure_acts) {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "\"{value}\": no pressure acts on this case (load.parameter = \"{}\", load.pressure = 0), so it would be ignored; remove it, hold a pressure or set load.parameter = \"pressure\"",
+                        l.parameter
+                    ),
+                ));
+            }
         }
         Ok(())
     }

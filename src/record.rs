@@ -137,6 +137,13 @@ pub struct SolidExtras {
     pub stimulus: StimulusKind,
     /// Bilayer only: the layer mismatch strain at the fold.
     pub eps_c: Option<f64>,
+    /// What the path followed: "kappa" (the stimulus: kappa, or eps for a bilayer),
+    /// "pressure" (MPa) or "edge_moment" (N mm/mm), as for the shell.
+    #[serde(default)]
+    pub load_parameter: LoadParameter,
+    /// The parameter's value at the first fold, in its units.
+    #[serde(default)]
+    pub load_c: Option<f64>,
     pub pressure_dofs: usize,
     /// The factorisation that ran: "skyline" | "sparse" (`[solid] solver`, `auto` resolved).
     #[serde(default)]
@@ -144,6 +151,19 @@ pub struct SolidExtras {
 }
 
 impl CapResult {
+    /// What the path followed and its value at the first fold (kappa_c for the stimulus,
+    /// the load's value for a pressure or an edge moment).
+    pub fn critical(&self) -> (LoadParameter, Option<f64>) {
+        let (parameter, load_c) = match &self.extras {
+            ModelExtras::Shell(s) => (s.load_parameter, s.load_c),
+            ModelExtras::Solid(s) => (s.load_parameter, s.load_c),
+        };
+        match parameter {
+            LoadParameter::Kappa => (parameter, self.kappa_c),
+            _ => (parameter, load_c),
+        }
+    }
+
     pub fn shell(&self) -> Option<&ShellExtras> {
         match &self.extras {
             ModelExtras::Shell(s) => Some(s),
@@ -205,7 +225,8 @@ impl Model {
     }
 }
 
-/// A ratio of two kappa_c and its uncertainty from their error estimates.
+/// A ratio of two kappa_c (or, on a load path, of the load at the fold) and its
+/// uncertainty from their error estimates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Ratio {
     pub value: Option<f64>,
@@ -213,14 +234,19 @@ pub struct Ratio {
 }
 
 impl Ratio {
-    /// kappa_c(a) / kappa_c(b), with the uncertainty r sqrt((e_a/k_a)^2 + (e_b/k_b)^2).
+    /// kappa_c(a) / kappa_c(b), with the uncertainty r sqrt((e_a/k_a)^2 + (e_b/k_b)^2); on
+    /// a load path, load_c(a) / load_c(b) (no uncertainty: the error estimates are of
+    /// kappa_c). None when the two followed different parameters.
     pub fn of(a: &ModelOutcome, b: &ModelOutcome) -> Ratio {
         let (Some(ra), Some(rb)) = (a.result(), b.result()) else {
             return Ratio::default();
         };
-        let (Some(ka), Some(kb)) = (ra.kappa_c, rb.kappa_c) else {
+        let ((pa, Some(ka)), (pb, Some(kb))) = (ra.critical(), rb.critical()) else {
             return Ratio::default();
         };
+        if pa != pb {
+            return Ratio::default();
+        }
         let r = ka / kb;
         Ratio {
             value: Some(r),

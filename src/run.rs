@@ -46,6 +46,50 @@ pub fn end_of_path<M: CapModel>(model: &M, u: &[f64], radius: f64, theta: f64) -
     Verdict::Continue
 }
 
+/// The equilibrium at t = 1 of a preload path `ramp` (lambda = t, the factor of the
+/// case's held `[load]` pressure and edge moment, no stimulus), from which a path in
+/// another parameter starts: followed from the stress-free state with the case's
+/// `max_steps`, landed on t = 1 by Newton at fixed load. Held loads beyond the first fold
+/// under them (a snap on the way) have no such equilibrium on the first branch and are
+/// refused with the fold's load factor.
+pub fn preload<E: crate::continuation::Equilibrium>(ramp: &E, case: &Case) -> Result<Vec<f64>, Failure> {
+    let settings = Settings {
+        lambda_max: 1.0,
+        lambda_min: -1.0,
+        max_steps: case.path.max_steps,
+        stop_at_first_fold: true,
+        ..Settings::default()
+    };
+    let path = continuation::follow(ramp, &settings, &mut |_| {});
+    if let Some(f) = path.first_fold() {
+        return Err(Failure::BadInput(format!(
+            "load.pressure = {}, load.edge_moment = {}: the cap snaps under them before they are reached (a fold at {:.6} of them): no preloaded equilibrium on the first branch; hold less",
+            crate::case::short(case.load.pressure),
+            crate::case::short(case.load.edge_moment),
+            f.lambda
+        )));
+    }
+    let before = path
+        .points
+        .iter()
+        .rev()
+        .find(|q| q.lambda <= 1.0)
+        .ok_or_else(|| Failure::Solve("the preload path has no point".into()))?;
+    if let Some(q) = path.points.last().filter(|q| q.lambda < 1.0) {
+        return Err(Failure::Solve(format!(
+            "the preload path under the held loads stopped at {:.6} of them: {}",
+            q.lambda,
+            match &path.termination {
+                Termination::Failed(why) => why.clone(),
+                other => format!("{other:?}"),
+            }
+        )));
+    }
+    continuation::solve_at(ramp, &before.u, 1.0, &settings).ok_or_else(|| {
+        Failure::Solve("Newton at the full held loads did not converge on the preload path".into())
+    })
+}
+
 /// What a run computes beyond the path.
 #[derive(Clone, Copy, Debug)]
 pub struct RunOptions {

@@ -24,6 +24,9 @@ pub struct ShellProblem {
     pub start: Option<Vec<f64>>,
     /// The preload path: lambda is then the factor t in [0, 1] of the model's held loads.
     pub ramp: bool,
+    /// +1 for a pressure on the outer face, -1 on the inner (`load.surface`): the shell
+    /// carries either on its midsurface, pushing into the cap.
+    pub pressure_sign: f64,
 }
 
 /// One followed shell path.
@@ -96,11 +99,15 @@ impl Equilibrium for ShellProblem {
                 }
                 return;
             }
-            let force = match parameter {
-                LoadParameter::Pressure => self.model.pressure_force(u, loads.pressure_kind),
-                _ => self.model.edge_moment_force(u),
-            };
-            rl.copy_from_slice(&force);
+            match parameter {
+                LoadParameter::Pressure => {
+                    let force = self.model.pressure_force(u, loads.pressure_kind);
+                    rl.iter_mut()
+                        .zip(&force)
+                        .for_each(|(r, f)| *r = self.pressure_sign * f);
+                }
+                _ => rl.copy_from_slice(&self.model.edge_moment_force(u)),
+            }
         }
     }
     fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
@@ -116,6 +123,7 @@ impl ShellProblem {
             modulus_note: None,
             start: None,
             ramp: false,
+            pressure_sign: 1.0,
         })
     }
 
@@ -139,7 +147,7 @@ impl ShellProblem {
             LoadParameter::Pressure => (
                 0.0,
                 Loads {
-                    pressure: lambda,
+                    pressure: self.pressure_sign * lambda,
                     ..held
                 },
             ),
@@ -160,12 +168,10 @@ impl CapModel for ShellProblem {
     /// Every key of the case is the shell's except `[solid]` (the solid's discretisation).
     /// A bilayer stimulus is stood in for by the one-modulus shell of MODEL.md section 4:
     /// the active modulus matching the bilayer's bending stiffness about its neutral axis.
-    /// A load held at a non-zero value while another parameter is followed is refused: the
-    /// shell's path starts from the stress-free state, which is then not an equilibrium.
+    /// A pressure on the inner face (`load.surface = "inner"`) acts on the midsurface with
+    /// the opposite sign. A load held at a non-zero value while another parameter is
+    /// followed is applied first by a preload path ([`preload`]).
     fn from_case(case: &Case) -> Result<Self, Failure> {
-        if let Some(why) = refused(case) {
-            return Err(Failure::BadInput(why));
-        }
         let mut params = shell_params(case);
         let mut note = None;
         if case.stimulus.kind == StimulusKind::Bilayer {
@@ -182,6 +188,7 @@ impl CapModel for ShellProblem {
             modulus_note: note,
             start: None,
             ramp: false,
+            pressure_sign: pressure_sign(case),
         };
         let held = problem.model.loads;
         if held.pressure != 0.0 || held.edge_moment != 0.0 {
@@ -256,81 +263,17 @@ impl CapModel for ShellProblem {
 }
 
 /// The equilibrium under the held loads of `problem` (its `[load]` pressure and edge
-/// moment at their values), from which the path in the followed parameter starts: the
-/// preload path t (p, M), t = 0 to 1, from the stress-free cap, landed on t = 1 by Newton
-/// at fixed load. Held loads beyond the cap's own fold under them (a snap on the way) have
-/// no such equilibrium on the first branch and are refused with the fold's load factor.
+/// moment at their values), from which the path in the followed parameter starts
+/// ([`crate::run::preload`] on the shell's preload path t (p, M)).
 fn preload(problem: &ShellProblem, case: &Case) -> Result<Vec<f64>, Failure> {
     let ramp = ShellProblem {
         ramp: true,
         start: None,
         modulus_note: None,
         model: problem.model.clone(),
+        pressure_sign: problem.pressure_sign,
     };
-    let settings = Settings {
-        lambda_max: 1.0,
-        lambda_min: -1.0,
-        max_steps: case.path.max_steps,
-        stop_at_first_fold: true,
-        ..Settings::default()
-    };
-    let path = crate::continuation::follow(&ramp, &settings, &mut |_| {});
-    if let Some(f) = path.first_fold() {
-        return Err(Failure::BadInput(format!(
-            "load.pressure = {}, load.edge_moment = {}: the cap snaps under them before they are reached (a fold at {:.6} of them): no preloaded equilibrium on the first branch; hold less",
-            case::short(case.load.pressure),
-            case::short(case.load.edge_moment),
-            f.lambda
-        )));
-    }
-    let before = path
-        .points
-        .iter()
-        .rev()
-        .find(|q| q.lambda <= 1.0)
-        .ok_or_else(|| Failure::Solve("the preload path has no point".into()))?;
-    if let Some(q) = path.points.last().filter(|q| q.lambda < 1.0) {
-        return Err(Failure::Solve(format!(
-            "the preload path under the held loads stopped at {:.6} of them: {}",
-            q.lambda,
-            match &path.termination {
-                crate::continuation::Termination::Failed(why) => why.clone(),
-                other => format!("{other:?}"),
-            }
-        )));
-    }
-    crate::continuation::solve_at(&ramp, &before.u, 1.0, &settings).ok_or_else(|| {
-        Failure::Solve("Newton at the full held loads did not converge on the preload path".into())
-    })
-}
-
-/// Why the shell refuses the `[load]` of a case, if it does: a value given for the load
-/// that is the path parameter (it is followed from 0), or a pressure kind without a
-/// pressure. A load held at a non-zero value while another parameter is followed is
-/// applied first by a preload path ([`preload`]).
-fn refused(case: &Case) -> Option<String> {
-    use case::LoadParameter as P;
-    let l = &case.load;
-    let loads = [
-        ("load.pressure", l.pressure, P::Pressure),
-        ("load.edge_moment", l.edge_moment, P::EdgeMoment),
-    ];
-    for (key, value, parameter) in loads {
-        if value != 0.0 && l.parameter == parameter {
-            return Some(format!(
-                "{key} = {}: {key} is the path parameter (load.parameter = \"{parameter}\"), followed from 0 by the shell; remove {key}",
-                case::short(value)
-            ));
-        }
-    }
-    let pressure_acts = l.parameter == P::Pressure || l.pressure != 0.0;
-    if l.pressure_kind != case::PressureKind::default() && !pressure_acts {
-        return Some(format!(
-            "load.pressure_kind = \"{}\": no pressure acts on this case (load.parameter = \"{}\", load.pressure = 0), so the shell would ignore it; remove it, hold a pressure or set load.parameter = \"pressure\"",
-            l.pressure_kind, l.parameter
-        ));
-    }
-    None
+    crate::run::preload(&ramp, case)
 }
 
 /// The shell's parameters of a case (its `[cap]`, `[active]`, `[material]`, `[shell]`,
@@ -366,7 +309,7 @@ pub fn shell_params(case: &Case) -> ShellParams {
             case::Support::Hinged => shell1d::Support::Hinged,
             case::Support::Clamped => shell1d::Support::Clamped,
         },
-        pressure: case.load.pressure,
+        pressure: pressure_sign(case) * case.load.pressure,
         pressure_kind: match case.load.pressure_kind {
             case::PressureKind::Follower => shell1d::PressureKind::Follower,
             case::PressureKind::Dead => shell1d::PressureKind::Dead,
@@ -378,6 +321,15 @@ pub fn shell_params(case: &Case) -> ShellParams {
             case::LoadParameter::EdgeMoment => LoadParameter::EdgeMoment,
         },
         continuous_stretch: false,
+    }
+}
+
+/// +1 for a pressure on the outer face, -1 on the inner: the sign with which the shell's
+/// midsurface carries `load.pressure` (positive pushing into the cap).
+pub fn pressure_sign(case: &Case) -> f64 {
+    match case.load.surface {
+        case::LoadSurface::Outer => 1.0,
+        case::LoadSurface::Inner => -1.0,
     }
 }
 

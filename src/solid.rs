@@ -2,8 +2,8 @@
 //! mesh it asks for (built-in, gmsh on the embedded template, or the user's MSH file),
 //! the keys the solid cannot honour yet refused, and the solid's own record fields.
 
-use solid2d::cap::{ActiveRegion, SolidCap, SolidCapParams, Stimulus};
-use solid2d::model::SolidError;
+use solid2d::cap::{ActiveRegion, CapLoading, SolidCap, SolidCapParams, Stimulus};
+use solid2d::model::{Affine, LoadPath, SolidError};
 
 use crate::case::{self, Case, GmshElements, Mesher, StimulusKind};
 use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
@@ -14,12 +14,82 @@ use crate::record::{ModelExtras, SolidExtras};
 use crate::run::{CapRun, STIMULUS_SCALE};
 
 /// The solid cap as an [`Equilibrium`]; lambda is the growth parameter (kappa for the
-/// gradient stimulus, eps for the bilayer). The path ends by the driver's rule
-/// ([`crate::run::end_of_path`]) measured on the midsurface.
+/// gradient stimulus, eps for the bilayer), a pressure (MPa) or an edge moment (N mm/mm),
+/// as `[load] parameter` says (the cap model's [`solid2d::model::LoadPath`]). The path
+/// ends by the driver's rule ([`crate::run::end_of_path`]) measured on the midsurface.
 pub struct SolidProblem {
     pub cap: SolidCap,
     /// The factorisation of the tangent (`[solid] solver`).
     pub solver: case::SolverChoice,
+    /// What lambda is.
+    pub parameter: case::LoadParameter,
+    /// The scale of a load parameter in the arclength, as the shell's
+    /// ([`crate::shell::parameter_scale`]); unused for the stimulus.
+    pub load_scale: f64,
+    /// The state the path starts from: the stress-free cap, or the equilibrium under the
+    /// held loads ([`crate::run::preload`]).
+    pub start: Option<Vec<f64>>,
+}
+
+impl SolidProblem {
+    /// The cap followed in its stimulus from the stress-free state (no mechanical load).
+    pub fn stimulus(cap: SolidCap, solver: case::SolverChoice) -> Self {
+        SolidProblem {
+            cap,
+            solver,
+            parameter: case::LoadParameter::Kappa,
+            load_scale: 0.0,
+            start: None,
+        }
+    }
+}
+
+/// The preload path of a solid problem: lambda = t times its held pressure and edge
+/// moment, no growth.
+struct SolidPreload<'a> {
+    problem: &'a SolidProblem,
+    path: LoadPath,
+}
+
+impl Equilibrium for SolidPreload<'_> {
+    fn dim(&self) -> usize {
+        self.problem.dim()
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        self.problem.tangent_pattern()
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        self.problem.unknown_scales()
+    }
+    fn lambda_scale(&self) -> f64 {
+        1.0
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.problem.cap.model.reference_state()
+    }
+    fn evaluate(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    ) {
+        self.problem.cap.model.assemble_on(
+            u,
+            lambda,
+            &self.path,
+            residual,
+            tangent,
+            residual_lambda,
+        );
+    }
+    fn check(&self, u: &[f64], lambda: f64) -> Verdict {
+        self.problem.check(u, lambda)
+    }
+    fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
+        self.problem.solver()
+    }
 }
 
 /// `auto` takes faer's sparse LDL^T from this many unknowns on: measured on a thick cap
@@ -88,12 +158,20 @@ impl Equilibrium for SolidProblem {
     fn unknown_scales(&self) -> &[f64] {
         self.cap.model.unknown_scales()
     }
-    /// As for the shell: the stimulus that everts a cap, [`STIMULUS_SCALE`]/R in kappa.
+    /// As for the shell: the stimulus that everts a cap, [`STIMULUS_SCALE`]/R in kappa;
+    /// the shell's scale of a pressure or an edge moment.
     fn lambda_scale(&self) -> f64 {
-        STIMULUS_SCALE / self.cap.params.radius / self.cap.params.kappa_per_parameter()
+        match self.parameter {
+            case::LoadParameter::Kappa => {
+                STIMULUS_SCALE / self.cap.params.radius / self.cap.params.kappa_per_parameter()
+            }
+            _ => self.load_scale,
+        }
     }
     fn initial_state(&self) -> Vec<f64> {
-        self.cap.model.reference_state()
+        self.start
+            .clone()
+            .unwrap_or_else(|| self.cap.model.reference_state())
     }
     fn evaluate(
         &self,
@@ -116,49 +194,93 @@ impl Equilibrium for SolidProblem {
     }
 }
 
-/// The keys of a case the solid does not honour yet, each with its default: a case that
-/// sets one is refused (issue 11 builds them).
-fn unsupported(case: &Case) -> Option<(&'static str, String)> {
-    let d = Case::default();
-    if case.edge.support != d.edge.support {
-        return Some(("edge.support", case.edge.support.to_string()));
-    }
-    if case.load.parameter != d.load.parameter {
-        return Some(("load.parameter", case.load.parameter.to_string()));
-    }
-    if case.load.pressure != d.load.pressure {
-        return Some(("load.pressure", case.load.pressure.to_string()));
-    }
-    if case.load.pressure_kind != d.load.pressure_kind {
-        return Some(("load.pressure_kind", case.load.pressure_kind.to_string()));
-    }
-    if case.load.edge_moment != d.load.edge_moment {
-        return Some(("load.edge_moment", case.load.edge_moment.to_string()));
-    }
-    if case.active.profile.is_some() {
-        return Some(("active.profile", "a stimulus profile".into()));
-    }
-    None
+/// How the case's cap is held and loaded in the solid (`[edge]`, the surfaces `[load]`
+/// needs, `active.profile`), and how its loads follow lambda (`[load] parameter`, the
+/// held pressure and edge moment; a pressure on either face pushes into the cap).
+pub fn solid_loading(case: &Case) -> (CapLoading, LoadPath) {
+    use case::LoadParameter as P;
+    let l = &case.load;
+    let pressure_acts = l.parameter == P::Pressure || l.pressure != 0.0;
+    let moment_acts = l.parameter == P::EdgeMoment || l.edge_moment != 0.0;
+    let loading = CapLoading {
+        support: match case.edge.support {
+            case::Support::Free => solid2d::cap::Support::Free,
+            case::Support::Hinged => solid2d::cap::Support::Hinged,
+            case::Support::Clamped => solid2d::cap::Support::Clamped,
+        },
+        pressure: pressure_acts.then_some((
+            match l.surface {
+                case::LoadSurface::Outer => solid2d::cap::Surface::Outer,
+                case::LoadSurface::Inner => solid2d::cap::Surface::Inner,
+            },
+            match l.pressure_kind {
+                case::PressureKind::Follower => solid2d::loads::PressureKind::Follower,
+                case::PressureKind::Dead => solid2d::loads::PressureKind::Dead,
+            },
+        )),
+        edge_moment: moment_acts,
+        profile: case
+            .active
+            .profile
+            .as_ref()
+            .map(|p| p.psi.iter().copied().zip(p.factor.iter().copied()).collect()),
+    };
+    let follow = |p: P, held: f64| {
+        if l.parameter == p {
+            Affine::LAMBDA
+        } else {
+            Affine::held(held)
+        }
+    };
+    let path = LoadPath {
+        growth: follow(P::Kappa, 0.0),
+        pressure: follow(P::Pressure, l.pressure),
+        edge_moment: follow(P::EdgeMoment, l.edge_moment),
+    };
+    (loading, path)
 }
 
 impl CapModel for SolidProblem {
     const NAME: &'static str = "solid";
 
-    /// The solid honours `[cap]`, `[active]` (without a profile), `[material]`,
-    /// `[stimulus]`, `[solid]` and `[path]`; `[shell]` is the shell's discretisation. It
-    /// has no edge supports, mechanical loads or stimulus profiles yet: a case asking for
-    /// one is refused, naming the key.
+    /// The solid honours every key but `[shell]` (the shell's discretisation), with the
+    /// shell's meaning: `[cap]`, `[active]` (with its profile), `[material]`,
+    /// `[stimulus]`, `[solid]`, `[path]`, `[edge]` ([`solid2d::cap::Support`]) and
+    /// `[load]` (pressure on the outer or inner face, follower or dead; the edge moment as
+    /// a couple on the edge face; held loads applied first by a preload path).
     fn from_case(case: &Case) -> Result<Self, Failure> {
-        if let Some((key, value)) = unsupported(case) {
-            return Err(Failure::BadInput(format!(
-                "{key} = {value}: the solid model does not support it yet (it has a free edge, the stimulus as its only load, and a uniform stimulus); use the shell, or leave {key} at its default"
-            )));
-        }
         let params = solid_params(case);
-        let cap = build_cap(case, &params)?;
+        let (loading, path) = solid_loading(case);
+        let mut cap = build_cap(case, &params, loading)?;
+        cap.model.load_path = path;
         let solver = resolve_solver(&cap.model, case.solid.solver)
             .map_err(|e| Failure::Solve(format!("solid.solver: {e}")))?;
-        Ok(SolidProblem { cap, solver })
+        let mut problem = SolidProblem {
+            cap,
+            solver,
+            parameter: case.load.parameter,
+            load_scale: crate::shell::parameter_scale(&crate::shell::shell_params(case)),
+            start: None,
+        };
+        let (p, m) = (path.pressure.at_zero, path.edge_moment.at_zero);
+        if p != 0.0 || m != 0.0 {
+            let ramp = SolidPreload {
+                problem: &problem,
+                path: LoadPath {
+                    growth: Affine::default(),
+                    pressure: Affine {
+                        at_zero: 0.0,
+                        per_lambda: p,
+                    },
+                    edge_moment: Affine {
+                        at_zero: 0.0,
+                        per_lambda: m,
+                    },
+                },
+            };
+            problem.start = Some(crate::run::preload(&ramp, case)?);
+        }
+        Ok(problem)
     }
 
     fn observe(&self, u: &[f64]) -> CapObservables {
@@ -175,18 +297,25 @@ impl CapModel for SolidProblem {
     }
 
     fn kappa_per_parameter(&self) -> Option<f64> {
-        Some(self.cap.params.kappa_per_parameter())
+        (self.parameter == case::LoadParameter::Kappa)
+            .then(|| self.cap.params.kappa_per_parameter())
     }
 
     fn parameter_label(&self) -> (&'static str, &'static str) {
-        match self.cap.params.stimulus {
-            Stimulus::Gradient => ("kappa", "1/mm"),
-            Stimulus::Bilayer { .. } => ("eps", "-"),
+        match (self.parameter, self.cap.params.stimulus) {
+            (case::LoadParameter::Kappa, Stimulus::Gradient) => ("kappa", "1/mm"),
+            (case::LoadParameter::Kappa, Stimulus::Bilayer { .. }) => ("eps", "-"),
+            (case::LoadParameter::Pressure, _) => ("p", "MPa"),
+            (case::LoadParameter::EdgeMoment, _) => ("M", "N mm/mm"),
         }
     }
 
+    /// kappa_max_R / R in kappa for the stimulus; 4 times the load's scale, as the shell.
     fn lambda_max(&self, case: &Case) -> f64 {
-        lambda_max(&self.cap.params, case.path.kappa_max_r)
+        match self.parameter {
+            case::LoadParameter::Kappa => lambda_max(&self.cap.params, case.path.kappa_max_r),
+            _ => 4.0 * self.load_scale,
+        }
     }
 
     /// Half the meridional elements (Richardson, fourth order: |k(N) - k(N/2)| / 15) plus
@@ -226,10 +355,13 @@ impl CapModel for SolidProblem {
     }
 
     fn extras(&self, case: &Case, path: &Path, _: &Settings, _modes: usize) -> ModelExtras {
-        let bilayer = case.stimulus.kind == StimulusKind::Bilayer;
+        let bilayer = case.stimulus.kind == StimulusKind::Bilayer
+            && self.parameter == case::LoadParameter::Kappa;
         ModelExtras::Solid(SolidExtras {
             stimulus: case.stimulus.kind,
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
+            load_parameter: self.parameter,
+            load_c: path.first_fold().map(|f| f.lambda),
             pressure_dofs: self.cap.model.n_pressure(),
             solver: self.solver,
         })
@@ -276,7 +408,11 @@ pub fn solid_params(case: &Case) -> SolidCapParams {
 
 /// The solid cap on the mesh the case asks for: a user's MSH file, gmsh on the embedded
 /// template, or the built-in mesher.
-pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failure> {
+pub fn build_cap(
+    case: &Case,
+    params: &SolidCapParams,
+    loading: CapLoading,
+) -> Result<SolidCap, Failure> {
     let mesh = if let Some(file) = &case.solid.mesh {
         Some(solid2d::gmsh::read_msh(std::path::Path::new(file)).map_err(Failure::bad)?)
     } else if case.solid.mesher == Mesher::Gmsh {
@@ -289,10 +425,7 @@ pub fn build_cap(case: &Case, params: &SolidCapParams) -> Result<SolidCap, Failu
     } else {
         None
     };
-    let cap = match mesh {
-        Some(m) => SolidCap::with_mesh(params.clone(), m).map_err(Failure::bad)?,
-        None => SolidCap::new(params.clone()).map_err(Failure::bad)?,
-    };
+    let cap = SolidCap::loaded(params.clone(), loading, mesh).map_err(Failure::bad)?;
     if let Some(file) = &case.solid.mesh {
         check_mesh(&cap.model.mesh, params)
             .map_err(|why| Failure::BadInput(format!("solid.mesh {file}: {why}")))?;
@@ -423,7 +556,11 @@ pub fn run_solid_cap(
     // cannot be, the follower's own setup reports why.
     let solver =
         resolve_solver(&cap.model, case::SolverChoice::Auto).unwrap_or(case::SolverChoice::Auto);
-    CapRun::follow(SolidProblem { cap, solver }, settings.clone(), progress)
+    CapRun::follow(
+        SolidProblem::stimulus(cap, solver),
+        settings.clone(),
+        progress,
+    )
 }
 
 /// kappa_c of a solid cap (None without a fold), stopping at the fold.

@@ -8,9 +8,10 @@
 //!   the inner by g = 1 + eps, each with its own modulus (the path parameter is eps); its
 //!   kappa is that of the free bilayer plate (Timoshenko's bimetal formula, biaxial moduli).
 
+use crate::loads::PressureKind;
 use crate::material::NeoHookean;
 use crate::mesh::{CapMeshSpec, Mesh, Region};
-use crate::model::{BodySpec, LoadParameter, SolidError, SolidModel};
+use crate::model::{BodySpec, Boundary, SolidError, SolidModel};
 
 /// Where the stimulus acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +32,66 @@ pub enum Stimulus {
         e_outer: f64,
         e_inner: f64,
     },
+}
+
+/// How the cap's edge face is supported (the pole's axis condition u_r = 0 always holds).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Support {
+    /// The edge free; u_z = 0 at the apex removes the rigid translation.
+    #[default]
+    Free,
+    /// The edge face's midsurface node (rho = R, psi = theta) held in r and z, the face
+    /// free to turn about it: the shell's hinge (edge position held, rotation free) at
+    /// the point the shell's meridian is. Holding the whole face in r only, or a corner,
+    /// would add a membrane restraint or move the hinge off the midsurface by h/2.
+    Hinged,
+    /// Every node of the edge face held in r and z: the shell's clamp (position and
+    /// tangent held) for a face that also cannot warp.
+    Clamped,
+}
+
+/// Which face of the cap carries a pressure.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Surface {
+    /// rho = R + h/2 (the pressure pushes towards the sphere's centre).
+    #[default]
+    Outer,
+    /// rho = R - h/2 (the pressure pushes away from it).
+    Inner,
+}
+
+/// How a cap is held and loaded beyond the stimulus: its edge support, the surfaces that
+/// carry a pressure or an edge moment (their values follow [`SolidModel::load_path`]),
+/// and the stimulus' shape over the active region.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CapLoading {
+    pub support: Support,
+    /// The face a pressure acts on and how it acts; None: no pressure surface.
+    pub pressure: Option<(Surface, PressureKind)>,
+    /// Whether the edge face carries an edge moment (per unit length of the midsurface's
+    /// edge circle, 2 pi R sin(theta) M in all, as for the shell).
+    pub edge_moment: bool,
+    /// The stimulus' shape: (psi, factor) points, piecewise linear in psi and constant
+    /// beyond its ends; the growth pattern dg is multiplied by factor(psi) of each point
+    /// (the shell's kappa(psi) = kappa factor(psi)).
+    pub profile: Option<Vec<(f64, f64)>>,
+}
+
+impl CapLoading {
+    /// The stimulus shape factor at psi (1 without a profile).
+    pub fn profile_factor(&self, psi: f64) -> f64 {
+        let Some(p) = &self.profile else { return 1.0 };
+        if psi <= p[0].0 {
+            return p[0].1;
+        }
+        for w in p.windows(2) {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            if psi <= x1 {
+                return y0 + (y1 - y0) * (psi - x0) / (x1 - x0);
+            }
+        }
+        p[p.len() - 1].1
+    }
 }
 
 /// A cap solved by the solid model.
@@ -121,9 +182,42 @@ impl SolidCapParams {
     }
 }
 
+/// The supports and loaded surfaces of a cap (the naming convention's sets): u_r = 0 on
+/// `axis`; u_z = 0 at `apex` for a free edge only (a supported edge holds the cap); the
+/// edge support of [`Support`] (`edge_mid` is the midsurface node of the edge face); the
+/// pressure on `outer_surface` or `inner_surface`; the edge moment on `edge`.
+fn cap_boundary(
+    mesh: &Mesh,
+    loading: &CapLoading,
+    edge_mid: usize,
+    params: &SolidCapParams,
+) -> Result<Boundary, SolidError> {
+    let mut b = match loading.support {
+        Support::Free => Boundary::axis_and_apex(mesh)?,
+        _ => Boundary::axis(mesh)?,
+    };
+    match loading.support {
+        Support::Free => {}
+        Support::Hinged => b.held.push((edge_mid, [true, true])),
+        Support::Clamped => b.hold_edges(mesh, "edge")?,
+    }
+    b.pressure = loading.pressure.map(|(surface, kind)| {
+        let name = match surface {
+            Surface::Outer => "outer_surface",
+            Surface::Inner => "inner_surface",
+        };
+        (name.to_string(), kind)
+    });
+    if loading.edge_moment {
+        b.edge_moment = Some(("edge".into(), params.radius * params.theta.sin()));
+    }
+    Ok(b)
+}
+
 /// The solid cap: the model and where its midsurface is.
 pub struct SolidCap {
     pub params: SolidCapParams,
+    pub loading: CapLoading,
     pub model: SolidModel,
     /// Midsurface nodes from the pole to the edge.
     pub midsurface: Vec<usize>,
@@ -221,6 +315,30 @@ impl SolidCapParams {
 impl SolidCap {
     /// The cap on the built-in structured mesh.
     pub fn new(params: SolidCapParams) -> Result<Self, SolidError> {
+        Self::loaded(params, CapLoading::default(), None)
+    }
+
+    /// The cap on a given mesh of its section (see [`SolidCap::loaded`]).
+    pub fn with_mesh(params: SolidCapParams, mesh: Mesh) -> Result<Self, SolidError> {
+        Self::loaded(params, CapLoading::default(), Some(mesh))
+    }
+
+    /// The cap held and loaded as `loading` says, on `mesh` (following the naming
+    /// convention of [`crate::mesh`]; the midsurface is found as the nodes at rho = R) or
+    /// on the built-in structured mesh.
+    pub fn loaded(
+        params: SolidCapParams,
+        loading: CapLoading,
+        mesh: Option<Mesh>,
+    ) -> Result<Self, SolidError> {
+        let mesh = match mesh {
+            Some(m) => m,
+            None => Self::builtin_mesh(&params),
+        };
+        Self::build(params, loading, mesh)
+    }
+
+    fn builtin_mesh(params: &SolidCapParams) -> Mesh {
         let spec = CapMeshSpec {
             radius: params.radius,
             h: params.h,
@@ -231,14 +349,10 @@ impl SolidCap {
             n_merid: params.n_merid,
             grading: params.grading,
         };
-        let pc = params.clone();
-        let mesh = spec.build(&|psi| pc.is_active(psi));
-        Self::with_mesh(params, mesh)
+        spec.build(&|psi| params.is_active(psi))
     }
 
-    /// The cap on a given mesh of its section (e.g. from gmsh), following the naming
-    /// convention of [`crate::mesh`]; the midsurface is found as the nodes at rho = R.
-    pub fn with_mesh(params: SolidCapParams, mesh: Mesh) -> Result<Self, SolidError> {
+    fn build(params: SolidCapParams, loading: CapLoading, mesh: Mesh) -> Result<Self, SolidError> {
         let midsurface = match mesh.node_sets.get("midsurface") {
             Some(m) => m.clone(),
             None => {
@@ -280,38 +394,40 @@ impl SolidCap {
             NeoHookean::from_young(e, nu)
         };
         let stim = params.stimulus;
+        let shape = loading.clone();
         let growth = move |r: Region, x: [f64; 2]| {
             if !r.active {
                 return 0.0;
             }
-            match stim {
+            shape.profile_factor(x[0].atan2(x[1]))
+                * match stim {
                 Stimulus::Gradient => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
-                Stimulus::Bilayer { .. } => {
-                    if r.outer {
-                        -1.0
-                    } else {
-                        1.0
+                    Stimulus::Bilayer { .. } => {
+                        if r.outer {
+                            -1.0
+                        } else {
+                            1.0
+                        }
                     }
                 }
-            }
         };
         let emax = params.e_active.max(params.e_passive);
-        let model = SolidModel::new(
-            mesh,
-            &BodySpec {
-                material: &material,
-                growth: &growth,
-            },
-            LoadParameter::Growth,
-            radius,
-            emax,
-        )?;
-        // Checked after the mesh itself, whose errors come first.
+        let body = BodySpec {
+            material: &material,
+            growth: &growth,
+        };
         if midsurface.len() < 3 {
+            // The mesh's own errors come first; then the missing midsurface, on which the
+            // observables and the hinge are placed.
+            let convention = Boundary::axis_and_apex(&mesh)?;
+            SolidModel::new(mesh, &body, &convention, radius, emax)?;
             return Err(SolidError::NoMidsurface { radius });
         }
+        let boundary = cap_boundary(&mesh, &loading, *midsurface.last().unwrap(), &params)?;
+        let model = SolidModel::new(mesh, &body, &boundary, radius, emax)?;
         Ok(SolidCap {
             params,
+            loading,
             model,
             midsurface,
             interface,

@@ -18,7 +18,8 @@
 //!
 //! Modules: [`reference`] (reference elements, quadrature), [`axisym`] (the axisymmetric
 //! kinematics), [`material`] (mixed neo-Hookean with growth), [`element`] (u-p kernel),
-//! [`mesh`] (meshes, built-in cap mesher), [`model`] (dofs, assembly, loads).
+//! [`mesh`] (meshes, built-in cap mesher), [`loads`] (pressure and edge moment as
+//! potentials on boundary edges), [`model`] (dofs, supports, assembly).
 
 // Index loops mirror the index notation of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
@@ -28,6 +29,7 @@ pub mod cap;
 pub mod element;
 pub mod fields;
 pub mod gmsh;
+pub mod loads;
 pub mod material;
 pub mod mesh;
 pub mod model;

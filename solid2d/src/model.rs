@@ -14,7 +14,8 @@ use crate::axisym::{GeometryError, axi_points};
 use crate::element::{MixedElement, MixedOutput, MixedPoint, NP, mixed_kernel};
 use crate::material::NeoHookean;
 use crate::mesh::{CellKind, Mesh, Region};
-use crate::reference::{Quad9, ReferenceElement, Tri7, edge3_basis, gauss_1d};
+use crate::loads::{FaceRotation, PressureKind, dead_pressure, enclosed_volume};
+use crate::reference::{Quad9, ReferenceElement, Tri7};
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SolidError {
@@ -32,6 +33,8 @@ pub enum SolidError {
     NoMidsurface { radius: f64 },
     #[error("the mesh has no edge set `{0}` to carry the pressure")]
     MissingEdges(String),
+    #[error("the edge set `{0}` has no edges: it cannot carry a load")]
+    EmptyEdges(String),
 }
 
 /// What one chunk of cells contributes: energy, residual, d residual / d lambda.
@@ -40,14 +43,126 @@ type ChunkSums = (f64, Vec<f64>, Vec<f64>);
 /// Cells from which the assembly runs in parallel (below, threads cost more than they save).
 pub const PARALLEL_MIN_CELLS: usize = 400;
 
-/// What the path parameter lambda multiplies.
-#[derive(Clone, Debug, PartialEq)]
-pub enum LoadParameter {
-    /// The growth stimulus: g = 1 + lambda dg at every quadrature point.
-    Growth,
-    /// A follower pressure (MPa) on the named edge set, pushing into the body (edges are
-    /// stored with the body on their left).
-    Pressure(String),
+/// An affine function of the path parameter: `at_zero + per_lambda * lambda`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Affine {
+    pub at_zero: f64,
+    pub per_lambda: f64,
+}
+
+impl Affine {
+    /// The value lambda itself.
+    pub const LAMBDA: Affine = Affine {
+        at_zero: 0.0,
+        per_lambda: 1.0,
+    };
+
+    /// A value held along the path.
+    pub fn held(value: f64) -> Self {
+        Affine {
+            at_zero: value,
+            per_lambda: 0.0,
+        }
+    }
+
+    pub fn at(self, lambda: f64) -> f64 {
+        self.at_zero + self.per_lambda * lambda
+    }
+}
+
+/// How the body's loads vary with the path parameter lambda: the growth parameter s
+/// (g = 1 + s dg at every point), the pressure (MPa) on the loaded surface and the edge
+/// moment (N mm/mm) on the loaded face. d residual / d lambda is the sum of each load's
+/// d residual / d load times its `per_lambda`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadPath {
+    pub growth: Affine,
+    pub pressure: Affine,
+    pub edge_moment: Affine,
+}
+
+impl LoadPath {
+    /// lambda is the growth parameter; no mechanical load.
+    pub fn growth() -> Self {
+        LoadPath {
+            growth: Affine::LAMBDA,
+            pressure: Affine::default(),
+            edge_moment: Affine::default(),
+        }
+    }
+
+    /// lambda is the pressure; no growth, no edge moment.
+    pub fn pressure() -> Self {
+        LoadPath {
+            growth: Affine::default(),
+            pressure: Affine::LAMBDA,
+            edge_moment: Affine::default(),
+        }
+    }
+}
+
+/// What a body's boundary holds and carries.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Boundary {
+    /// Nodes whose reference r and/or z are held, `[r, z]`.
+    pub held: Vec<(usize, [bool; 2])>,
+    /// The edge set carrying the pressure, and how the pressure acts.
+    pub pressure: Option<(String, PressureKind)>,
+    /// The edge set of the face carrying the edge moment, and the radius r_m whose
+    /// circumference the moment is per unit length of: the couple's total moment is
+    /// 2 pi r_m M (as the shell's, with r_m = R sin theta).
+    pub edge_moment: Option<(String, f64)>,
+}
+
+impl Boundary {
+    /// The naming convention's supports: u_r = 0 on the node set `axis` and u_z = 0 at the
+    /// node set `apex` (which removes the rigid translation along the axis).
+    pub fn axis_and_apex(mesh: &Mesh) -> Result<Self, SolidError> {
+        let mut b = Self::axis(mesh)?;
+        let apex = mesh
+            .node_sets
+            .get("apex")
+            .ok_or_else(|| SolidError::MissingSet("apex".into()))?;
+        b.held.extend(apex.iter().map(|&n| (n, [false, true])));
+        Ok(b)
+    }
+
+    /// u_r = 0 on the node set `axis` only (a body held elsewhere against translation).
+    pub fn axis(mesh: &Mesh) -> Result<Self, SolidError> {
+        let axis = mesh
+            .node_sets
+            .get("axis")
+            .ok_or_else(|| SolidError::MissingSet("axis".into()))?;
+        Ok(Boundary {
+            held: axis.iter().map(|&n| (n, [true, false])).collect(),
+            ..Boundary::default()
+        })
+    }
+
+    /// Holds r and z of every node of the edge set `name` (a clamped face).
+    pub fn hold_edges(&mut self, mesh: &Mesh, name: &str) -> Result<(), SolidError> {
+        let edges = mesh
+            .edge_sets
+            .get(name)
+            .ok_or_else(|| SolidError::MissingEdges(name.into()))?;
+        self.held
+            .extend(edges.iter().flatten().map(|&n| (n, [true, true])));
+        Ok(())
+    }
+}
+
+/// The pressure-loaded surface: its edges and, for a follower pressure, each edge's
+/// tangent block in the stream.
+struct SurfacePressure {
+    kind: PressureKind,
+    edges: Vec<([usize; 3], usize)>,
+}
+
+/// The edge moment's face: its rotation, 2 pi r_m, and its tangent block in the stream.
+struct EdgeCouple {
+    face: FaceRotation,
+    circumference: f64,
+    offset: usize,
 }
 
 /// Per-cell material and growth pattern, chosen by region.
@@ -68,33 +183,29 @@ pub struct SolidModel {
     ndof: usize,
     pattern: Vec<(usize, usize)>,
     cell_offsets: Vec<usize>,
-    load_edges: Vec<([usize; 3], usize)>,
+    /// Where the cells' blocks end in the stream (the loads' blocks follow).
+    cells_end: usize,
+    pressure: Option<SurfacePressure>,
+    couple: Option<EdgeCouple>,
     scales: Vec<f64>,
-    pub parameter: LoadParameter,
+    /// How growth, pressure and edge moment follow the path parameter.
+    pub load_path: LoadPath,
     n_pressure: usize,
     /// Assemble in parallel from this many cells on (default [`PARALLEL_MIN_CELLS`]).
     pub parallel_min_cells: usize,
 }
 
 impl SolidModel {
-    /// Builds the model of `mesh`; `length` and `modulus` set the unknowns' scales.
+    /// Builds the model of `mesh` with the supports and loaded surfaces of `boundary`;
+    /// `length` and `modulus` set the unknowns' scales. The load path is
+    /// [`LoadPath::growth`] until set otherwise.
     pub fn new(
         mesh: Mesh,
         body: &BodySpec<'_>,
-        parameter: LoadParameter,
+        boundary: &Boundary,
         length: f64,
         modulus: f64,
     ) -> Result<Self, SolidError> {
-        let axis = mesh
-            .node_sets
-            .get("axis")
-            .ok_or_else(|| SolidError::MissingSet("axis".into()))?
-            .clone();
-        let apex = mesh
-            .node_sets
-            .get("apex")
-            .ok_or_else(|| SolidError::MissingSet("apex".into()))?
-            .clone();
         if let Some((node, x)) = mesh.nodes.iter().enumerate().find(|(_, x)| x[0] < 0.0) {
             return Err(SolidError::NodeLeftOfAxis { node, r: x[0] });
         }
@@ -145,11 +256,10 @@ impl SolidModel {
             cells_after[rank[last]].push(ci);
         }
         let mut held = vec![[false; 2]; nn];
-        for &n in &axis {
-            held[n][0] = true;
-        }
-        for &n in &apex {
-            held[n][1] = true;
+        for &(n, which) in &boundary.held {
+            for c in 0..2 {
+                held[n][c] |= which[c];
+            }
         }
         let mut node_dofs = vec![[None; 2]; nn];
         let mut pressure_dofs = vec![0; mesh.cells.len()];
@@ -177,9 +287,11 @@ impl SolidModel {
             ndof,
             pattern: Vec::new(),
             cell_offsets: Vec::new(),
-            load_edges: Vec::new(),
+            cells_end: 0,
+            pressure: None,
+            couple: None,
             scales,
-            parameter: parameter.clone(),
+            load_path: LoadPath::growth(),
             n_pressure: 0,
             parallel_min_cells: PARALLEL_MIN_CELLS,
         };
@@ -189,19 +301,40 @@ impl SolidModel {
             let slots = model.cell_slots(ci);
             push_block(&mut model.pattern, &slots);
         }
-        if let LoadParameter::Pressure(name) = &parameter {
+        model.cells_end = model.pattern.len();
+        let edge_set = |name: &str| -> Result<Vec<[usize; 3]>, SolidError> {
             let edges = model
                 .mesh
                 .edge_sets
                 .get(name)
-                .ok_or_else(|| SolidError::MissingEdges(name.clone()))?
-                .clone();
-            for e in edges {
-                let off = model.pattern.len();
-                let slots = model.edge_slots(&e);
-                push_block(&mut model.pattern, &slots);
-                model.load_edges.push((e, off));
+                .ok_or_else(|| SolidError::MissingEdges(name.into()))?;
+            if edges.is_empty() {
+                return Err(SolidError::EmptyEdges(name.into()));
             }
+            Ok(edges.clone())
+        };
+        if let Some((name, kind)) = &boundary.pressure {
+            let mut edges = Vec::new();
+            for e in edge_set(name)? {
+                let off = model.pattern.len();
+                if *kind == PressureKind::Follower {
+                    let slots = model.edge_slots(&e);
+                    push_block(&mut model.pattern, &slots);
+                }
+                edges.push((e, off));
+            }
+            model.pressure = Some(SurfacePressure { kind: *kind, edges });
+        }
+        if let Some((name, arm)) = &boundary.edge_moment {
+            let face = FaceRotation::new(&model.mesh.nodes, &edge_set(name)?);
+            let offset = model.pattern.len();
+            let slots = model.face_slots(&face);
+            push_block(&mut model.pattern, &slots);
+            model.couple = Some(EdgeCouple {
+                face,
+                circumference: std::f64::consts::TAU * arm,
+                offset,
+            });
         }
         Ok(model)
     }
@@ -252,6 +385,13 @@ impl SolidModel {
             .collect()
     }
 
+    fn face_slots(&self, face: &FaceRotation) -> Vec<Option<usize>> {
+        face.nodes
+            .iter()
+            .flat_map(|&n| [self.node_dofs[n][0], self.node_dofs[n][1]])
+            .collect()
+    }
+
     /// The reference state: nodes at their reference positions, zero pressures.
     pub fn reference_state(&self) -> Vec<f64> {
         let mut u = vec![0.0; self.ndof];
@@ -293,12 +433,34 @@ impl SolidModel {
         std::array::from_fn(|k| u[self.pressure_dofs[ci] + k])
     }
 
-    /// Residual, tangent stream and dR/dlambda at (u, lambda); returns the energy, or None
-    /// if an element is inverted (the residual is then filled with NaN).
+    /// Residual, tangent stream and dR/dlambda at (u, lambda) on the model's
+    /// [`SolidModel::load_path`]; returns the energy, or None if an element is inverted
+    /// (the residual is then filled with NaN).
     pub fn assemble(
         &self,
         u: &[f64],
         lambda: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    ) -> Option<f64> {
+        self.assemble_on(
+            u,
+            lambda,
+            &self.load_path,
+            residual,
+            tangent,
+            residual_lambda,
+        )
+    }
+
+    /// As [`SolidModel::assemble`] on the load path `path`: growth s, pressure and edge
+    /// moment at lambda, and dR/dlambda = sum of dR/d(load) d(load)/dlambda.
+    pub fn assemble_on(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        path: &LoadPath,
         mut residual: Option<&mut [f64]>,
         mut tangent: Option<&mut [f64]>,
         mut residual_lambda: Option<&mut [f64]>,
@@ -309,14 +471,11 @@ impl SolidModel {
         {
             r.fill(0.0);
         }
-        let s = if self.parameter == LoadParameter::Growth {
-            lambda
-        } else {
-            0.0
-        };
+        let s = path.growth.at(lambda);
+        let ds = path.growth.per_lambda;
         let want_tangent = tangent.is_some();
         let want_residual = residual.is_some();
-        let want_rl = residual_lambda.is_some() && self.parameter == LoadParameter::Growth;
+        let want_rl = residual_lambda.is_some() && ds != 0.0;
         // Cells are processed in contiguous chunks, in parallel when there are enough of
         // them to pay: each chunk owns its slice of the tangent stream (cell blocks are laid
         // out in cell order) and accumulates its own residuals, summed afterwards.
@@ -327,7 +486,7 @@ impl SolidModel {
             1
         };
         let bounds: Vec<usize> = (0..=chunks).map(|c| c * nc / chunks).collect();
-        let stream_end = self.load_edges.first().map_or(self.pattern.len(), |e| e.1);
+        let stream_end = self.cells_end;
         let mut slices: Vec<Option<&mut [f64]>> = Vec::with_capacity(chunks);
         match tangent.as_deref_mut() {
             Some(k) => {
@@ -382,7 +541,7 @@ impl SolidModel {
                             r[i] += out.residual[a];
                         }
                         if want_rl {
-                            rl[i] += out.residual_s[a];
+                            rl[i] += ds * out.residual_s[a];
                         }
                     }
                 }
@@ -416,26 +575,64 @@ impl SolidModel {
                 res.iter_mut().zip(&rl).for_each(|(a, b)| *a += b);
             }
         }
-        if let LoadParameter::Pressure(_) = self.parameter {
-            for (e, off) in &self.load_edges {
+        if let Some(surface) = &self.pressure {
+            let (p, dp) = (path.pressure.at(lambda), path.pressure.per_lambda);
+            for (e, off) in &surface.edges {
                 let x: Vec<[f64; 2]> = e.iter().map(|&n| self.position(u, n)).collect();
-                let (v, gv, hv) = enclosed_volume(&x);
-                // Potential -P V: residual -P dV/dx, tangent -P d2V/dx2, dR/dP = -dV/dx.
-                energy -= lambda * v;
                 let slots = self.edge_slots(e);
+                // Follower: potential -P V; dead: q Pi_q with Pi_q linear in z.
+                let (potential, gradient, hessian) = match surface.kind {
+                    PressureKind::Follower => {
+                        let (v, gv, hv) = enclosed_volume(&x);
+                        (-v, gv.map(|g| -g), Some(hv))
+                    }
+                    PressureKind::Dead => {
+                        let x_ref: Vec<[f64; 2]> = e.iter().map(|&n| self.mesh.nodes[n]).collect();
+                        let (pot, g) = dead_pressure(&x_ref, &x);
+                        (pot, g, None)
+                    }
+                };
+                energy += p * potential;
                 for (a, sa) in slots.iter().enumerate() {
                     if let Some(i) = *sa {
                         if let Some(r) = residual.as_deref_mut() {
-                            r[i] -= lambda * gv[a];
+                            r[i] += p * gradient[a];
                         }
                         if let Some(r) = residual_lambda.as_deref_mut() {
-                            r[i] -= gv[a];
+                            r[i] += dp * gradient[a];
                         }
                     }
                 }
-                if let Some(k) = tangent.as_deref_mut() {
-                    scatter_block(k, *off, &slots, |a, b| -lambda * hv[a][b]);
+                if let (Some(k), Some(hv)) = (tangent.as_deref_mut(), hessian) {
+                    scatter_block(k, *off, &slots, |a, b| -p * hv[a][b]);
                 }
+            }
+        }
+        if let Some(couple) = &self.couple {
+            // Potential -m beta, m = 2 pi r_m M.
+            let m = couple.circumference * path.edge_moment.at(lambda);
+            let dm = couple.circumference * path.edge_moment.per_lambda;
+            let x: Vec<[f64; 2]> = couple
+                .face
+                .nodes
+                .iter()
+                .map(|&n| self.position(u, n))
+                .collect();
+            let (beta, g, h) = couple.face.angle(&x);
+            energy -= m * beta;
+            let slots = self.face_slots(&couple.face);
+            for (a, sa) in slots.iter().enumerate() {
+                if let Some(i) = *sa {
+                    if let Some(r) = residual.as_deref_mut() {
+                        r[i] -= m * g[a];
+                    }
+                    if let Some(r) = residual_lambda.as_deref_mut() {
+                        r[i] -= dm * g[a];
+                    }
+                }
+            }
+            if let Some(k) = tangent.as_deref_mut() {
+                scatter_block(k, couple.offset, &slots, |a, b| -m * h[a][b]);
             }
         }
         Some(energy)
@@ -487,30 +684,4 @@ fn scatter_block(
             }
         }
     }
-}
-
-/// V = -Int pi r^2 dz along a 3-node edge (the volume swept towards its right side, the
-/// side away from the body), with its gradient and Hessian in (r0, z0, r1, z1, r2, z2).
-/// The integrand is a polynomial of degree 5: 3 Gauss points are exact.
-pub fn enclosed_volume(x: &[[f64; 2]]) -> (f64, [f64; 6], [[f64; 6]; 6]) {
-    let pi = std::f64::consts::PI;
-    let mut v = 0.0;
-    let mut g = [0.0; 6];
-    let mut h = [[0.0; 6]; 6];
-    for (t, w) in gauss_1d(3) {
-        let (n, dn) = edge3_basis(t);
-        let r: f64 = (0..3).map(|a| n[a] * x[a][0]).sum();
-        let zt: f64 = (0..3).map(|a| dn[a] * x[a][1]).sum();
-        v -= w * pi * r * r * zt;
-        for a in 0..3 {
-            g[2 * a] -= w * 2.0 * pi * r * n[a] * zt;
-            g[2 * a + 1] -= w * pi * r * r * dn[a];
-            for b in 0..3 {
-                h[2 * a][2 * b] -= w * 2.0 * pi * n[a] * n[b] * zt;
-                h[2 * a][2 * b + 1] -= w * 2.0 * pi * r * n[a] * dn[b];
-                h[2 * b + 1][2 * a] -= w * 2.0 * pi * r * n[a] * dn[b];
-            }
-        }
-    }
-    (v, g, h)
 }

@@ -6,7 +6,7 @@
 
 use solid2d::material::NeoHookean;
 use solid2d::mesh::{CapMeshSpec, Region};
-use solid2d::model::{BodySpec, LoadParameter, SolidModel};
+use solid2d::model::{BodySpec, Boundary, SolidModel};
 
 fn cap_model(nu: f64, distort: bool, growth_all: bool) -> SolidModel {
     model_on(nu, distort, growth_all, false, false)
@@ -19,6 +19,14 @@ fn model_on(
     triangles: bool,
     one_material: bool,
 ) -> SolidModel {
+    let mesh = mesh_on(distort, triangles);
+    let boundary = Boundary::axis_and_apex(&mesh).unwrap();
+    model_with(mesh, nu, growth_all, one_material, &boundary)
+}
+
+/// The test cap's section (R = 10, h = 1.5, theta = 0.7, 2 x 3 cells, interface at 0.35),
+/// interior nodes moved off the grid when `distort`, split into triangles when asked.
+fn mesh_on(distort: bool, triangles: bool) -> solid2d::mesh::Mesh {
     let spec = CapMeshSpec {
         radius: 10.0,
         h: 1.5,
@@ -52,6 +60,16 @@ fn model_on(
     if triangles {
         mesh = mesh.split_into_triangles();
     }
+    mesh
+}
+
+fn model_with(
+    mesh: solid2d::mesh::Mesh,
+    nu: f64,
+    growth_all: bool,
+    one_material: bool,
+    boundary: &Boundary,
+) -> SolidModel {
     let mat = move |r: Region| {
         NeoHookean::from_young(if r.active || one_material { 1.3 } else { 2.1 }, nu)
     };
@@ -70,7 +88,7 @@ fn model_on(
             material: &mat,
             growth: &growth,
         },
-        LoadParameter::Growth,
+        boundary,
         10.0,
         1.0,
     )
@@ -177,6 +195,79 @@ fn derivatives_displacement_form_with_growth() {
 fn derivatives_triangles_compressible_and_incompressible() {
     check(&model_on(0.3, true, false, true, false), 0.08);
     check(&model_on(0.5, true, false, true, false), 0.08);
+}
+
+/// The boundary loads and supports: follower pressure on the curved outer surface (with
+/// its load stiffness), dead pressure on the inner one, the edge couple on the edge face,
+/// each held at a value and varying with lambda together with the growth, on a distorted
+/// mesh whose boundary mid nodes are moved off their curves too; hinged (the edge face's
+/// mid node held), clamped (the face held) and free; compressible, incompressible and in
+/// the displacement form.
+#[test]
+fn derivatives_with_pressure_edge_couple_and_supports() {
+    use solid2d::loads::PressureKind::{Dead, Follower};
+    use solid2d::model::{Affine, LoadPath};
+    for triangles in [false, true] {
+        let mut mesh = mesh_on(true, triangles);
+        // Edge mid nodes (the third node of each 3-node edge) off the straight/circular edge.
+        let mids: Vec<usize> = mesh.edge_sets.values().flatten().map(|e| e[2]).collect();
+        for (k, n) in mids.into_iter().enumerate() {
+            mesh.nodes[n][0] += 0.01 * (1.3 * k as f64).sin();
+            mesh.nodes[n][1] += 0.01 * (0.7 * k as f64).cos();
+        }
+        let edge_mid = mesh.edge_sets["edge"]
+            .iter()
+            .flatten()
+            .copied()
+            .find(|&n| {
+                let x = mesh.nodes[n];
+                ((x[0] * x[0] + x[1] * x[1]).sqrt() - 10.0).abs() < 1e-9
+            })
+            .expect("a midsurface node on the edge face");
+        for (nu, support, kind) in [
+            (0.3, "free", Follower),
+            (0.5, "hinged", Follower),
+            (0.0, "hinged", Dead),
+            (0.3, "clamped", Follower),
+            (0.5, "free", Dead),
+        ] {
+            let mut boundary = match support {
+                "free" => Boundary::axis_and_apex(&mesh).unwrap(),
+                _ => Boundary::axis(&mesh).unwrap(),
+            };
+            match support {
+                "hinged" => boundary.held.push((edge_mid, [true, true])),
+                "clamped" => boundary.hold_edges(&mesh, "edge").unwrap(),
+                _ => {}
+            }
+            let surface = if kind == Follower {
+                "outer_surface"
+            } else {
+                "inner_surface"
+            };
+            boundary.pressure = Some((surface.into(), kind));
+            if support != "clamped" {
+                boundary.edge_moment = Some(("edge".into(), 10.0 * 0.7f64.sin()));
+            }
+            let mut m = model_with(mesh.clone(), nu, false, false, &boundary);
+            m.load_path = LoadPath {
+                growth: Affine {
+                    at_zero: 0.03,
+                    per_lambda: 1.0,
+                },
+                pressure: Affine {
+                    at_zero: 0.02,
+                    per_lambda: 0.5,
+                },
+                edge_moment: Affine {
+                    at_zero: 0.01,
+                    per_lambda: 0.3,
+                },
+            };
+            println!("{support}, {kind:?}, nu = {nu}, triangles = {triangles}");
+            check(&m, 0.05);
+        }
+    }
 }
 
 /// Patch test: a homogeneous axisymmetric deformation r = a R, z = Z_a + d R + c (Z - Z_a)

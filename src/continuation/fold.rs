@@ -428,10 +428,10 @@ mod tests {
         };
         let mut settings = default_settings(&params);
         settings.stop_at_first_fold = true;
-        let p = SolidProblem {
-            cap: SolidCap::new(params).unwrap(),
-            solver: crate::case::SolverChoice::Skyline,
-        };
+        let p = SolidProblem::stimulus(
+            SolidCap::new(params).unwrap(),
+            crate::case::SolverChoice::Skyline,
+        );
         let path = super::super::follow(&p, &settings, &mut |_| {});
         let fold = path.first_fold().expect("the thick cap folds").clone();
         assert!(fold.located);

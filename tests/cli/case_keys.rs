@@ -19,7 +19,9 @@ use snapcap::run::RunOptions;
 enum Expect {
     /// The result differs from the baseline.
     Changes,
-    /// The model refuses the case, naming the key and itself.
+    /// The model refuses the case, naming the key and itself (no key is refused by
+    /// either model today; the row kind stays for keys one model cannot honour).
+    #[allow(dead_code)]
     Refused,
     /// The key belongs to the other model's discretisation: the result is the same.
     Unchanged,
@@ -70,7 +72,7 @@ const ROWS: &[Row] = &[
             "{ psi = [0.0, 0.8], factor = [1.0, 0.5] }",
         )],
         Changes,
-        Refused,
+        Changes,
     ),
     (
         "material.nu",
@@ -195,35 +197,42 @@ const ROWS: &[Row] = &[
         &[],
         &[("load.parameter", "\"pressure\"")],
         Changes,
-        Refused,
+        Changes,
     ),
     (
         "load.pressure",
         &[],
         &[("load.pressure", "0.0001")],
         Changes,
-        Refused,
+        Changes,
     ),
     (
         "load.pressure_kind",
         PRESSURE,
         &[("load.pressure_kind", "\"dead\"")],
         Changes,
-        Refused,
+        Changes,
     ),
     (
         "load.edge_moment",
         &[],
         &[("load.edge_moment", "0.001")],
         Changes,
-        Refused,
+        Changes,
+    ),
+    (
+        "load.surface",
+        PRESSURE,
+        &[("load.surface", "\"inner\"")],
+        Changes,
+        Changes,
     ),
     (
         "edge.support",
         &[],
         &[("edge.support", "\"hinged\"")],
         Changes,
-        Refused,
+        Changes,
     ),
 ];
 
@@ -356,12 +365,9 @@ fn any_key_reaches_the_command_line_through_set() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(v["elements"], 24);
-    let (code, _, err) = crate::common::run(&["solid", "--set", "edge.support=clamped"]);
+    let (code, _, err) = crate::common::run(&["solid", "--set", "load.surface=inner"]);
     assert_eq!(code, 2, "{err}");
-    assert!(
-        err.contains("edge.support") && err.contains("solid"),
-        "{err}"
-    );
+    assert!(err.contains("load.surface"), "{err}");
     let (code, _, err) = crate::common::run(&["shell", "--set", "cap.thickness=1"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("thickness"), "{err}");

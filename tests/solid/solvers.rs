@@ -160,10 +160,7 @@ fn both_solvers_follow_the_same_path_and_confirm_the_fold_once() {
         for (name, cap) in caps() {
             let s = default_settings(&cap.params);
             let pressures = cap.model.n_pressure();
-            let p = snapcap::solid::SolidProblem {
-                cap,
-                solver: choice,
-            };
+            let p = snapcap::solid::SolidProblem::stimulus(cap, choice);
             let run = snapcap::run::CapRun::follow(p, s, &mut |_| {});
             let f = run.path.first_fold().expect("a fold");
             assert!(f.located, "{name} {choice:?}");

@@ -15,7 +15,7 @@ use snapcap::continuation::{Settings, Verdict, follow};
 use snapcap::solid::BodyProblem;
 use solid2d::material::NeoHookean;
 use solid2d::mesh::{CapMeshSpec, Region};
-use solid2d::model::{BodySpec, LoadParameter, SolidModel};
+use solid2d::model::{BodySpec, SolidModel};
 
 const A: f64 = 1.0;
 const B: f64 = 2.0;
@@ -41,17 +41,22 @@ fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize
     let (ia, ib) = (find(A), find(B));
     let mat = move |_: Region| NeoHookean::from_young(e, nu);
     let growth = |_: Region, _: [f64; 2]| 0.0;
-    let m = SolidModel::new(
+    let boundary = solid2d::model::Boundary {
+        pressure: Some(("inner_surface".into(), solid2d::loads::PressureKind::Follower)),
+        ..solid2d::model::Boundary::axis_and_apex(&mesh).unwrap()
+    };
+    let mut m = SolidModel::new(
         mesh,
         &BodySpec {
             material: &mat,
             growth: &growth,
         },
-        LoadParameter::Pressure("inner_surface".into()),
+        &boundary,
         B,
         e,
     )
     .unwrap();
+    m.load_path = solid2d::model::LoadPath::pressure();
     (m, ia, ib)
 }
 

@@ -93,7 +93,7 @@ fn series_run_in_path_order_and_von_mises_is_never_negative() {
 fn projected_hoop_stress_matches_lame() {
     use solid2d::material::NeoHookean;
     use solid2d::mesh::{CapMeshSpec, Region};
-    use solid2d::model::{BodySpec, LoadParameter, SolidModel};
+    use solid2d::model::{BodySpec, SolidModel};
     let (a, b, e, nu) = (1.0f64, 2.0f64, 3.0, 0.3);
     let spec = CapMeshSpec {
         radius: 1.5,
@@ -110,17 +110,22 @@ fn projected_hoop_stress_matches_lame() {
         .find(|&n| mesh.nodes[n][1].abs() < 1e-12 && (mesh.nodes[n][0] - a).abs() < 1e-12)
         .unwrap();
     let mat = move |_: Region| NeoHookean::from_young(e, nu);
-    let m = SolidModel::new(
+    let boundary = solid2d::model::Boundary {
+        pressure: Some(("inner_surface".into(), solid2d::loads::PressureKind::Follower)),
+        ..solid2d::model::Boundary::axis_and_apex(&mesh).unwrap()
+    };
+    let mut m = SolidModel::new(
         mesh,
         &BodySpec {
             material: &mat,
             growth: &|_, _| 0.0,
         },
-        LoadParameter::Pressure("inner_surface".into()),
+        &boundary,
         b,
         e,
     )
     .unwrap();
+    m.load_path = solid2d::model::LoadPath::pressure();
     let p = 1e-6 * e;
     let u = crate::common::linear_response(&m, p);
     let f = solid2d::fields::nodal_fields(&m, &u, 0.0);
