@@ -253,6 +253,13 @@ impl CapModel for SolidProblem {
         let (loading, path) = solid_loading(case);
         let mut cap = build_cap(case, &params, loading)?;
         cap.model.load_path = path;
+        if case.load.parameter != case::LoadParameter::Kappa {
+            // As the shell's: a mechanical load on a shallow cap moves it by about its
+            // height, which against R would be invisible in the arclength.
+            let c = &case.cap;
+            cap.model
+                .set_length_scale((c.radius * (1.0 - c.theta.cos())).max(c.h));
+        }
         let solver = resolve_solver(&cap.model, case.solid.solver)
             .map_err(|e| Failure::Solve(format!("solid.solver: {e}")))?;
         let mut problem = SolidProblem {

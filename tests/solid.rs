@@ -6,6 +6,8 @@ mod common;
 
 #[path = "solid/cap.rs"]
 mod cap;
+#[path = "solid/classical.rs"]
+mod classical;
 #[path = "solid/gmsh.rs"]
 mod gmsh;
 #[path = "solid/solvers.rs"]

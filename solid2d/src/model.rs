@@ -367,6 +367,14 @@ impl SolidModel {
         &self.scales
     }
 
+    /// Sets the characteristic size of the position unknowns (mm; the pressures keep
+    /// theirs): the path's arclength measures displacements against it.
+    pub fn set_length_scale(&mut self, length: f64) {
+        for d in self.node_dofs.iter().flatten().flatten() {
+            self.scales[*d] = length;
+        }
+    }
+
     /// Global index (or None) of each local dof of cell `ci`: 18 positions, then NP pressures.
     fn cell_slots(&self, ci: usize) -> Vec<Option<usize>> {
         let mut s: Vec<Option<usize>> =

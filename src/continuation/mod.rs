@@ -497,6 +497,16 @@ pub fn follow<P: Equilibrium>(
             ds *= 0.25;
             continue;
         }
+        if !fold_here && inertia_change != 0 && !prev.is_fold && retries_for_unconfirmed < 4 {
+            // An eigenvalue crossing without a fold: a bifurcation point, or a step that
+            // jumped across a fold onto another branch (seen on a deep thick clamped cap
+            // under pressure, whose path has a near branch point beside its fold). Only a
+            // crossing that persists as the step shrinks is a bifurcation.
+            retries_for_unconfirmed += 1;
+            path.rejected_steps += 1;
+            ds *= 0.25;
+            continue;
+        }
         retries_for_unconfirmed = 0;
         match p.check(&u, lambda) {
             Verdict::Continue => {}

@@ -1,0 +1,180 @@
+//! GOAL: the solid against the shell on the classical mechanical problems, as h/R
+//! decreases: the clamped cap under follower pressure on its outer face (the shell
+//! reproduces Teng and Rotter's and Huang's tables, tests/shell/classical.rs), and the
+//! free cap under a small edge moment (the shell's Geckeler limit,
+//! tests/shell/edge_moment.rs).
+//! PARAMETERS: nu = 0.3; h = 1, R = h / (h/R); clamped: lambda = [12 (1 - nu^2)]^(1/4)
+//! theta / sqrt(h/R) = 4, 6, 8 at h/R = 0.005, 0.01, 0.04, 0.1; edge moment: theta = 0.5
+//! at h/R = 0.0025 .. 0.04.
+//! MESH: the solid's default (10 depth meridian elements, at least 24; 2 through the
+//! thickness) and its refinements (twice the meridian elements, twice through the
+//! thickness); the shell's default mesh.
+//! CHECKS: the thin-shell reduction's error is O(h/R) (the faces' offset h/2 and the
+//! through-thickness stress are first-order effects), so (ratio - 1) / (h/R) settles to a
+//! constant of order one (within 15 % from h/R = 0.04 to 0.005) and the ratio tends to 1:
+//! at h/R = 0.005 within 1 %, and |ratio - 1| falls with h/R. Each solid value is mesh converged to well below the
+//! reduction's own error (refinement changes below a fifth of |ratio - 1| or 2e-4).
+
+use rayon::prelude::*;
+use snapcap::case::{Case, parse_value};
+use snapcap::harness::{RunOptions, solve};
+use snapcap::shell::ShellProblem;
+use snapcap::solid::SolidProblem;
+
+fn case(settings: &[(&str, String)]) -> Case {
+    let o: Vec<(String, toml::Value)> = settings
+        .iter()
+        .map(|(k, v)| (k.to_string(), parse_value(v)))
+        .collect();
+    Case::default().with_overrides(&o).unwrap()
+}
+
+const TO_FOLD: RunOptions = RunOptions {
+    error_estimates: false,
+    keep_path: false,
+    after_fold: false,
+    modes: 0,
+};
+
+/// The load at the first fold (the path parameter's value).
+fn load_c<M: snapcap::model::CapModel>(c: &Case) -> f64 {
+    let s = solve::<M>(c, &TO_FOLD, &mut |_| {}).unwrap();
+    s.run.snap.as_ref().expect("a fold").value
+}
+
+/// The clamped cap of lambda at h/R (h = 1), nu = 0.3, under follower pressure.
+fn clamped(lambda: f64, h_r: f64) -> Case {
+    let nu: f64 = 0.3;
+    let theta = lambda * h_r.sqrt() / (12.0 * (1.0 - nu * nu)).powf(0.25);
+    case(&[
+        ("cap.R", format!("{}", 1.0 / h_r)),
+        ("cap.h", "1.0".into()),
+        ("cap.theta", format!("{theta}")),
+        ("material.nu", "0.3".into()),
+        ("edge.support", "\"clamped\"".into()),
+        ("load.parameter", "\"pressure\"".into()),
+    ])
+}
+
+#[test]
+fn clamped_caps_under_pressure_approach_the_shell_as_h_over_r_decreases() {
+    let p_cl = |h_r: f64| 2.0 * h_r * h_r / (3.0 * (1.0 - 0.09f64)).sqrt();
+    let grid: Vec<(f64, f64)> = [4.0, 6.0, 8.0]
+        .into_iter()
+        .flat_map(|l| [0.005, 0.01, 0.04, 0.1].map(|hr| (l, hr)))
+        .collect();
+    let rows: Vec<(f64, f64, f64, f64, f64, f64)> = grid
+        .par_iter()
+        .map(|&(lambda, h_r)| {
+            let c = clamped(lambda, h_r);
+            let shell = load_c::<ShellProblem>(&c);
+            let solid = load_c::<SolidProblem>(&c);
+            let depth = lambda / (12.0f64 * 0.91).powf(0.25);
+            let nm = ((10.0 * depth).round() as usize).max(24);
+            let mut merid = c.clone();
+            merid.solid.n_merid = Some(2 * nm);
+            let mut thick = c.clone();
+            thick.solid.n_thick = Some(4);
+            let dm = load_c::<SolidProblem>(&merid) / solid - 1.0;
+            let dt = load_c::<SolidProblem>(&thick) / solid - 1.0;
+            (lambda, h_r, shell / p_cl(h_r), solid / p_cl(h_r), dm, dt)
+        })
+        .collect();
+    println!("lambda  h/R    shell p_c/p_cl  solid p_c/p_cl  ratio     (r-1)/(h/R)  d_merid   d_thick");
+    for &(lambda, h_r, sh, so, dm, dt) in &rows {
+        let r = so / sh;
+        println!(
+            "{lambda:4}  {h_r:6}  {sh:.5}         {so:.5}         {r:.5}   {:+.3}       {dm:+.1e}  {dt:+.1e}",
+            (r - 1.0) / h_r
+        );
+    }
+    for lambda in [4.0, 6.0, 8.0] {
+        let of: Vec<_> = rows.iter().filter(|r| r.0 == lambda).collect();
+        let dev: Vec<f64> = of.iter().map(|r| (r.3 / r.2 - 1.0).abs()).collect();
+        for (k, r) in of.iter().enumerate() {
+            assert!(dev[k] / r.1 < 3.0, "lambda {lambda} h/R {}: {}", r.1, dev[k]);
+            let mesh = r.4.abs().max(r.5.abs());
+            assert!(
+                mesh < (0.2 * dev[k]).max(2e-4),
+                "lambda {lambda} h/R {}: the solid's mesh changes it by {mesh:e}",
+                r.1
+            );
+        }
+        assert!(dev[0] < 1e-2, "lambda {lambda}: {} at h/R = 0.005", dev[0]);
+        // First order: (ratio - 1) / (h/R) tends to a constant as h/R -> 0.
+        let c: Vec<f64> = of.iter().map(|r| (r.3 / r.2 - 1.0) / r.1).collect();
+        assert!(
+            (c[0] - c[2]).abs() < 0.15 * c[2].abs(),
+            "lambda {lambda}: (ratio - 1)/(h/R) = {c:?} is not settling"
+        );
+        assert!(
+            dev[0] < dev[2] && dev[1] < dev[3],
+            "lambda {lambda}: the ratio does not approach 1: {dev:?}"
+        );
+    }
+}
+
+/// d(dbeta_out)/dM at the stress-free state (rad per N mm/mm) of `case` by model `M`: the
+/// linear response K du = -M dR/dM, the rotation by a difference of 1e-7 along it.
+fn edge_rotation_per_moment<M: snapcap::model::CapModel>(c: &Case) -> f64 {
+    let m = M::from_case(c).unwrap();
+    let u0 = m.initial_state();
+    let mut k = vec![0.0; m.tangent_pattern().len()];
+    let mut rl = vec![0.0; m.dim()];
+    m.evaluate(&u0, 0.0, None, Some(&mut k), Some(&mut rl));
+    let mut solver = m.solver().unwrap();
+    solver.load(&k);
+    solver.factor().unwrap();
+    let mut du: Vec<f64> = rl.iter().map(|v| -v).collect();
+    solver.solve_in_place(&mut du);
+    let eps = 1e-7;
+    let u: Vec<f64> = u0.iter().zip(&du).map(|(a, b)| a + eps * b).collect();
+    m.observe(&u).dbeta_out / eps
+}
+
+/// The free cap (R = 25, theta = 0.8) under an edge moment: the solid's edge rotation per
+/// unit moment against the shell's and against the boundary-layer solution of the deep
+/// sphere: Geckeler's M / (D lambda_G), lambda_G = (3 (1 - nu^2))^(1/4) / sqrt(R h), times
+/// the first correction of the asymptotic solution in 1/k, k = (3 (1 - nu^2))^(1/4)
+/// sqrt(R/h) (Hetenyi's k1 = 1 - (1 - 2 nu) cot(theta) / (2 k), the rotation going as
+/// 1/k1): 1 + (1 - 2 nu) cot(theta) / (2 k), which vanishes at nu = 1/2 (so the shell's
+/// test at nu = 1/2, tests/shell/edge_moment.rs, sees Geckeler's error fall as h/R; at
+/// nu = 0.3 Geckeler alone is off by this O(sqrt(h/R)) term). The solid must reach the
+/// shell as h/R decreases, compressible and incompressible: its couple acts on the whole
+/// edge face and the shell's at the midsurface, a difference of O(h/R).
+#[test]
+fn free_caps_under_an_edge_moment_approach_the_shell_and_geckeler() {
+    for nu in [0.3f64, 0.5] {
+        let mut rows = Vec::new();
+        for h in [1.0f64, 0.25, 0.0625] {
+            let c = case(&[
+                ("cap.R", "25.0".into()),
+                ("cap.h", format!("{h}")),
+                ("cap.theta", "0.8".into()),
+                ("material.nu", format!("{nu}")),
+                ("load.parameter", "\"edge_moment\"".into()),
+            ]);
+            let solid = edge_rotation_per_moment::<SolidProblem>(&c);
+            let shell = edge_rotation_per_moment::<ShellProblem>(&c);
+            let d = h.powi(3) / (12.0 * (1.0 - nu * nu));
+            let lambda_g = (3.0 * (1.0 - nu * nu)).powf(0.25) / (25.0 * h).sqrt();
+            let k = (3.0 * (1.0 - nu * nu)).powf(0.25) * (25.0 / h).sqrt();
+            let geckeler = (1.0 + (1.0 - 2.0 * nu) / (0.8f64.tan() * 2.0 * k)) / (d * lambda_g);
+            let (rs, rg) = (solid / shell - 1.0, solid / geckeler - 1.0);
+            println!(
+                "nu {nu} h/R {:.4}: solid {solid:.6e}, shell {shell:.6e} ({rs:+.3e}), corrected Geckeler {geckeler:.6e} ({rg:+.3e}); (solid/shell - 1)/(h/R) = {:+.3}",
+                h / 25.0,
+                rs * 25.0 / h
+            );
+            rows.push((h / 25.0, rs, rg));
+        }
+        for w in rows.windows(2) {
+            assert!(w[1].1.abs() < 0.5 * w[0].1.abs(), "{rows:?}");
+            assert!(w[1].2.abs() < 0.5 * w[0].2.abs(), "{rows:?}");
+        }
+        for r in &rows {
+            assert!(r.1.abs() / r.0 < 1.0, "{rows:?}");
+        }
+        assert!(rows[2].1.abs() < 1e-3 && rows[2].2.abs() < 1e-3, "{rows:?}");
+    }
+}
