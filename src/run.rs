@@ -52,7 +52,10 @@ pub fn end_of_path<M: CapModel>(model: &M, u: &[f64], radius: f64, theta: f64) -
 /// `max_steps`, landed on t = 1 by Newton at fixed load. Held loads beyond the first fold
 /// under them (a snap on the way) have no such equilibrium on the first branch and are
 /// refused with the fold's load factor.
-pub fn preload<E: crate::continuation::Equilibrium>(ramp: &E, case: &Case) -> Result<Vec<f64>, Failure> {
+pub fn preload<E: crate::continuation::Equilibrium>(
+    ramp: &E,
+    case: &Case,
+) -> Result<Vec<f64>, Failure> {
     let settings = Settings {
         lambda_max: 1.0,
         lambda_min: -1.0,

@@ -195,9 +195,10 @@ impl Equilibrium for SolidProblem {
 }
 
 /// How the case's cap is held and loaded in the solid (`[edge]`, the surfaces `[load]`
-/// needs, `active.profile`), and how its loads follow lambda (`[load] parameter`, the
-/// held pressure and edge moment; a pressure on either face pushes into the cap).
-pub fn solid_loading(case: &Case) -> (CapLoading, LoadPath) {
+/// needs, `active.profile`), and how its growth, pressure and edge moment follow lambda
+/// (`[load] parameter`, the held pressure and edge moment; a pressure on either face
+/// pushes into the cap).
+pub fn solid_loading(case: &Case) -> (CapLoading, [Affine; 3]) {
     use case::LoadParameter as P;
     let l = &case.load;
     let pressure_acts = l.parameter == P::Pressure || l.pressure != 0.0;
@@ -219,11 +220,13 @@ pub fn solid_loading(case: &Case) -> (CapLoading, LoadPath) {
             },
         )),
         edge_moment: moment_acts,
-        profile: case
-            .active
-            .profile
-            .as_ref()
-            .map(|p| p.psi.iter().copied().zip(p.factor.iter().copied()).collect()),
+        profile: case.active.profile.as_ref().map(|p| {
+            p.psi
+                .iter()
+                .copied()
+                .zip(p.factor.iter().copied())
+                .collect()
+        }),
     };
     let follow = |p: P, held: f64| {
         if l.parameter == p {
@@ -232,11 +235,11 @@ pub fn solid_loading(case: &Case) -> (CapLoading, LoadPath) {
             Affine::held(held)
         }
     };
-    let path = LoadPath {
-        growth: follow(P::Kappa, 0.0),
-        pressure: follow(P::Pressure, l.pressure),
-        edge_moment: follow(P::EdgeMoment, l.edge_moment),
-    };
+    let path = [
+        follow(P::Kappa, 0.0),
+        follow(P::Pressure, l.pressure),
+        follow(P::EdgeMoment, l.edge_moment),
+    ];
     (loading, path)
 }
 
@@ -250,9 +253,9 @@ impl CapModel for SolidProblem {
     /// a couple on the edge face; held loads applied first by a preload path).
     fn from_case(case: &Case) -> Result<Self, Failure> {
         let params = solid_params(case);
-        let (loading, path) = solid_loading(case);
+        let (loading, [growth, pressure, moment]) = solid_loading(case);
         let mut cap = build_cap(case, &params, loading)?;
-        cap.model.load_path = path;
+        cap.model.load_path = cap.load_path(growth, pressure, moment);
         if case.load.parameter != case::LoadParameter::Kappa {
             // As the shell's: a mechanical load on a shallow cap moves it by about its
             // height, which against R would be invisible in the arclength.
@@ -269,21 +272,17 @@ impl CapModel for SolidProblem {
             load_scale: crate::shell::parameter_scale(&crate::shell::shell_params(case)),
             start: None,
         };
-        let (p, m) = (path.pressure.at_zero, path.edge_moment.at_zero);
+        let (p, m) = (pressure.at_zero, moment.at_zero);
         if p != 0.0 || m != 0.0 {
+            let ramp_of = |v: f64| Affine {
+                at_zero: 0.0,
+                per_lambda: v,
+            };
             let ramp = SolidPreload {
+                path: problem
+                    .cap
+                    .load_path(Affine::default(), ramp_of(p), ramp_of(m)),
                 problem: &problem,
-                path: LoadPath {
-                    growth: Affine::default(),
-                    pressure: Affine {
-                        at_zero: 0.0,
-                        per_lambda: p,
-                    },
-                    edge_moment: Affine {
-                        at_zero: 0.0,
-                        per_lambda: m,
-                    },
-                },
             };
             problem.start = Some(crate::run::preload(&ramp, case)?);
         }

@@ -11,7 +11,9 @@
 use crate::loads::PressureKind;
 use crate::material::NeoHookean;
 use crate::mesh::{CapMeshSpec, Mesh, Region};
-use crate::model::{BodySpec, Boundary, SolidError, SolidModel};
+use crate::model::{
+    Affine, BodySpec, Boundary, BoundaryLoad, LoadKind, LoadPath, SolidError, SolidModel,
+};
 
 /// Where the stimulus acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -201,15 +203,23 @@ fn cap_boundary(
         Support::Hinged => b.held.push((edge_mid, [true, true])),
         Support::Clamped => b.hold_edges(mesh, "edge")?,
     }
-    b.pressure = loading.pressure.map(|(surface, kind)| {
+    if let Some((surface, kind)) = loading.pressure {
         let name = match surface {
             Surface::Outer => "outer_surface",
             Surface::Inner => "inner_surface",
         };
-        (name.to_string(), kind)
-    });
+        b.loads.push(BoundaryLoad {
+            edges: name.into(),
+            kind: LoadKind::Pressure(kind),
+        });
+    }
     if loading.edge_moment {
-        b.edge_moment = Some(("edge".into(), params.radius * params.theta.sin()));
+        b.loads.push(BoundaryLoad {
+            edges: "edge".into(),
+            kind: LoadKind::Couple {
+                arm: params.radius * params.theta.sin(),
+            },
+        });
     }
     Ok(b)
 }
@@ -401,7 +411,7 @@ impl SolidCap {
             }
             shape.profile_factor(x[0].atan2(x[1]))
                 * match stim {
-                Stimulus::Gradient => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
+                    Stimulus::Gradient => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
                     Stimulus::Bilayer { .. } => {
                         if r.outer {
                             -1.0
@@ -432,6 +442,19 @@ impl SolidCap {
             midsurface,
             interface,
         })
+    }
+
+    /// The load path with growth s, pressure and edge moment as given (the loads the
+    /// cap's [`CapLoading`] has; the others are ignored, being absent).
+    pub fn load_path(&self, growth: Affine, pressure: Affine, edge_moment: Affine) -> LoadPath {
+        let mut loads = Vec::new();
+        if self.loading.pressure.is_some() {
+            loads.push(pressure);
+        }
+        if self.loading.edge_moment {
+            loads.push(edge_moment);
+        }
+        LoadPath { growth, loads }
     }
 
     /// Tangent angle phi of the midsurface at position `k` of `midsurface` (an element

@@ -75,8 +75,71 @@ fn parser_context(debug: &str) -> String {
     }
 }
 
-/// Reads an MSH 4.1 file into a [`Mesh`] (x -> R, y -> Z).
+/// Reads an MSH 4.1 file of the cap section with the naming convention of
+/// [`crate::mesh`] (x -> R, y -> Z): every surface in exactly one of the physical groups
+/// `active`, `passive` (and `outer` for a bilayer's outer layer), a curve `axis` and a
+/// point `apex`.
 pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
+    let mut mesh = read_msh_groups(path)?;
+    let content = |m: String| MeshError::Content {
+        path: path.display().to_string(),
+        message: m,
+    };
+    let member = |name: &str| -> std::collections::BTreeSet<usize> {
+        mesh.cell_sets
+            .get(name)
+            .map(|v| v.iter().copied().collect())
+            .unwrap_or_default()
+    };
+    let (active, passive, outer) = (member("active"), member("passive"), member("outer"));
+    for (ci, cell) in mesh.cells.iter_mut().enumerate() {
+        let (a, p) = (active.contains(&ci), passive.contains(&ci));
+        if a == p {
+            let groups: Vec<&String> = mesh
+                .cell_sets
+                .iter()
+                .filter(|(_, v)| v.contains(&ci))
+                .map(|(k, _)| k)
+                .collect();
+            return Err(content(format!(
+                "surface element {} must belong to exactly one of the physical groups `active`, `passive` (found {groups:?}); see meshes/cap.geo for the naming convention",
+                ci + 1
+            )));
+        }
+        cell.region = Region {
+            active: a,
+            outer: outer.contains(&ci),
+        };
+    }
+    for name in ["axis", "apex"] {
+        if !mesh.node_sets.contains_key(name) {
+            return Err(MeshError::MissingGroup {
+                name: name.into(),
+                needs: "physical curve `axis` (R = 0), physical point `apex` and physical surfaces `active`/`passive`",
+            });
+        }
+    }
+    // Exact zeros on the axis (gmsh writes them to round-off).
+    let scale = mesh
+        .nodes
+        .iter()
+        .map(|x| x[0].abs().max(x[1].abs()))
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    for &n in &mesh.node_sets["axis"] {
+        if mesh.nodes[n][0].abs() < 1e-12 * scale {
+            mesh.nodes[n][0] = 0.0;
+        }
+    }
+    Ok(mesh)
+}
+
+/// Reads an MSH 4.1 file of any axisymmetric section into a [`Mesh`] (x -> R, y -> Z)
+/// with its physical groups by name, whatever they are called: surfaces as cell sets,
+/// curves as edge sets (3-node edges, oriented with the body on their left) and node
+/// sets, points as node sets; [`Mesh::group_dims`] gives each group's dimension. Cells
+/// are second order (Qua9, Qua8, Tri6; first-order elements are refused).
+pub fn read_msh_groups(path: &Path) -> Result<Mesh, MeshError> {
     let p = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| MeshError::Io {
         path: p.clone(),
@@ -166,12 +229,6 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
             mesh.nodes.push([node.x, node.y]);
         }
     }
-    let scale = mesh
-        .nodes
-        .iter()
-        .map(|x| x[0].abs().max(x[1].abs()))
-        .fold(0.0, f64::max)
-        .max(1e-300);
     let elements = msh
         .data
         .elements
@@ -193,18 +250,13 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
             let ids: Vec<usize> = el.nodes.iter().map(&node).collect::<Result<_, _>>()?;
             match (block.entity_dim, block.element_type) {
                 (2, Et::Qua9 | Et::Qua8 | Et::Tri6) => {
-                    let active = g.iter().any(|n| n == "active");
-                    let passive = g.iter().any(|n| n == "passive");
-                    if active == passive {
-                        return Err(content(&format!(
-                            "surface {} must belong to exactly one of the physical groups `active`, `passive` (found {g:?}); see meshes/cap.geo for the naming convention",
-                            block.entity_tag
-                        )));
+                    for n in &g {
+                        mesh.cell_sets
+                            .entry(n.clone())
+                            .or_default()
+                            .push(mesh.cells.len());
+                        mesh.group_dims.insert(n.clone(), 2);
                     }
-                    let region = Region {
-                        active,
-                        outer: g.iter().any(|n| n == "outer"),
-                    };
                     let mut nodes = ids.clone();
                     let kind = match block.element_type {
                         Et::Qua9 => CellKind::Quad9,
@@ -232,17 +284,18 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
                     mesh.cells.push(Cell {
                         kind,
                         nodes,
-                        region,
+                        region: Region::default(),
                     });
                 }
                 (2, t) => {
                     return Err(content(&format!(
-                        "unsupported surface element type {t:?}: use second-order Qua9, Qua8 or Tri6"
+                        "unsupported surface element type {t:?}: use second-order Qua9, Qua8 or Tri6 (Mesh.ElementOrder = 2; first-order elements lock and are not supported)"
                     )));
                 }
                 (1, Et::Lin3) => {
                     for n in &g {
                         edges.push((n.clone(), [ids[0], ids[1], ids[2]]));
+                        mesh.group_dims.insert(n.clone(), 1);
                     }
                 }
                 (1, t) => {
@@ -253,6 +306,7 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
                 (0, _) => {
                     for n in &g {
                         mesh.node_sets.entry(n.clone()).or_default().push(ids[0]);
+                        mesh.group_dims.insert(n.clone(), 0);
                     }
                 }
                 _ => {}
@@ -289,14 +343,12 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
         }
     }
     for (name, mut e) in edges {
-        if name == "axis" {
-            let set = mesh.node_sets.entry("axis".into()).or_default();
-            for &n in &e {
-                if !set.contains(&n) {
-                    set.push(n);
-                }
+        // Every curve is also the node set of its nodes (an `axis`, a support).
+        let set = mesh.node_sets.entry(name.clone()).or_default();
+        for &n in &e {
+            if !set.contains(&n) {
+                set.push(n);
             }
-            continue;
         }
         let cell = cells_of
             .get(&e[0])
@@ -313,19 +365,6 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
             e.swap(0, 1);
         }
         mesh.edge_sets.entry(name).or_default().push(e);
-    }
-    for name in ["axis", "apex"] {
-        if !mesh.node_sets.contains_key(name) {
-            return Err(MeshError::MissingGroup {
-                name: name.into(),
-                needs: "physical curve `axis` (R = 0), physical point `apex` and physical surfaces `active`/`passive`",
-            });
-        }
-    }
-    for &n in &mesh.node_sets["axis"] {
-        if mesh.nodes[n][0].abs() < 1e-12 * scale {
-            mesh.nodes[n][0] = 0.0;
-        }
     }
     Ok(mesh)
 }

@@ -72,6 +72,29 @@ pub fn dead_pressure(x_ref: &[[f64; 2]], x: &[[f64; 2]]) -> (f64, [f64; 6]) {
     (pot, g)
 }
 
+/// The potential of a dead traction t = (t_r, t_z) (MPa, per unit reference area) on a
+/// 3-node edge, Pi = -Int t . (x - X) dA with dA = 2 pi R |dX|, and its (constant)
+/// gradient in (r0, z0, ..., z2). Exact for straight edges with 4 Gauss points (degree 5);
+/// on curved ones |dX| is not polynomial, and the rule's error is that of the area.
+pub fn dead_traction(x_ref: &[[f64; 2]], x: &[[f64; 2]], t: [f64; 2]) -> (f64, [f64; 6]) {
+    let mut pot = 0.0;
+    let mut g = [0.0; 6];
+    for (s, w) in gauss_1d(4) {
+        let (n, dn) = edge3_basis(s);
+        let xr = [0, 1].map(|c| (0..3).map(|a| n[a] * x_ref[a][c]).sum::<f64>());
+        let xt = [0, 1].map(|c| (0..3).map(|a| dn[a] * x_ref[a][c]).sum::<f64>());
+        let da = w * std::f64::consts::TAU * xr[0] * xt[0].hypot(xt[1]);
+        for c in 0..2 {
+            let du: f64 = (0..3).map(|a| n[a] * (x[a][c] - x_ref[a][c])).sum();
+            pot -= da * t[c] * du;
+            for a in 0..3 {
+                g[2 * a + c] -= da * t[c] * n[a];
+            }
+        }
+    }
+    (pot, g)
+}
+
 /// The mean rotation of a face of the section (a set of boundary edges), measured against
 /// the reference face with the reference area weights dA = 2 pi R |dX|:
 ///
@@ -240,7 +263,10 @@ mod tests {
             assert!(((bp - bm) / (2.0 * d) - g[i]).abs() < 1e-8 * (1.0 + g[i].abs()));
             for j in 0..2 * xs.len() {
                 let fd = (gp[j] - gm[j]) / (2.0 * d);
-                assert!((fd - h[j][i]).abs() < 1e-6 * (1.0 + h[j][i].abs()), "{i} {j}");
+                assert!(
+                    (fd - h[j][i]).abs() < 1e-6 * (1.0 + h[j][i].abs()),
+                    "{i} {j}"
+                );
                 assert!((h[i][j] - h[j][i]).abs() < 1e-15 * (1.0 + h[i][j].abs()));
             }
         }

@@ -10,8 +10,8 @@
 
 use std::collections::BTreeMap;
 
-/// Where a cell lies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Where a cell of the cap lies (the naming convention's regions).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Region {
     pub active: bool,
     /// In the outer layer of a bilayer (zeta above the layer interface).
@@ -43,6 +43,10 @@ pub struct Mesh {
     pub cells: Vec<Cell>,
     pub node_sets: BTreeMap<String, Vec<usize>>,
     pub edge_sets: BTreeMap<String, Vec<[usize; 3]>>,
+    /// Cells of each physical surface (gmsh meshes).
+    pub cell_sets: BTreeMap<String, Vec<usize>>,
+    /// The dimension of each physical group (0 point, 1 curve, 2 surface; gmsh meshes).
+    pub group_dims: BTreeMap<String, usize>,
 }
 
 impl Mesh {
@@ -54,12 +58,18 @@ impl Mesh {
             cells: Vec::new(),
             node_sets: self.node_sets.clone(),
             edge_sets: self.edge_sets.clone(),
+            cell_sets: BTreeMap::new(),
+            group_dims: self.group_dims.clone(),
         };
+        // Each cell's new indices, for the cell sets.
+        let mut new_index: Vec<Vec<usize>> = Vec::with_capacity(self.cells.len());
         for c in &self.cells {
             if c.kind != CellKind::Quad9 {
+                new_index.push(vec![m.cells.len()]);
                 m.cells.push(c.clone());
                 continue;
             }
+            new_index.push(vec![m.cells.len(), m.cells.len() + 1]);
             let n = &c.nodes;
             for tri in [
                 [n[0], n[1], n[2], n[4], n[5], n[8]],
@@ -79,6 +89,12 @@ impl Mesh {
                     region: c.region,
                 });
             }
+        }
+        for (name, cells) in &self.cell_sets {
+            m.cell_sets.insert(
+                name.clone(),
+                cells.iter().flat_map(|&c| new_index[c].clone()).collect(),
+            );
         }
         m
     }

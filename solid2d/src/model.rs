@@ -12,9 +12,9 @@ use thiserror::Error;
 
 use crate::axisym::{GeometryError, axi_points};
 use crate::element::{MixedElement, MixedOutput, MixedPoint, NP, mixed_kernel};
+use crate::loads::{FaceRotation, PressureKind, dead_pressure, dead_traction, enclosed_volume};
 use crate::material::NeoHookean;
 use crate::mesh::{CellKind, Mesh, Region};
-use crate::loads::{FaceRotation, PressureKind, dead_pressure, enclosed_volume};
 use crate::reference::{Quad9, ReferenceElement, Tri7};
 
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -71,34 +71,51 @@ impl Affine {
 }
 
 /// How the body's loads vary with the path parameter lambda: the growth parameter s
-/// (g = 1 + s dg at every point), the pressure (MPa) on the loaded surface and the edge
-/// moment (N mm/mm) on the loaded face. d residual / d lambda is the sum of each load's
-/// d residual / d load times its `per_lambda`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// (g = 1 + s dg at every point) and the magnitude of each of the boundary's loads, in
+/// the order of [`Boundary::loads`] (a pressure in MPa, a traction's factor, an edge
+/// moment in N mm/mm). d residual / d lambda is the sum of each one's d residual / d load
+/// times its `per_lambda`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct LoadPath {
     pub growth: Affine,
-    pub pressure: Affine,
-    pub edge_moment: Affine,
+    pub loads: Vec<Affine>,
 }
 
 impl LoadPath {
-    /// lambda is the growth parameter; no mechanical load.
+    /// lambda is the growth parameter; no boundary load acts.
     pub fn growth() -> Self {
         LoadPath {
             growth: Affine::LAMBDA,
-            pressure: Affine::default(),
-            edge_moment: Affine::default(),
+            loads: Vec::new(),
         }
     }
 
-    /// lambda is the pressure; no growth, no edge moment.
-    pub fn pressure() -> Self {
+    /// lambda is the magnitude of the one boundary load; no growth.
+    pub fn one_load() -> Self {
         LoadPath {
             growth: Affine::default(),
-            pressure: Affine::LAMBDA,
-            edge_moment: Affine::default(),
+            loads: vec![Affine::LAMBDA],
         }
     }
+}
+
+/// What a boundary load is, per unit magnitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadKind {
+    /// A pressure (MPa per unit magnitude) pushing into the body.
+    Pressure(PressureKind),
+    /// A dead traction (t_r, t_z) (MPa per unit magnitude) per unit reference area.
+    Traction([f64; 2]),
+    /// A couple conjugate to the mean rotation of the curve (N mm per unit length of the
+    /// circle of radius `arm`, per unit magnitude: 2 pi arm in all).
+    Couple { arm: f64 },
+}
+
+/// A load on the edge set `edges`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryLoad {
+    pub edges: String,
+    pub kind: LoadKind,
 }
 
 /// What a body's boundary holds and carries.
@@ -106,12 +123,8 @@ impl LoadPath {
 pub struct Boundary {
     /// Nodes whose reference r and/or z are held, `[r, z]`.
     pub held: Vec<(usize, [bool; 2])>,
-    /// The edge set carrying the pressure, and how the pressure acts.
-    pub pressure: Option<(String, PressureKind)>,
-    /// The edge set of the face carrying the edge moment, and the radius r_m whose
-    /// circumference the moment is per unit length of: the couple's total moment is
-    /// 2 pi r_m M (as the shell's, with r_m = R sin theta).
-    pub edge_moment: Option<(String, f64)>,
+    /// The loads on boundary curves; their magnitudes follow [`LoadPath::loads`].
+    pub loads: Vec<BoundaryLoad>,
 }
 
 impl Boundary {
@@ -151,18 +164,22 @@ impl Boundary {
     }
 }
 
-/// The pressure-loaded surface: its edges and, for a follower pressure, each edge's
-/// tangent block in the stream.
-struct SurfacePressure {
-    kind: PressureKind,
-    edges: Vec<([usize; 3], usize)>,
-}
-
-/// The edge moment's face: its rotation, 2 pi r_m, and its tangent block in the stream.
-struct EdgeCouple {
-    face: FaceRotation,
-    circumference: f64,
-    offset: usize,
+/// A boundary load as assembled: its edges and tangent blocks in the stream (a follower
+/// pressure's per edge, a couple's for the whole curve; dead loads have none).
+enum AssembledLoad {
+    Pressure {
+        kind: PressureKind,
+        edges: Vec<([usize; 3], usize)>,
+    },
+    Traction {
+        t: [f64; 2],
+        edges: Vec<[usize; 3]>,
+    },
+    Couple {
+        face: FaceRotation,
+        circumference: f64,
+        offset: usize,
+    },
 }
 
 /// Per-cell material and growth pattern, chosen by region.
@@ -185,8 +202,7 @@ pub struct SolidModel {
     cell_offsets: Vec<usize>,
     /// Where the cells' blocks end in the stream (the loads' blocks follow).
     cells_end: usize,
-    pressure: Option<SurfacePressure>,
-    couple: Option<EdgeCouple>,
+    loads: Vec<AssembledLoad>,
     scales: Vec<f64>,
     /// How growth, pressure and edge moment follow the path parameter.
     pub load_path: LoadPath,
@@ -288,8 +304,7 @@ impl SolidModel {
             pattern: Vec::new(),
             cell_offsets: Vec::new(),
             cells_end: 0,
-            pressure: None,
-            couple: None,
+            loads: Vec::new(),
             scales,
             load_path: LoadPath::growth(),
             n_pressure: 0,
@@ -313,28 +328,38 @@ impl SolidModel {
             }
             Ok(edges.clone())
         };
-        if let Some((name, kind)) = &boundary.pressure {
-            let mut edges = Vec::new();
-            for e in edge_set(name)? {
-                let off = model.pattern.len();
-                if *kind == PressureKind::Follower {
-                    let slots = model.edge_slots(&e);
-                    push_block(&mut model.pattern, &slots);
+        for load in &boundary.loads {
+            let edges = edge_set(&load.edges)?;
+            let assembled = match load.kind {
+                LoadKind::Pressure(kind) => {
+                    let mut with_offsets = Vec::new();
+                    for e in edges {
+                        let off = model.pattern.len();
+                        if kind == PressureKind::Follower {
+                            let slots = model.edge_slots(&e);
+                            push_block(&mut model.pattern, &slots);
+                        }
+                        with_offsets.push((e, off));
+                    }
+                    AssembledLoad::Pressure {
+                        kind,
+                        edges: with_offsets,
+                    }
                 }
-                edges.push((e, off));
-            }
-            model.pressure = Some(SurfacePressure { kind: *kind, edges });
-        }
-        if let Some((name, arm)) = &boundary.edge_moment {
-            let face = FaceRotation::new(&model.mesh.nodes, &edge_set(name)?);
-            let offset = model.pattern.len();
-            let slots = model.face_slots(&face);
-            push_block(&mut model.pattern, &slots);
-            model.couple = Some(EdgeCouple {
-                face,
-                circumference: std::f64::consts::TAU * arm,
-                offset,
-            });
+                LoadKind::Traction(t) => AssembledLoad::Traction { t, edges },
+                LoadKind::Couple { arm } => {
+                    let face = FaceRotation::new(&model.mesh.nodes, &edges);
+                    let offset = model.pattern.len();
+                    let slots = model.face_slots(&face);
+                    push_block(&mut model.pattern, &slots);
+                    AssembledLoad::Couple {
+                        face,
+                        circumference: std::f64::consts::TAU * arm,
+                        offset,
+                    }
+                }
+            };
+            model.loads.push(assembled);
         }
         Ok(model)
     }
@@ -583,64 +608,71 @@ impl SolidModel {
                 res.iter_mut().zip(&rl).for_each(|(a, b)| *a += b);
             }
         }
-        if let Some(surface) = &self.pressure {
-            let (p, dp) = (path.pressure.at(lambda), path.pressure.per_lambda);
-            for (e, off) in &surface.edges {
-                let x: Vec<[f64; 2]> = e.iter().map(|&n| self.position(u, n)).collect();
-                let slots = self.edge_slots(e);
-                // Follower: potential -P V; dead: q Pi_q with Pi_q linear in z.
-                let (potential, gradient, hessian) = match surface.kind {
-                    PressureKind::Follower => {
-                        let (v, gv, hv) = enclosed_volume(&x);
-                        (-v, gv.map(|g| -g), Some(hv))
-                    }
-                    PressureKind::Dead => {
-                        let x_ref: Vec<[f64; 2]> = e.iter().map(|&n| self.mesh.nodes[n]).collect();
-                        let (pot, g) = dead_pressure(&x_ref, &x);
-                        (pot, g, None)
-                    }
-                };
-                energy += p * potential;
+        for (k, load) in self.loads.iter().enumerate() {
+            let a = path.loads.get(k).copied().unwrap_or_default();
+            let (q, dq) = (a.at(lambda), a.per_lambda);
+            // Adds q * potential to the energy, q grad to the residual, dq grad to R_lambda.
+            let mut add = |slots: &[Option<usize>], potential: f64, gradient: &[f64]| {
+                energy += q * potential;
                 for (a, sa) in slots.iter().enumerate() {
                     if let Some(i) = *sa {
                         if let Some(r) = residual.as_deref_mut() {
-                            r[i] += p * gradient[a];
+                            r[i] += q * gradient[a];
                         }
                         if let Some(r) = residual_lambda.as_deref_mut() {
-                            r[i] += dp * gradient[a];
+                            r[i] += dq * gradient[a];
                         }
                     }
                 }
-                if let (Some(k), Some(hv)) = (tangent.as_deref_mut(), hessian) {
-                    scatter_block(k, *off, &slots, |a, b| -p * hv[a][b]);
-                }
-            }
-        }
-        if let Some(couple) = &self.couple {
-            // Potential -m beta, m = 2 pi r_m M.
-            let m = couple.circumference * path.edge_moment.at(lambda);
-            let dm = couple.circumference * path.edge_moment.per_lambda;
-            let x: Vec<[f64; 2]> = couple
-                .face
-                .nodes
-                .iter()
-                .map(|&n| self.position(u, n))
-                .collect();
-            let (beta, g, h) = couple.face.angle(&x);
-            energy -= m * beta;
-            let slots = self.face_slots(&couple.face);
-            for (a, sa) in slots.iter().enumerate() {
-                if let Some(i) = *sa {
-                    if let Some(r) = residual.as_deref_mut() {
-                        r[i] -= m * g[a];
-                    }
-                    if let Some(r) = residual_lambda.as_deref_mut() {
-                        r[i] -= dm * g[a];
+            };
+            match load {
+                AssembledLoad::Pressure { kind, edges } => {
+                    for (e, off) in edges {
+                        let x: Vec<[f64; 2]> = e.iter().map(|&n| self.position(u, n)).collect();
+                        let slots = self.edge_slots(e);
+                        // Follower: potential -P V; dead: q Pi_q with Pi_q linear in z.
+                        match kind {
+                            PressureKind::Follower => {
+                                let (v, gv, hv) = enclosed_volume(&x);
+                                add(&slots, -v, &gv.map(|g| -g));
+                                if let Some(k) = tangent.as_deref_mut() {
+                                    scatter_block(k, *off, &slots, |a, b| -q * hv[a][b]);
+                                }
+                            }
+                            PressureKind::Dead => {
+                                let x_ref: Vec<[f64; 2]> =
+                                    e.iter().map(|&n| self.mesh.nodes[n]).collect();
+                                let (pot, g) = dead_pressure(&x_ref, &x);
+                                add(&slots, pot, &g);
+                            }
+                        }
                     }
                 }
-            }
-            if let Some(k) = tangent.as_deref_mut() {
-                scatter_block(k, couple.offset, &slots, |a, b| -m * h[a][b]);
+                AssembledLoad::Traction { t, edges } => {
+                    for e in edges {
+                        let x: Vec<[f64; 2]> = e.iter().map(|&n| self.position(u, n)).collect();
+                        let x_ref: Vec<[f64; 2]> = e.iter().map(|&n| self.mesh.nodes[n]).collect();
+                        let (pot, g) = dead_traction(&x_ref, &x, *t);
+                        add(&self.edge_slots(e), pot, &g);
+                    }
+                }
+                AssembledLoad::Couple {
+                    face,
+                    circumference,
+                    offset,
+                } => {
+                    // Potential -m beta, m = 2 pi arm M.
+                    let x: Vec<[f64; 2]> =
+                        face.nodes.iter().map(|&n| self.position(u, n)).collect();
+                    let (beta, g, h) = face.angle(&x);
+                    let slots = self.face_slots(face);
+                    let g: Vec<f64> = g.iter().map(|v| -circumference * v).collect();
+                    add(&slots, -circumference * beta, &g);
+                    if let Some(k) = tangent.as_deref_mut() {
+                        let m = circumference * q;
+                        scatter_block(k, *offset, &slots, |a, b| -m * h[a][b]);
+                    }
+                }
             }
         }
         Some(energy)

@@ -199,6 +199,7 @@ fn derivatives_triangles_compressible_and_incompressible() {
 
 /// The boundary loads and supports: follower pressure on the curved outer surface (with
 /// its load stiffness), dead pressure on the inner one, the edge couple on the edge face,
+/// a dead inclined traction on the outer surface,
 /// each held at a value and varying with lambda together with the growth, on a distorted
 /// mesh whose boundary mid nodes are moved off their curves too; hinged (the edge face's
 /// mid node held), clamped (the face held) and free; compressible, incompressible and in
@@ -206,7 +207,7 @@ fn derivatives_triangles_compressible_and_incompressible() {
 #[test]
 fn derivatives_with_pressure_edge_couple_and_supports() {
     use solid2d::loads::PressureKind::{Dead, Follower};
-    use solid2d::model::{Affine, LoadPath};
+    use solid2d::model::{Affine, BoundaryLoad, LoadKind, LoadPath};
     for triangles in [false, true] {
         let mut mesh = mesh_on(true, triangles);
         // Edge mid nodes (the third node of each 3-node edge) off the straight/circular edge.
@@ -245,24 +246,42 @@ fn derivatives_with_pressure_edge_couple_and_supports() {
             } else {
                 "inner_surface"
             };
-            boundary.pressure = Some((surface.into(), kind));
+            boundary.loads.push(BoundaryLoad {
+                edges: surface.into(),
+                kind: LoadKind::Pressure(kind),
+            });
+            let mut magnitudes = vec![Affine {
+                at_zero: 0.02,
+                per_lambda: 0.5,
+            }];
             if support != "clamped" {
-                boundary.edge_moment = Some(("edge".into(), 10.0 * 0.7f64.sin()));
+                boundary.loads.push(BoundaryLoad {
+                    edges: "edge".into(),
+                    kind: LoadKind::Couple {
+                        arm: 10.0 * 0.7f64.sin(),
+                    },
+                });
+                magnitudes.push(Affine {
+                    at_zero: 0.01,
+                    per_lambda: 0.3,
+                });
             }
+            // A dead traction on the outer surface, inclined.
+            boundary.loads.push(BoundaryLoad {
+                edges: "outer_surface".into(),
+                kind: LoadKind::Traction([0.3, -0.8]),
+            });
+            magnitudes.push(Affine {
+                at_zero: 0.01,
+                per_lambda: -0.4,
+            });
             let mut m = model_with(mesh.clone(), nu, false, false, &boundary);
             m.load_path = LoadPath {
                 growth: Affine {
                     at_zero: 0.03,
                     per_lambda: 1.0,
                 },
-                pressure: Affine {
-                    at_zero: 0.02,
-                    per_lambda: 0.5,
-                },
-                edge_moment: Affine {
-                    at_zero: 0.01,
-                    per_lambda: 0.3,
-                },
+                loads: magnitudes,
             };
             println!("{support}, {kind:?}, nu = {nu}, triangles = {triangles}");
             check(&m, 0.05);

@@ -80,7 +80,9 @@ fn clamped_caps_under_pressure_approach_the_shell_as_h_over_r_decreases() {
             (lambda, h_r, shell / p_cl(h_r), solid / p_cl(h_r), dm, dt)
         })
         .collect();
-    println!("lambda  h/R    shell p_c/p_cl  solid p_c/p_cl  ratio     (r-1)/(h/R)  d_merid   d_thick");
+    println!(
+        "lambda  h/R    shell p_c/p_cl  solid p_c/p_cl  ratio     (r-1)/(h/R)  d_merid   d_thick"
+    );
     for &(lambda, h_r, sh, so, dm, dt) in &rows {
         let r = so / sh;
         println!(
@@ -92,7 +94,12 @@ fn clamped_caps_under_pressure_approach_the_shell_as_h_over_r_decreases() {
         let of: Vec<_> = rows.iter().filter(|r| r.0 == lambda).collect();
         let dev: Vec<f64> = of.iter().map(|r| (r.3 / r.2 - 1.0).abs()).collect();
         for (k, r) in of.iter().enumerate() {
-            assert!(dev[k] / r.1 < 3.0, "lambda {lambda} h/R {}: {}", r.1, dev[k]);
+            assert!(
+                dev[k] / r.1 < 3.0,
+                "lambda {lambda} h/R {}: {}",
+                r.1,
+                dev[k]
+            );
             let mesh = r.4.abs().max(r.5.abs());
             assert!(
                 mesh < (0.2 * dev[k]).max(2e-4),

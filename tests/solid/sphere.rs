@@ -41,10 +41,11 @@ fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize
     let (ia, ib) = (find(A), find(B));
     let mat = move |_: Region| NeoHookean::from_young(e, nu);
     let growth = |_: Region, _: [f64; 2]| 0.0;
-    let boundary = solid2d::model::Boundary {
-        pressure: Some(("inner_surface".into(), solid2d::loads::PressureKind::Follower)),
-        ..solid2d::model::Boundary::axis_and_apex(&mesh).unwrap()
-    };
+    let mut boundary = solid2d::model::Boundary::axis_and_apex(&mesh).unwrap();
+    boundary.loads.push(solid2d::model::BoundaryLoad {
+        edges: "inner_surface".into(),
+        kind: solid2d::model::LoadKind::Pressure(solid2d::loads::PressureKind::Follower),
+    });
     let mut m = SolidModel::new(
         mesh,
         &BodySpec {
@@ -56,7 +57,7 @@ fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize
         e,
     )
     .unwrap();
-    m.load_path = solid2d::model::LoadPath::pressure();
+    m.load_path = solid2d::model::LoadPath::one_load();
     (m, ia, ib)
 }
 

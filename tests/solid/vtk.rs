@@ -110,10 +110,11 @@ fn projected_hoop_stress_matches_lame() {
         .find(|&n| mesh.nodes[n][1].abs() < 1e-12 && (mesh.nodes[n][0] - a).abs() < 1e-12)
         .unwrap();
     let mat = move |_: Region| NeoHookean::from_young(e, nu);
-    let boundary = solid2d::model::Boundary {
-        pressure: Some(("inner_surface".into(), solid2d::loads::PressureKind::Follower)),
-        ..solid2d::model::Boundary::axis_and_apex(&mesh).unwrap()
-    };
+    let mut boundary = solid2d::model::Boundary::axis_and_apex(&mesh).unwrap();
+    boundary.loads.push(solid2d::model::BoundaryLoad {
+        edges: "inner_surface".into(),
+        kind: solid2d::model::LoadKind::Pressure(solid2d::loads::PressureKind::Follower),
+    });
     let mut m = SolidModel::new(
         mesh,
         &BodySpec {
@@ -125,7 +126,7 @@ fn projected_hoop_stress_matches_lame() {
         e,
     )
     .unwrap();
-    m.load_path = solid2d::model::LoadPath::pressure();
+    m.load_path = solid2d::model::LoadPath::one_load();
     let p = 1e-6 * e;
     let u = crate::common::linear_response(&m, p);
     let f = solid2d::fields::nodal_fields(&m, &u, 0.0);
