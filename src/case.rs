@@ -350,6 +350,108 @@ pub struct SolidSection {
     pub gmsh_elements: GmshElements,
     /// The tangent's factorisation: "auto" | "skyline" | "sparse" (same answers; speed).
     pub solver: SolverChoice,
+    /// A general body (with `mesh`): each physical surface's material and growth. Empty:
+    /// the mesh is the case's cap, by the naming convention of meshes/cap.geo.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<RegionSection>,
+    /// A general body: supports and loads by physical curve or point.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boundaries: Vec<BoundarySection>,
+    /// A general body: what to report besides the load factor at the first fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observe: Option<ObserveSection>,
+}
+
+choice!(
+    /// Named growth patterns of a body's region.
+    GrowthName {
+        /// No growth.
+        None = "none",
+        /// The cap's gradient stimulus about the sphere of radius `cap.R` centred at the
+        /// origin: g = 1 - s (rho - R), so the path parameter s is kappa.
+        Gradient = "gradient",
+    }
+);
+
+/// A region's growth: a named pattern, or an isotropic eigenstrain per unit stimulus
+/// (g = 1 + s value; a bilayer is two regions with -1 and +1, s then the mismatch eps).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum Growth {
+    Eigenstrain(f64),
+    Named(GrowthName),
+}
+
+impl Default for Growth {
+    fn default() -> Self {
+        Growth::Named(GrowthName::None)
+    }
+}
+
+/// `[[solid.regions]]`: the material and growth of a physical surface of a body.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSection {
+    /// The physical surface's name in the mesh.
+    pub group: String,
+    /// Young's modulus (MPa).
+    #[serde(rename = "E")]
+    pub e: f64,
+    /// Poisson ratio, -1 < nu <= 0.5.
+    pub nu: f64,
+    /// "none" (default), "gradient", or an eigenstrain per unit stimulus.
+    #[serde(default)]
+    pub growth: Growth,
+}
+
+choice!(
+    /// What a body's boundary group does.
+    BoundaryKind {
+        /// u_r = 0 (a curve on R = 0).
+        Axis = "axis",
+        /// u_r = u_z = 0.
+        Fixed = "fixed",
+        /// u_r = 0, free along z.
+        RollerR = "roller_r",
+        /// u_z = 0, free along r.
+        RollerZ = "roller_z",
+        /// A pressure `value` (MPa) pushing into the body (a curve).
+        Pressure = "pressure",
+        /// A dead traction `traction = [t_r, t_z]` (MPa per unit reference area; a curve).
+        Traction = "traction",
+    }
+);
+
+/// `[[solid.boundaries]]`: a support or a load on a physical curve or point of a body.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoundarySection {
+    /// The physical curve's or point's name in the mesh.
+    pub group: String,
+    pub kind: BoundaryKind,
+    /// pressure: MPa, pushing into the body.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// pressure: "follower" (default) | "dead".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_kind: Option<PressureKind>,
+    /// traction: (t_r, t_z) in MPa.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub traction: Option<[f64; 2]>,
+}
+
+/// `[solid.observe]`: what a body reports along its path and at its first fold.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObserveSection {
+    /// A physical point whose displacement (u_r, u_z) is reported; its downward
+    /// displacement -u_z is the record's `apex_deflection`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<String>,
+    /// A physical curve whose mean rotation (counter-clockwise positive, rad) is reported
+    /// as the record's `dbeta_out`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve: Option<String>,
 }
 
 impl Default for SolidSection {
@@ -362,6 +464,9 @@ impl Default for SolidSection {
             grading: 4.0,
             gmsh_elements: GmshElements::Quad9,
             solver: SolverChoice::Auto,
+            regions: Vec::new(),
+            boundaries: Vec::new(),
+            observe: None,
         }
     }
 }
@@ -422,6 +527,10 @@ pub struct PathSection {
     pub kappa_max_r: f64,
     /// Largest number of continuation steps, >= 1.
     pub max_steps: usize,
+    /// A general body whose path is a load factor (`load.parameter = "pressure"`: on its
+    /// boundary loads) or a stimulus that is not kappa (regions with an eigenstrain per
+    /// unit stimulus): the largest value followed, > 0 (1: the loads as given).
+    pub load_factor_max: f64,
 }
 
 impl Default for PathSection {
@@ -429,6 +538,7 @@ impl Default for PathSection {
         PathSection {
             kappa_max_r: 40.0,
             max_steps: 2000,
+            load_factor_max: 1.0,
         }
     }
 }
@@ -561,6 +671,25 @@ pub fn set_dotted(t: &mut toml::Table, key: &str, v: toml::Value) -> Result<(), 
     }
     let mut cur = t;
     for p in &parts {
+        // `name[i]`: the i-th table of an array of tables ([[solid.regions]]).
+        if let Some((name, index)) = p.strip_suffix(']').and_then(|q| q.split_once('[')) {
+            let i: usize = index
+                .parse()
+                .map_err(|_| invalid(key, format!("{p}: the index must be a number")))?;
+            let array = cur
+                .get_mut(name)
+                .and_then(|v| v.as_array_mut())
+                .ok_or_else(|| invalid(key, format!("{name} is not a list of tables")))?;
+            let len = array.len();
+            cur = array
+                .get_mut(i)
+                .ok_or_else(|| {
+                    invalid(key, format!("{name} has {len} entries (indices 0..{len})"))
+                })?
+                .as_table_mut()
+                .ok_or_else(|| invalid(key, format!("{name}[{i}] is not a table")))?;
+            continue;
+        }
         let entry = cur
             .entry(p.to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
@@ -1037,7 +1166,158 @@ impl Case {
                 "a clamped edge takes no edge moment: use edge.support = \"free\" or \"hinged\"",
             ));
         }
-        self.validate_loads()
+        self.validate_loads()?;
+        self.validate_body()
+    }
+
+    /// Why `model` refuses a cap case's `path.load_factor_max` (a general body's range),
+    /// if it is set.
+    pub fn load_factor_refusal(&self, model: &str) -> Option<String> {
+        (!self.is_body() && self.path.load_factor_max != PathSection::default().load_factor_max)
+            .then(|| format!(
+                "path.load_factor_max = {}: the {model} follows a cap, whose range is path.kappa_max_R (the stimulus) or 4 times the classical load (pressure, edge moment); load_factor_max is a general body's",
+                short(self.path.load_factor_max)
+            ))
+    }
+
+    /// Whether the case is a general body (`[[solid.regions]]` given).
+    pub fn is_body(&self) -> bool {
+        !self.solid.regions.is_empty()
+    }
+
+    /// A body's bindings (their meshes' groups are checked when the mesh is read): a
+    /// mesh file, a material for each region, the fields each boundary kind needs and
+    /// no other, and none of the cap's own keys (they would be ignored).
+    fn validate_body(&self) -> Result<(), CaseError> {
+        let s = &self.solid;
+        let lf = self.path.load_factor_max;
+        if !(lf > 0.0 && lf.is_finite()) {
+            return Err(invalid(
+                "path.load_factor_max",
+                format!("{} is out of range: allowed > 0", short(lf)),
+            ));
+        }
+        if !self.is_body() {
+            for (key, set) in [
+                ("solid.boundaries", !s.boundaries.is_empty()),
+                ("solid.observe", s.observe.is_some()),
+            ] {
+                if set {
+                    return Err(invalid(
+                        key,
+                        "binds a general body, which needs [[solid.regions]] (a material per physical surface) and solid.mesh",
+                    ));
+                }
+            }
+            return Ok(());
+        }
+        if s.mesh.is_none() {
+            return Err(invalid(
+                "solid.regions",
+                "a general body needs its mesh: set solid.mesh = \"body.msh\"",
+            ));
+        }
+        let d = Case::default();
+        let cap_keys: [(&str, bool); 15] = [
+            ("active", self.active != d.active),
+            ("material", self.material != d.material),
+            ("stimulus", self.stimulus != d.stimulus),
+            ("edge.support", self.edge != d.edge),
+            ("load.pressure", self.load.pressure != 0.0),
+            ("load.edge_moment", self.load.edge_moment != 0.0),
+            (
+                "load.pressure_kind",
+                self.load.pressure_kind != d.load.pressure_kind,
+            ),
+            ("load.surface", self.load.surface != d.load.surface),
+            ("solid.mesher", s.mesher != d.solid.mesher),
+            (
+                "solid.gmsh_elements",
+                s.gmsh_elements != d.solid.gmsh_elements,
+            ),
+            ("solid.n_thick", s.n_thick.is_some()),
+            ("solid.n_merid", s.n_merid.is_some()),
+            ("solid.grading", s.grading != d.solid.grading),
+            ("cap.h", self.cap.h != d.cap.h),
+            ("cap.theta", self.cap.theta != d.cap.theta),
+        ];
+        if let Some((key, _)) = cap_keys.iter().find(|k| k.1) {
+            return Err(invalid(
+                key,
+                "is a key of the cap; a general body takes its materials from [[solid.regions]], its supports and loads from [[solid.boundaries]] and its mesh from solid.mesh: remove it",
+            ));
+        }
+        if self.load.parameter == LoadParameter::EdgeMoment {
+            return Err(invalid(
+                "load.parameter",
+                "\"edge_moment\": a general body has no edge moment; use \"kappa\" (the regions' growth) or \"pressure\" (the boundaries' loads as a load factor)",
+            ));
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for (k, r) in s.regions.iter().enumerate() {
+            let at = |f: &str| format!("solid.regions[{k}].{f}");
+            if !seen.insert(r.group.clone()) {
+                return Err(invalid(
+                    &at("group"),
+                    format!("\"{}\" is bound twice", r.group),
+                ));
+            }
+            if !(r.e > 0.0 && r.e.is_finite()) {
+                return Err(invalid(
+                    &at("E"),
+                    format!("{} is out of range: allowed E > 0 (MPa)", short(r.e)),
+                ));
+            }
+            if !(r.nu > -1.0 && r.nu <= 0.5) {
+                return Err(invalid(
+                    &at("nu"),
+                    format!("{} is out of range: allowed -1 < nu <= 0.5", short(r.nu)),
+                ));
+            }
+            if let Growth::Eigenstrain(v) = r.growth
+                && !v.is_finite()
+            {
+                return Err(invalid(
+                    &at("growth"),
+                    "a finite eigenstrain per unit stimulus",
+                ));
+            }
+        }
+        for (k, b) in s.boundaries.iter().enumerate() {
+            let at = |f: &str| format!("solid.boundaries[{k}].{f}");
+            let needs = |field: &str, given: bool, kind: BoundaryKind| -> Result<(), CaseError> {
+                let wanted = matches!(
+                    (field, kind),
+                    ("value" | "pressure_kind", BoundaryKind::Pressure)
+                        | ("traction", BoundaryKind::Traction)
+                );
+                match (given, wanted, field) {
+                    (false, true, "value" | "traction") => Err(invalid(
+                        &at(field),
+                        format!("a {kind} boundary needs {field}"),
+                    )),
+                    (true, false, _) => Err(invalid(
+                        &at(field),
+                        format!("a {kind} boundary has no {field}: remove it"),
+                    )),
+                    _ => Ok(()),
+                }
+            };
+            needs("value", b.value.is_some(), b.kind)?;
+            needs("pressure_kind", b.pressure_kind.is_some(), b.kind)?;
+            needs("traction", b.traction.is_some(), b.kind)?;
+            if let Some(v) = b.value
+                && !v.is_finite()
+            {
+                return Err(invalid(&at("value"), "a finite pressure (MPa)"));
+            }
+            if let Some(t) = b.traction
+                && !(t[0].is_finite() && t[1].is_finite())
+            {
+                return Err(invalid(&at("traction"), "a finite [t_r, t_z] (MPa)"));
+            }
+        }
+        Ok(())
     }
 
     /// The `[load]` rules both models share: the load that is the path parameter is

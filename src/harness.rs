@@ -180,6 +180,17 @@ pub fn record(
     }
 }
 
+/// Why `compare` refuses `case`, if it does: its two models must solve the same problem,
+/// and a general body (`[[solid.regions]]`) is the solid's alone.
+pub fn comparable(case: &Case) -> Result<(), Failure> {
+    if case.is_body() {
+        return Err(Failure::BadInput(
+            "solid.regions: compare solves the case's cap with the shell and the solid; a general body is the solid's alone (run `snapcap solid`)".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// `snapcap compare`: the shell and the solid with the gradient stimulus, and for a
 /// bilayer case also the solid bilayer against the bending-equivalent shell.
 pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {

@@ -28,6 +28,7 @@
 // Index loops mirror the index notation of the algorithms they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod body;
 pub mod case;
 pub mod classical;
 pub mod continuation;

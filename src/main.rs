@@ -477,6 +477,7 @@ fn compare(args: CaseArgs, solid: SolidFlags, run: RunFlags, json: bool) -> Resu
     let pb = spinner();
     pb.set_message("compare: shell and solid, with refinement pairs");
     pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    harness::comparable(&case)?;
     let r = harness::compare(&case, run.options(RunOptions::single()));
     pb.finish_and_clear();
     if json {

@@ -54,6 +54,12 @@ pub trait CapModel: Equilibrium + Sized {
     /// Why state `u` is inadmissible (the meridian touching the axis or itself), if it is.
     fn self_contact(&self, u: &[f64]) -> Option<String>;
 
+    /// Whether this is a general body rather than a cap: the record's cap-derived fields
+    /// (depth, prefactor, theta_a / sqrt(h/R)) then do not apply.
+    fn is_body(&self) -> bool {
+        false
+    }
+
     /// kappa (1/mm) per unit of the path parameter: 1 when the path follows kappa, the
     /// free-bilayer curvature per unit mismatch for a bilayer; `None` when the path
     /// follows a mechanical load (then there is no kappa_c).

@@ -311,6 +311,7 @@ mod snapcap_python {
     ) -> PyResult<(String, Option<String>)> {
         let run = || -> Result<(String, Option<String>), Failure> {
             let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
+            harness::comparable(&case)?;
             let r = harness::compare(&case, RunOptions::single());
             let failed = [&r.shell, &r.solid]
                 .iter()

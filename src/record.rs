@@ -144,10 +144,34 @@ pub struct SolidExtras {
     /// The parameter's value at the first fold, in its units.
     #[serde(default)]
     pub load_c: Option<f64>,
+    /// A general body: its observed point and curve at the first fold and at the path's
+    /// end (`[solid.observe]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observed: Option<BodyObserved>,
     pub pressure_dofs: usize,
     /// The factorisation that ran: "skyline" | "sparse" (`[solid] solver`, `auto` resolved).
     #[serde(default)]
     pub solver: crate::case::SolverChoice,
+}
+
+/// What a body's `[solid.observe]` names, at one state.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BodyObservation {
+    pub point: Option<String>,
+    /// The point's displacement (u_r, u_z) (mm).
+    pub displacement: Option<[f64; 2]>,
+    pub curve: Option<String>,
+    /// The curve's mean rotation (rad, counter-clockwise positive).
+    pub rotation: Option<f64>,
+}
+
+/// A body's observations at its first fold and at the end of its path.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BodyObserved {
+    pub at_fold: Option<BodyObservation>,
+    pub at_end: Option<BodyObservation>,
+    /// The path parameter at the end of the path.
+    pub lambda_end: Option<f64>,
 }
 
 impl CapResult {

@@ -348,7 +348,14 @@ impl<M: CapModel> CapRun<M> {
         } else {
             None
         };
-        let d = Derived::of_case(case, kappa_c, kappa_c_full);
+        let mut d = Derived::of_case(case, kappa_c, kappa_c_full);
+        if self.model.is_body() {
+            // A body's kappa R uses cap.R (the gradient's sphere); the rest is the cap's.
+            d.prefactor = None;
+            d.depth = f64::NAN;
+            d.theta_a_over_sqrt_h_r = f64::NAN;
+            d.kappa_c_over_full = None;
+        }
         let size = self.model.size();
         let o = self.snap.as_ref().map(|s| s.observables);
         CapResult {

@@ -172,6 +172,14 @@ impl CapModel for ShellProblem {
     /// the opposite sign. A load held at a non-zero value while another parameter is
     /// followed is applied first by a preload path ([`preload`]).
     fn from_case(case: &Case) -> Result<Self, Failure> {
+        if case.is_body() {
+            return Err(Failure::BadInput(
+                "solid.regions: a general body is the solid's alone; the shell solves the case's cap (run `snapcap solid`)".into(),
+            ));
+        }
+        if let Some(why) = case.load_factor_refusal(Self::NAME) {
+            return Err(Failure::BadInput(why));
+        }
         let mut params = shell_params(case);
         let mut note = None;
         if case.stimulus.kind == StimulusKind::Bilayer {

@@ -29,6 +29,12 @@ pub struct SolidProblem {
     /// The state the path starts from: the stress-free cap, or the equilibrium under the
     /// held loads ([`crate::run::preload`]).
     pub start: Option<Vec<f64>>,
+    /// A general body ([`crate::body`]): what it reports; None for the cap.
+    pub body: Option<crate::body::BodyObserve>,
+    /// Whether a body's stimulus is kappa (its regions grow by the gradient or not at all).
+    pub body_kappa: bool,
+    /// The largest |lambda| of a body's load factor (`path.load_factor_max`).
+    pub load_factor_max: f64,
 }
 
 impl SolidProblem {
@@ -40,7 +46,61 @@ impl SolidProblem {
             parameter: case::LoadParameter::Kappa,
             load_scale: 0.0,
             start: None,
+            body: None,
+            body_kappa: false,
+            load_factor_max: 0.0,
         }
+    }
+
+    /// The general body of a case with `[[solid.regions]]` ([`crate::body`]): held
+    /// boundary loads applied first by a preload path.
+    fn body_of_case(case: &Case) -> Result<Self, Failure> {
+        let built = crate::body::build(case)?;
+        let cap = SolidCap::from_model(solid_params(case), built.model);
+        let solver = resolve_solver(&cap.model, case.solid.solver)
+            .map_err(|e| Failure::Solve(format!("solid.solver: {e}")))?;
+        let mut problem = SolidProblem {
+            cap,
+            solver,
+            parameter: case.load.parameter,
+            load_scale: 1.0,
+            start: None,
+            body: Some(built.observe),
+            body_kappa: Self::body_stimulus_is_kappa(case),
+            load_factor_max: case.path.load_factor_max,
+        };
+        if built.held.iter().any(|&v| v != 0.0) {
+            let ramp = SolidPreload {
+                path: LoadPath {
+                    growth: Affine::default(),
+                    loads: built
+                        .held
+                        .iter()
+                        .map(|&v| Affine {
+                            at_zero: 0.0,
+                            per_lambda: v,
+                        })
+                        .collect(),
+                },
+                problem: &problem,
+            };
+            problem.start = Some(crate::run::preload(&ramp, case)?);
+        }
+        Ok(problem)
+    }
+
+    /// Whether a body's path follows kappa (its stimulus, the regions' gradient growth).
+    fn body_kappa_path(&self) -> bool {
+        self.parameter == case::LoadParameter::Kappa && self.body_kappa
+    }
+
+    /// Whether every region of a body grows by the gradient stimulus (or not at all), so
+    /// that its stimulus is kappa.
+    fn body_stimulus_is_kappa(case: &Case) -> bool {
+        case.solid
+            .regions
+            .iter()
+            .all(|r| matches!(r.growth, case::Growth::Named(_)))
     }
 }
 
@@ -161,6 +221,10 @@ impl Equilibrium for SolidProblem {
     /// As for the shell: the stimulus that everts a cap, [`STIMULUS_SCALE`]/R in kappa;
     /// the shell's scale of a pressure or an edge moment.
     fn lambda_scale(&self) -> f64 {
+        if self.body.is_some() && !self.body_kappa_path() {
+            // A load factor (or a stimulus that is not kappa) followed to its range.
+            return 0.25 * self.load_factor_max;
+        }
         match self.parameter {
             case::LoadParameter::Kappa => {
                 STIMULUS_SCALE / self.cap.params.radius / self.cap.params.kappa_per_parameter()
@@ -252,6 +316,12 @@ impl CapModel for SolidProblem {
     /// `[load]` (pressure on the outer or inner face, follower or dead; the edge moment as
     /// a couple on the edge face; held loads applied first by a preload path).
     fn from_case(case: &Case) -> Result<Self, Failure> {
+        if case.is_body() {
+            return Self::body_of_case(case);
+        }
+        if let Some(why) = case.load_factor_refusal(Self::NAME) {
+            return Err(Failure::BadInput(why));
+        }
         let params = solid_params(case);
         let (loading, [growth, pressure, moment]) = solid_loading(case);
         let mut cap = build_cap(case, &params, loading)?;
@@ -271,6 +341,9 @@ impl CapModel for SolidProblem {
             parameter: case.load.parameter,
             load_scale: crate::shell::parameter_scale(&crate::shell::shell_params(case)),
             start: None,
+            body: None,
+            body_kappa: false,
+            load_factor_max: 0.0,
         };
         let (p, m) = (pressure.at_zero, moment.at_zero);
         if p != 0.0 || m != 0.0 {
@@ -290,6 +363,9 @@ impl CapModel for SolidProblem {
     }
 
     fn observe(&self, u: &[f64]) -> CapObservables {
+        if let Some(b) = &self.body {
+            return b.observe(&self.cap.model, u);
+        }
         let o = self.cap.observe(u);
         CapObservables {
             dbeta_out: o.dbeta_out,
@@ -299,15 +375,34 @@ impl CapModel for SolidProblem {
     }
 
     fn self_contact(&self, u: &[f64]) -> Option<String> {
+        if self.body.is_some() {
+            return None;
+        }
         self.cap.self_contact(u)
     }
 
+    fn is_body(&self) -> bool {
+        self.body.is_some()
+    }
+
     fn kappa_per_parameter(&self) -> Option<f64> {
-        (self.parameter == case::LoadParameter::Kappa)
-            .then(|| self.cap.params.kappa_per_parameter())
+        if self.parameter != case::LoadParameter::Kappa {
+            return None;
+        }
+        if self.body.is_some() {
+            return self.body_kappa.then_some(1.0);
+        }
+        Some(self.cap.params.kappa_per_parameter())
     }
 
     fn parameter_label(&self) -> (&'static str, &'static str) {
+        if self.body.is_some() {
+            return match (self.parameter, self.body_kappa) {
+                (case::LoadParameter::Kappa, true) => ("kappa", "1/mm"),
+                (case::LoadParameter::Kappa, false) => ("s", "-"),
+                _ => ("load factor", "-"),
+            };
+        }
         match (self.parameter, self.cap.params.stimulus) {
             (case::LoadParameter::Kappa, Stimulus::Gradient) => ("kappa", "1/mm"),
             (case::LoadParameter::Kappa, Stimulus::Bilayer { .. }) => ("eps", "-"),
@@ -318,6 +413,9 @@ impl CapModel for SolidProblem {
 
     /// kappa_max_R / R in kappa for the stimulus; 4 times the load's scale, as the shell.
     fn lambda_max(&self, case: &Case) -> f64 {
+        if self.body.is_some() && !self.body_kappa_path() {
+            return self.load_factor_max;
+        }
         match self.parameter {
             case::LoadParameter::Kappa => lambda_max(&self.cap.params, case.path.kappa_max_r),
             _ => 4.0 * self.load_scale,
@@ -329,7 +427,7 @@ impl CapModel for SolidProblem {
     /// thickness error saturates early and dominates on fine meridians). Measured in
     /// tests/solid/cap.rs. A user's own mesh cannot be refined here: no estimate.
     fn refinements(&self, case: &Case) -> Vec<Refinement> {
-        if case.solid.mesh.is_some() {
+        if case.solid.mesh.is_some() || self.body.is_some() {
             return Vec::new();
         }
         let p = &self.cap.params;
@@ -368,6 +466,20 @@ impl CapModel for SolidProblem {
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
             load_parameter: self.parameter,
             load_c: path.first_fold().map(|f| f.lambda),
+            observed: self.body.as_ref().map(|b| {
+                let at = |u: &[f64]| crate::record::BodyObservation {
+                    point: b.point.as_ref().map(|p| p.0.clone()),
+                    displacement: b.displacement(&self.cap.model, u),
+                    curve: b.curve.as_ref().map(|c| c.0.clone()),
+                    rotation: b.rotation(&self.cap.model, u),
+                };
+                let last = path.points.last().map(|p| p.u.as_slice());
+                crate::record::BodyObserved {
+                    at_fold: path.first_fold().map(|f| at(&f.u)),
+                    at_end: last.map(at),
+                    lambda_end: path.points.last().map(|p| p.lambda),
+                }
+            }),
             pressure_dofs: self.cap.model.n_pressure(),
             solver: self.solver,
         })

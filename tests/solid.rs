@@ -4,6 +4,8 @@
 #[path = "common/mod.rs"]
 mod common;
 
+#[path = "solid/body.rs"]
+mod body;
 #[path = "solid/cap.rs"]
 mod cap;
 #[path = "solid/classical.rs"]

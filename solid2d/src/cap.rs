@@ -444,6 +444,18 @@ impl SolidCap {
         })
     }
 
+    /// A general body as a "cap" of parameters `params` (for the path's scales): no
+    /// midsurface and no cap observables (the caller observes the body).
+    pub fn from_model(params: SolidCapParams, model: SolidModel) -> Self {
+        SolidCap {
+            params,
+            loading: CapLoading::default(),
+            model,
+            midsurface: Vec::new(),
+            interface: None,
+        }
+    }
+
     /// The load path with growth s, pressure and edge moment as given (the loads the
     /// cap's [`CapLoading`] has; the others are ignored, being absent).
     pub fn load_path(&self, growth: Affine, pressure: Affine, edge_moment: Affine) -> LoadPath {

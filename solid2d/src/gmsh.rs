@@ -109,6 +109,7 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
         cell.region = Region {
             active: a,
             outer: outer.contains(&ci),
+            group: 0,
         };
     }
     for name in ["axis", "apex"] {
@@ -300,7 +301,7 @@ pub fn read_msh_groups(path: &Path) -> Result<Mesh, MeshError> {
                 }
                 (1, t) => {
                     return Err(content(&format!(
-                        "unsupported curve element type {t:?}: use Mesh.ElementOrder = 2"
+                        "unsupported curve element type {t:?}: first-order elements are not supported (they lock); use Mesh.ElementOrder = 2"
                     )));
                 }
                 (0, _) => {
@@ -315,6 +316,29 @@ pub fn read_msh_groups(path: &Path) -> Result<Mesh, MeshError> {
     }
     if mesh.cells.is_empty() {
         return Err(content("no second-order surface elements"));
+    }
+    // gmsh orients a surface's elements by its curve loop: a loop drawn clockwise in the
+    // (R, Z) plane gives clockwise elements. They are the same cells; renumber them
+    // counter-clockwise (an element folded inside itself is caught by the Jacobian check).
+    for c in &mut mesh.cells {
+        let n = &c.nodes;
+        let corners = match c.kind {
+            CellKind::Quad9 => 4,
+            CellKind::Tri7 => 3,
+        };
+        let area: f64 = (0..corners)
+            .map(|k| {
+                let (a, b) = (mesh.nodes[n[k]], mesh.nodes[n[(k + 1) % corners]]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum();
+        if area < 0.0 {
+            let order: &[usize] = match c.kind {
+                CellKind::Quad9 => &[0, 3, 2, 1, 7, 6, 5, 4, 8],
+                CellKind::Tri7 => &[0, 2, 1, 5, 4, 3, 6],
+            };
+            c.nodes = order.iter().map(|&k| n[k]).collect();
+        }
     }
     // A cell given twice (a duplicated element block) would double its stiffness and
     // mass silently; cells sharing their corner nodes are the same cell.

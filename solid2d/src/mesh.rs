@@ -16,6 +16,8 @@ pub struct Region {
     pub active: bool,
     /// In the outer layer of a bilayer (zeta above the layer interface).
     pub outer: bool,
+    /// A general body's region: the index of its binding (0 for the cap convention).
+    pub group: usize,
 }
 
 /// The element types of the solid.
@@ -287,6 +289,7 @@ impl CapMeshSpec {
                     region: Region {
                         active: is_active(psi_mid),
                         outer: zeta_mid > split,
+                        group: 0,
                     },
                 });
             }

@@ -19,9 +19,7 @@ use snapcap::run::RunOptions;
 enum Expect {
     /// The result differs from the baseline.
     Changes,
-    /// The model refuses the case, naming the key and itself (no key is refused by
-    /// either model today; the row kind stays for keys one model cannot honour).
-    #[allow(dead_code)]
+    /// The model refuses the case, naming the key and itself.
     Refused,
     /// The key belongs to the other model's discretisation: the result is the same.
     Unchanged,
@@ -193,6 +191,13 @@ const ROWS: &[Row] = &[
         Changes,
     ),
     (
+        "path.load_factor_max",
+        &[],
+        &[("path.load_factor_max", "2.0")],
+        Refused,
+        Refused,
+    ),
+    (
         "load.parameter",
         &[],
         &[("load.parameter", "\"pressure\"")],
@@ -254,6 +259,9 @@ fn case_keys() -> BTreeSet<String> {
             keys.insert(format!("{section}.{k}"));
         }
     }
+    // A general body's bindings (solid.regions, solid.boundaries, solid.observe) need a
+    // body mesh; tests/solid/body.rs shows each of them changing the result, and the
+    // shell and compare refusing a body.
     keys
 }
 
