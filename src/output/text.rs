@@ -98,31 +98,56 @@ pub fn single(case: &Case, r: &CapResult) -> String {
         r.seconds * 1e3
     ));
     common_lines(r, &mut out);
-    if let Some(s) = r.shell() {
-        let radius = case.cap.radius;
-        let (name, unit) = match s.load_parameter {
-            LoadParameter::Kappa => ("kappa", "1/mm"),
-            LoadParameter::Pressure => ("p", "MPa"),
-            LoadParameter::EdgeMoment => ("M", "N mm/mm"),
+    let radius = case.cap.radius;
+    let (parameter, load_c) = r.critical();
+    let (name, unit) = match parameter {
+        LoadParameter::Kappa => ("kappa", "1/mm"),
+        LoadParameter::Pressure if case.is_body() => ("load factor", "-"),
+        LoadParameter::Pressure => ("p", "MPa"),
+        LoadParameter::EdgeMoment => ("M", "N mm/mm"),
+    };
+    // The parameter's value with its customary normalisation.
+    let value = |v: f64| match parameter {
+        LoadParameter::Kappa => format!("{name} = {v:.6e} {unit}, kappa R = {:.5}", v * radius),
+        LoadParameter::Pressure if case.is_body() => format!("{name} = {v:.6e}"),
+        LoadParameter::Pressure => format!(
+            "{name} = {v:.6e} {unit}, p/p_cl = {:.5}",
+            v / classical_pressure(case)
+        ),
+        LoadParameter::EdgeMoment => format!("{name} = {v:.6e} {unit}"),
+    };
+    if parameter != LoadParameter::Kappa
+        && let Some(l) = load_c
+    {
+        out.push(format!(
+            "  {:<20} {}",
+            format!("{name}_c at the fold"),
+            value(l)
+        ));
+    }
+    if let Some(o) = r.solid().and_then(|s| s.observed.as_ref()) {
+        let show = |at: &crate::record::BodyObservation| {
+            let mut parts = Vec::new();
+            if let (Some(p), Some(d)) = (&at.point, at.displacement) {
+                parts.push(format!("{p}: u = ({:.6e}, {:.6e}) mm", d[0], d[1]));
+            }
+            if let (Some(c), Some(b)) = (&at.curve, at.rotation) {
+                parts.push(format!("{c}: mean rotation {b:.6e} rad"));
+            }
+            parts.join("; ")
         };
-        // The parameter's value with its customary normalisation.
-        let value = |v: f64| match s.load_parameter {
-            LoadParameter::Kappa => format!("{name} = {v:.6e} {unit}, kappa R = {:.5}", v * radius),
-            LoadParameter::Pressure => format!(
-                "{name} = {v:.6e} {unit}, p/p_cl = {:.5}",
-                v / classical_pressure(case)
-            ),
-            LoadParameter::EdgeMoment => format!("{name} = {v:.6e} {unit}"),
-        };
-        if s.load_parameter != LoadParameter::Kappa
-            && let Some(l) = s.load_c
-        {
+        if let Some(at) = &o.at_fold {
+            out.push(format!("  {:<20} {}", "at the fold", show(at)));
+        }
+        if let (Some(at), Some(l)) = (&o.at_end, o.lambda_end) {
             out.push(format!(
                 "  {:<20} {}",
-                format!("{name}_c at the fold"),
-                value(l)
+                "at the path's end",
+                format!("{} ({})", show(at), value(l))
             ));
         }
+    }
+    if let Some(s) = r.shell() {
         if s.modes_checked >= 2 && !r.fold {
             // No fold: no kappa_c to compare with; the check covered the whole path.
             out.push(match &s.bifurcation {
@@ -186,6 +211,7 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
         "{:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
         "model", "kappa_c", "+-", "kappa_c R", "C", "kc/kc_full", "dbeta_out", "dofs", "seconds"
     ));
+    let load = case.load.parameter != LoadParameter::Kappa;
     let mut rows: Vec<(&str, &ModelOutcome)> =
         vec![("shell", &r.shell), ("solid (gradient)", &r.solid)];
     if let Some(b) = &r.bilayer {
@@ -200,6 +226,23 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
             }
             ModelOutcome::Solved(v) => v,
         };
+        if load {
+            let (_, l) = v.critical();
+            out.push(format!(
+                "{name:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}   load_c = {} ({})",
+                "-",
+                "-",
+                "-",
+                "-",
+                "-",
+                fmt(v.dbeta_out, 4),
+                v.dofs,
+                format!("{:.3}", v.seconds),
+                l.map_or("-".into(), |x| format!("{x:.6e}")),
+                case.load.parameter
+            ));
+            continue;
+        }
         out.push(format!(
             "{name:<26} {:>13} {:>10} {:>10} {:>8} {:>11} {:>10} {:>7} {:>9}",
             fmt(v.kappa_c, 8),
@@ -219,8 +262,13 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
         (Some(x), None) => format!("{x:.5}"),
         _ => "-".into(),
     };
+    let critical = match case.load.parameter {
+        LoadParameter::Kappa => "kappa_c",
+        LoadParameter::Pressure => "p_c",
+        LoadParameter::EdgeMoment => "M_c",
+    };
     out.push(format!(
-        "kappa_c(solid) / kappa_c(shell) = {}",
+        "{critical}(solid) / {critical}(shell) = {}",
         show(r.ratio.ratio_solid_shell, r.ratio.ratio_uncertainty)
     ));
     if let Some(b) = &r.bilayer {
