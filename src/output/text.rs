@@ -141,9 +141,10 @@ pub fn single(case: &Case, r: &CapResult) -> String {
         }
         if let (Some(at), Some(l)) = (&o.at_end, o.lambda_end) {
             out.push(format!(
-                "  {:<20} {}",
+                "  {:<20} {} ({})",
                 "at the path's end",
-                format!("{} ({})", show(at), value(l))
+                show(at),
+                value(l)
             ));
         }
     }
