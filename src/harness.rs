@@ -192,7 +192,9 @@ pub fn comparable(case: &Case) -> Result<(), Failure> {
 }
 
 /// `snapcap compare`: the shell and the solid with the gradient stimulus, and for a
-/// bilayer case also the solid bilayer against the bending-equivalent shell.
+/// bilayer case also the solid bilayer against the layered shell of the same bilayer (at
+/// the same eps: kappa_c is Timoshenko's curvature of eps_c in both, so the ratio of
+/// kappa_c is that of eps_c) and against the bending-equivalent one-modulus shell.
 pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
     let mut gradient = case.clone();
     gradient.stimulus.kind = StimulusKind::Gradient;
@@ -200,12 +202,25 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
     let solid = outcome::<SolidProblem>(&gradient, &options);
     let ratio = Ratio::of(&solid, &shell).into();
     let bilayer = (case.stimulus.kind == StimulusKind::Bilayer).then(|| {
-        let shell_eq = outcome::<ShellProblem>(case, &options);
+        // The same bilayer in both models (the layered shell), and the source paper's
+        // one-modulus stand-in driven by Timoshenko's kappa.
+        let laminate = outcome::<ShellProblem>(case, &options);
         let solid_bilayer = outcome::<SolidProblem>(case, &options);
+        let (eq_case, note) = crate::shell::bilayer_equivalent_case(case);
+        let mut shell_eq = outcome::<ShellProblem>(&eq_case, &options);
+        if let ModelOutcome::Solved(r) = &mut shell_eq
+            && let crate::record::ModelExtras::Shell(x) = &mut r.extras
+        {
+            x.shell_modulus = Some(note);
+        }
         let r = Ratio::of(&solid_bilayer, &shell_eq);
+        let rl = Ratio::of(&solid_bilayer, &laminate);
         BilayerComparison {
+            shell_laminate: laminate,
             shell_bilayer_equivalent: shell_eq,
             solid_bilayer,
+            ratio_bilayer_laminate: rl.value,
+            ratio_bilayer_laminate_uncertainty: rl.uncertainty,
             ratio_bilayer_shell: r.value,
             ratio_bilayer_uncertainty: r.uncertainty,
         }

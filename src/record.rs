@@ -125,9 +125,12 @@ pub struct ShellExtras {
     pub bifurcation: Option<Bifurcation>,
     /// The highest harmonic checked (0: not checked).
     pub modes_checked: usize,
-    /// For a bilayer case: the modulus the one-modulus shell stands in with.
+    /// For the one-modulus stand-in of a bilayer (compare): the modulus it stands in with.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shell_modulus: Option<String>,
+    /// Bilayer only (the layered section): the layer mismatch strain at the fold.
+    #[serde(default)]
+    pub eps_c: Option<f64>,
 }
 
 /// The solid's own fields.
@@ -357,6 +360,8 @@ impl CaseRecord {
 /// The bilayer part of a comparison.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BilayerComparison {
+    /// The layered shell of the same bilayer (MODEL.md section 9).
+    pub shell_laminate: ModelOutcome,
     /// The one-modulus shell with the bending-equivalent active modulus.
     pub shell_bilayer_equivalent: ModelOutcome,
     pub solid_bilayer: ModelOutcome,
@@ -364,6 +369,9 @@ pub struct BilayerComparison {
     pub ratio_bilayer_shell: Option<f64>,
     #[serde(deserialize_with = "present")]
     pub ratio_bilayer_uncertainty: Option<f64>,
+    /// eps_c(solid bilayer) / eps_c(layered shell), and its uncertainty.
+    pub ratio_bilayer_laminate: Option<f64>,
+    pub ratio_bilayer_laminate_uncertainty: Option<f64>,
 }
 
 /// The JSON object of `snapcap compare`: the shell and the solid (gradient stimulus), and

@@ -166,8 +166,9 @@ impl CapModel for ShellProblem {
     const NAME: &'static str = "shell";
 
     /// Every key of the case is the shell's except `[solid]` (the solid's discretisation).
-    /// A bilayer stimulus is stood in for by the one-modulus shell of MODEL.md section 4:
-    /// the active modulus matching the bilayer's bending stiffness about its neutral axis.
+    /// A bilayer stimulus is the layered section of MODEL.md section 9 (the same layers as
+    /// the solid's, driven by the mismatch eps; kappa_c is the free bilayer's curvature at
+    /// eps_c); the one-modulus stand-in is [`bilayer_equivalent_case`].
     /// A pressure on the inner face (`load.surface = "inner"`) acts on the midsurface with
     /// the opposite sign. A load held at a non-zero value while another parameter is
     /// followed is applied first by a preload path ([`preload`]).
@@ -180,20 +181,11 @@ impl CapModel for ShellProblem {
         if let Some(why) = case.load_factor_refusal(Self::NAME) {
             return Err(Failure::BadInput(why));
         }
-        let mut params = shell_params(case);
-        let mut note = None;
-        if case.stimulus.kind == StimulusKind::Bilayer {
-            let (f, eo, ei) = case.bilayer_layers();
-            let e_eq = bilayer_equivalent_modulus(params.h, f, eo, ei);
-            params.e_active = e_eq;
-            note = Some(format!(
-                "active modulus E_eq = {e_eq:.6} MPa: the bilayer's bending stiffness about its neutral axis"
-            ));
-        }
+        let params = shell_params(case);
         let model = ShellModel::new(params).map_err(Failure::bad)?;
         let mut problem = ShellProblem {
             model,
-            modulus_note: note,
+            modulus_note: None,
             start: None,
             ramp: false,
             pressure_sign: pressure_sign(case),
@@ -219,11 +211,15 @@ impl CapModel for ShellProblem {
     }
 
     fn kappa_per_parameter(&self) -> Option<f64> {
-        (self.model.params.parameter == LoadParameter::Kappa).then_some(1.0)
+        (self.model.params.parameter == LoadParameter::Kappa)
+            .then(|| self.model.params.kappa_per_stimulus())
     }
 
     fn parameter_label(&self) -> (&'static str, &'static str) {
-        parameter_label(self.model.params.parameter)
+        match self.model.params.parameter {
+            LoadParameter::Kappa if self.model.params.active_layers.is_some() => ("eps", "-"),
+            p => parameter_label(p),
+        }
     }
 
     /// kappa_max_R / R for the stimulus; 4 p_cl for a pressure, 4 times the scale of an
@@ -266,6 +262,13 @@ impl CapModel for ShellProblem {
             bifurcation,
             modes_checked: if modes >= 2 { modes } else { 0 },
             shell_modulus: self.modulus_note.clone(),
+            eps_c: path
+                .first_fold()
+                .filter(|_| {
+                    self.model.params.active_layers.is_some()
+                        && self.model.params.parameter == LoadParameter::Kappa
+                })
+                .map(|f| f.lambda),
         })
     }
 }
@@ -328,6 +331,8 @@ pub fn shell_params(case: &Case) -> ShellParams {
             case::LoadParameter::Pressure => LoadParameter::Pressure,
             case::LoadParameter::EdgeMoment => LoadParameter::EdgeMoment,
         },
+        active_layers: (case.stimulus.kind == StimulusKind::Bilayer).then(|| bilayer_section(case)),
+        passive_layers: None,
         continuous_stretch: false,
     }
 }
@@ -339,6 +344,50 @@ pub fn pressure_sign(case: &Case) -> f64 {
         case::LoadSurface::Outer => 1.0,
         case::LoadSurface::Inner => -1.0,
     }
+}
+
+/// The bilayer's active section (MODEL.md section 9): the outer layer (a fraction
+/// `outer_fraction` of h at the outer face, E_outer) with the eigenstrain -eps, the inner
+/// (E_inner) with +eps, one nu: the solid's bilayer.
+pub fn bilayer_section(case: &Case) -> Vec<shell1d::strains::Layer> {
+    let (f, e_outer, e_inner) = case.bilayer_layers();
+    let (h, nu) = (case.cap.h, case.material.nu);
+    let zs = 0.5 * h - f * h;
+    vec![
+        shell1d::strains::Layer {
+            z0: -0.5 * h,
+            z1: zs,
+            e: e_inner,
+            nu,
+            phi0: 1.0,
+            phi1: 0.0,
+        },
+        shell1d::strains::Layer {
+            z0: zs,
+            z1: 0.5 * h,
+            e: e_outer,
+            nu,
+            phi0: -1.0,
+            phi1: 0.0,
+        },
+    ]
+}
+
+/// The source paper's homogeneous stand-in for a bilayer case: the one-modulus shell
+/// under the gradient stimulus (kappa), its active modulus E_eq matching the bilayer's
+/// bending stiffness about its neutral axis (MODEL.md section 4), and the note saying so.
+pub fn bilayer_equivalent_case(case: &Case) -> (Case, String) {
+    let (f, eo, ei) = case.bilayer_layers();
+    let e_eq = bilayer_equivalent_modulus(case.cap.h, f, eo, ei);
+    let mut c = case.clone();
+    c.stimulus = case::StimulusSection::default();
+    c.material.e_active = e_eq;
+    (
+        c,
+        format!(
+            "active modulus E_eq = {e_eq:.6} MPa: the bilayer's bending stiffness about its neutral axis, driven by kappa"
+        ),
+    )
 }
 
 /// The bending-equivalent modulus of a bilayer (MPa): E_eq = (12/h^3) Int E (zeta - zeta_n)^2
@@ -356,7 +405,7 @@ pub fn bilayer_equivalent_modulus(h: f64, outer_fraction: f64, e_outer: f64, e_i
 /// The scale of the path parameter in the arclength (see [`ShellProblem`]).
 pub fn parameter_scale(p: &ShellParams) -> f64 {
     match p.parameter {
-        LoadParameter::Kappa => STIMULUS_SCALE / p.radius,
+        LoadParameter::Kappa => STIMULUS_SCALE / p.radius / p.kappa_per_stimulus(),
         LoadParameter::Pressure => classical_pressure(p),
         LoadParameter::EdgeMoment => {
             let d = p.e_passive.max(p.e_active) * p.h.powi(3) / (12.0 * (1.0 - p.nu * p.nu));
@@ -384,7 +433,7 @@ pub fn parameter_label(parameter: LoadParameter) -> (&'static str, &'static str)
 /// 4 times the scale of an edge moment.
 fn lambda_max(p: &ShellParams, kappa_max_r: f64) -> f64 {
     match p.parameter {
-        LoadParameter::Kappa => kappa_max_r / p.radius,
+        LoadParameter::Kappa => kappa_max_r / p.radius / p.kappa_per_stimulus(),
         _ => 4.0 * parameter_scale(p),
     }
 }

@@ -4,14 +4,15 @@
 //! The surface's derivative vectors at a point, g = (g_xi, g_t, g_xixi, g_xit, g_tt)
 //! (15 components, xi the element coordinate, t the azimuth), determine the membrane
 //! strains E_ab = (g_a . g_b - G_ab)/2 and the bending strains K_ab = g_ab . n - B_ab
-//! (+ kappa on the diagonal) in mixed physical components with the reference metric, and
-//! the density w = C/2 (E . A E) + D/2 (K . A K) with the isotropic form A (nu on the
-//! diagonal pair, 2 (1 - nu) on the shear / twist). [`density_2d`] evaluates it on any
+//! in mixed physical components with the reference metric, and the density of the
+//! section ([`Section`]: w = 1/2 E . S E - s F . E + 1/2 s^2 w_e, E = (E, K), with the
+//! layers' isotropic forms: nu on the diagonal pair, 2 (1 - nu) on the shear / twist; for
+//! one homogeneous layer C/2 (E . A E) + D/2 ((K + kappa) . A (K + kappa))). [`density_2d`] evaluates it on any
 //! [`Real`] (the tests take its Hessian by forward jets); [`density_2d_hessian`] is the
 //! closed form used by the harmonic operators:
 //!
 //! ```text
-//! w_gg = dE^T D dE + sum_i sigma_i d2E_i,     sigma = D E,
+//! w_gg = dE^T S dE + sum_i sigma_i d2E_i,     sigma = S E - s F,
 //! ```
 //!
 //! dE the 6 x 15 strain gradient. The membrane strains are quadratic in g; K_ab is
@@ -39,15 +40,43 @@ pub fn density_2d<T: Real>(g: &[T; 15], p: &RefPoint, kappa: f64, sec: &Section)
     ];
     let inv = dot(m, m).sqrt().recip() * -1.0;
     let n = [m[0] * inv, m[1] * inv, m[2] * inv];
-    let k11 = dot(gxx, n) * (1.0 / j2) - p.bs0 + kappa;
-    let k22 = dot(gtt, n) * (1.0 / r02) - p.bt0 + kappa;
+    let k11 = dot(gxx, n) * (1.0 / j2) - p.bs0;
+    let k22 = dot(gtt, n) * (1.0 / r02) - p.bt0;
     let k12 = dot(gxt, n) * (1.0 / (p.j0 * p.r0));
-    let nu = sec.nu;
-    let wm = (e11 * e11 + e22 * e22 + e11 * e22 * (2.0 * nu) + e12 * e12 * (2.0 * (1.0 - nu)))
-        * (0.5 * sec.c);
-    let wb = (k11 * k11 + k22 * k22 + k11 * k22 * (2.0 * nu) + k12 * k12 * (2.0 * (1.0 - nu)))
-        * (0.5 * sec.d);
-    wm + wb
+    // W = 1/2 E . S E - s F . E + 1/2 s^2 w_e ([`Section`]), E = (e11, e22, e12, k11, k22, k12).
+    let strain = [e11, e22, e12, k11, k22, k12];
+    let (stiff, f) = (stiffness_2d(sec), eigen_2d(sec));
+    let mut w = e11 * 0.0 + 0.5 * kappa * kappa * sec.w_e;
+    for i in 0..6 {
+        for j in 0..6 {
+            if stiff[i][j] != 0.0 {
+                w = w + strain[i] * strain[j] * (0.5 * stiff[i][j]);
+            }
+        }
+        if f[i] != 0.0 {
+            w = w - strain[i] * (kappa * f[i]);
+        }
+    }
+    w
+}
+
+/// The section's 6 x 6 stiffness of (e11, e22, e12, k11, k22, k12): [[A, B], [B^T, D]].
+pub fn stiffness_2d(sec: &Section) -> [[f64; 6]; 6] {
+    let mut k = [[0.0; 6]; 6];
+    for i in 0..3 {
+        for j in 0..3 {
+            k[i][j] = sec.a[i][j];
+            k[i][j + 3] = sec.b[i][j];
+            k[i + 3][j] = sec.b[j][i];
+            k[i + 3][j + 3] = sec.d[i][j];
+        }
+    }
+    k
+}
+
+/// The section's eigen-resultants of the 6 strains per unit stimulus: (N_e, 0, M_e, 0).
+pub fn eigen_2d(sec: &Section) -> [f64; 6] {
+    [sec.n_e[0], sec.n_e[1], 0.0, sec.m_e[0], sec.m_e[1], 0.0]
 }
 
 /// The volume density of a follower pressure's potential p V, per dxi dt, in the rotating
@@ -96,8 +125,8 @@ pub fn density_2d_hessian(
         (dot(gx, gx) * sx - 1.0) * 0.5,
         (dot(gt, gt) * st - 1.0) * 0.5,
         dot(gx, gt) * (0.5 * sxt),
-        dot(gxx, nv) * sx - p.bs0 + kappa,
-        dot(gtt, nv) * st - p.bt0 + kappa,
+        dot(gxx, nv) * sx - p.bs0,
+        dot(gtt, nv) * st - p.bt0,
         dot(gxt, nv) * sxt,
     ];
     let mut de = [[0.0; 15]; 6];
@@ -117,32 +146,15 @@ pub fn density_2d_hessian(
             }
         }
     }
-    // Section stiffness D (block diagonal membrane / bending) and stresses sigma = D E.
-    let nu = sec.nu;
-    let form = |e: &[f64]| [e[0] + nu * e[1], nu * e[0] + e[1], 2.0 * (1.0 - nu) * e[2]];
-    let sm = form(&strains[..3]);
-    let sb = form(&strains[3..]);
-    let sigma = [
-        sec.c * sm[0],
-        sec.c * sm[1],
-        sec.c * sm[2],
-        sec.d * sb[0],
-        sec.d * sb[1],
-        sec.d * sb[2],
-    ];
-    // dE^T D dE, with D dE formed column by column.
+    // Section stiffness S and stresses sigma = S E - s F.
+    let (stiff, f) = (stiffness_2d(sec), eigen_2d(sec));
+    let sigma: [f64; 6] = std::array::from_fn(|i| {
+        (0..6).map(|j| stiff[i][j] * strains[j]).sum::<f64>() - kappa * f[i]
+    });
+    // dE^T S dE, with S dE formed column by column.
     let mut hess = [[0.0; 15]; 15];
     for a in 0..15 {
-        let col_m = form(&[de[0][a], de[1][a], de[2][a]]);
-        let col_b = form(&[de[3][a], de[4][a], de[5][a]]);
-        let dd = [
-            sec.c * col_m[0],
-            sec.c * col_m[1],
-            sec.c * col_m[2],
-            sec.d * col_b[0],
-            sec.d * col_b[1],
-            sec.d * col_b[2],
-        ];
+        let dd: [f64; 6] = std::array::from_fn(|i| (0..6).map(|j| stiff[i][j] * de[j][a]).sum());
         for b in 0..15 {
             hess[b][a] = (0..6).map(|i| de[i][b] * dd[i]).sum();
         }

@@ -136,16 +136,11 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
         let (wm, wb) = energy_density(&d.e, k_loc, &el.section);
         out.membrane += gp.weight * wm;
         out.bending += gp.weight * wb;
-        // w = 1/2 e^T H e (+ kappa shifts): dw/dq = sum_i sigma_i de_i/dq and
-        // d2w/dq2 = sum_ij H_ij de_i/dq de_j/dq^T + sum_i sigma_i d2e_i/dq2.
+        // w = 1/2 e^T S e - s F . e (+ const): dw/dq = sum_i sigma_i de_i/dq with
+        // sigma = S e - s F, and d2w/dq2 = sum_ij S_ij de_i/dq de_j/dq^T + sum_i sigma_i d2e_i/dq2.
         let sec = &el.section;
-        let (b_s, b_t) = (d.e[2] + k_loc, d.e[3] + k_loc);
-        let sigma = [
-            sec.c * (d.e[0] + sec.nu * d.e[1]),
-            sec.c * (d.e[1] + sec.nu * d.e[0]),
-            sec.d * (b_s + sec.nu * b_t),
-            sec.d * (b_t + sec.nu * b_s),
-        ];
+        let stiff = sec.stiffness_1d();
+        let sigma = sec.stresses_1d(&d.e, k_loc);
         let mut g = SVector::<f64, NQ>::zeros();
         for k in 0..4 {
             for i in 0..NQ {
@@ -157,13 +152,15 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
         }
         if want.tangent {
             let mut h = SMatrix::<f64, NQ, NQ>::zeros();
-            for (stiff, a, b) in [(sec.c, 0, 1), (sec.d, 2, 3)] {
-                for i in 0..NQ {
-                    for j in 0..NQ {
-                        h[(i, j)] += stiff
-                            * (d.g[a][i] * d.g[a][j]
-                                + d.g[b][i] * d.g[b][j]
-                                + sec.nu * (d.g[a][i] * d.g[b][j] + d.g[b][i] * d.g[a][j]));
+            for a in 0..4 {
+                for b in 0..4 {
+                    if stiff[a][b] == 0.0 {
+                        continue;
+                    }
+                    for i in 0..NQ {
+                        for j in 0..NQ {
+                            h[(i, j)] += stiff[a][b] * d.g[a][i] * d.g[b][j];
+                        }
                     }
                 }
             }
@@ -179,9 +176,11 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
             out.tangent += gp.b.transpose() * h * gp.b * gp.weight;
         }
         if want.residual_kappa && gp.kappa_factor != 0.0 {
-            let c = sec.d * (1.0 + sec.nu) * gp.weight * gp.kappa_factor;
-            let gk = SVector::<f64, NQ>::from_fn(|i, _| d.g[2][i] + d.g[3][i]);
-            out.residual_kappa += gp.b.transpose() * gk * c;
+            // d sigma / d s = -F, so dR/ds = -sum_i F_i de_i/dq (times the shape factor).
+            let f = sec.eigen_1d();
+            let gk =
+                SVector::<f64, NQ>::from_fn(|i, _| -(0..4).map(|k| f[k] * d.g[k][i]).sum::<f64>());
+            out.residual_kappa += gp.b.transpose() * gk * (gp.weight * gp.kappa_factor);
         }
     }
 }

@@ -170,8 +170,11 @@ impl ShellModel {
                 }
             })
             .collect();
-        let sec_a = Section::new(params.e_active, params.h, params.nu);
-        let sec_p = Section::new(params.e_passive, params.h, params.nu);
+        let sec_a = params.active_section();
+        let sec_p = match &params.passive_layers {
+            Some(l) => Section::layered(l),
+            None => Section::new(params.e_passive, params.h, params.nu),
+        };
         let mut elements = Vec::with_capacity(params.elements);
         let mut pattern = Vec::new();
         for e in 0..nodes_s.len() - 1 {
@@ -625,6 +628,11 @@ impl ShellModel {
     /// Whether element `e` is active.
     pub fn element_active(&self, e: usize) -> bool {
         self.elements[e].data.active
+    }
+
+    /// The section of element `e`.
+    pub fn element_section(&self, e: usize) -> &crate::strains::Section {
+        &self.elements[e].data.section
     }
 }
 

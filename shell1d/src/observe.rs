@@ -162,15 +162,7 @@ impl ShellModel {
                 .iter()
                 .copied()
                 .collect();
-            let sec = crate::strains::Section::new(
-                if self.element_active(e) {
-                    self.params.e_active
-                } else {
-                    self.params.e_passive
-                },
-                self.params.h,
-                self.params.nu,
-            );
+            let sec = *self.element_section(e);
             let start = if e == 0 { 0 } else { 1 };
             for k in start..=per {
                 let xi = if e == 0 && k == 0 {
@@ -205,7 +197,6 @@ impl ShellModel {
                 } else {
                     0.0
                 };
-                let (bs, bt) = (st[2] + kl, st[3] + kl);
                 let point = merid[k_idx];
                 k_idx += 1;
                 out.push(FieldSample {
@@ -213,12 +204,7 @@ impl ShellModel {
                     rotation: point.phi - psi,
                     kappa: kl,
                     strains: st,
-                    resultants: [
-                        sec.c * (st[0] + sec.nu * st[1]),
-                        sec.c * (st[1] + sec.nu * st[0]),
-                        sec.d * (bs + sec.nu * bt),
-                        sec.d * (bt + sec.nu * bs),
-                    ],
+                    resultants: sec.stresses_1d(&st, kl),
                 });
             }
         }

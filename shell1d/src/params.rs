@@ -89,6 +89,12 @@ pub struct ShellParams {
     /// Dead edge moment per unit length (N mm/mm); held unless it is the path parameter.
     pub edge_moment: f64,
     pub parameter: LoadParameter,
+    /// The active region's layered section (layers from z = -h/2 to h/2, each with its E,
+    /// nu and eigenstrain per unit stimulus); None: one layer of `e_active` and `nu` under
+    /// the gradient stimulus (phi = -z, the stimulus is kappa).
+    pub active_layers: Option<Vec<crate::strains::Layer>>,
+    /// The passive region's layered section; None: one layer of `e_passive` and `nu`.
+    pub passive_layers: Option<Vec<crate::strains::Layer>>,
     /// Force a continuous stretch at the active/passive interface (an ordinary C1 node).
     /// Wrong physics (MODEL.md section 8), kept to demonstrate the first-order convergence
     /// it causes; the default `false` lets the stretch jump.
@@ -117,6 +123,8 @@ impl ShellParams {
             pressure_kind: PressureKind::Follower,
             edge_moment: 0.0,
             parameter: LoadParameter::Kappa,
+            active_layers: None,
+            passive_layers: None,
             continuous_stretch: false,
         }
     }
@@ -176,6 +184,23 @@ impl ShellParams {
             Config::Full => true,
             Config::Edge => psi >= self.theta - ta,
             Config::Bulk => psi <= ta,
+        }
+    }
+
+    /// The active section (layered, or one layer of `e_active` under the gradient).
+    pub fn active_section(&self) -> crate::strains::Section {
+        match &self.active_layers {
+            Some(l) => crate::strains::Section::layered(l),
+            None => crate::strains::Section::new(self.e_active, self.h, self.nu),
+        }
+    }
+
+    /// Natural curvature (1/mm) per unit stimulus of the active section: 1 when the
+    /// stimulus is kappa, the bilayer's curvature per unit mismatch eps for layers.
+    pub fn kappa_per_stimulus(&self) -> f64 {
+        match &self.active_layers {
+            Some(_) => self.active_section().free_curvature(),
+            None => 1.0,
         }
     }
 

@@ -64,42 +64,192 @@ pub fn strains<T: Real>(q: &[T; 5], p: &RefPoint) -> [T; 4] {
 
 /// Section stiffnesses of one region: `C = E h / (1 - nu^2)` (N/mm) and
 /// `D = E h^3 / (12 (1 - nu^2))` (N mm).
+/// One layer of a shell section: from `z0` to `z1` (mm, distance from the midsurface,
+/// positive outward), Young's modulus `e` (MPa), Poisson ratio `nu`, and the in-plane
+/// isotropic eigenstrain per unit stimulus `phi(z) = phi0 + phi1 z` (the gradient
+/// stimulus is phi = -z: a natural curvature kappa; a bilayer's layers have phi = -/+ 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layer {
+    pub z0: f64,
+    pub z1: f64,
+    pub e: f64,
+    pub nu: f64,
+    pub phi0: f64,
+    pub phi1: f64,
+}
+
+/// A shell section about its midsurface (MODEL.md section 9), per unit reference area:
+/// with the membrane strains e = (e_s, e_t, e_st), bending strains k = (k_s, k_t, k_st)
+/// (the shear / twist components as in [`crate::density2d`]) and the stimulus s,
+///
+/// ```text
+/// W = 1/2 e.A e + e.B k + 1/2 k.D k - s (N_e . e + M_e . k) + 1/2 s^2 w_e,
+/// ```
+///
+/// the exact through-thickness integral of 1/2 (eps(z) - s phi(z)) . Q(z) (eps(z) - s phi(z)),
+/// eps(z) = e + z k, over the layers, with each layer's plane-stress
+/// Q = E/(1 - nu^2) [[1, nu, 0], [nu, 1, 0], [0, 0, 2 (1 - nu)]]:
+/// A, B, D = Int Q (1, z, z^2) dz; N_e, M_e = Int Q (1, 1, 0) phi (1, z) dz (their normal
+/// components); w_e = Int (1, 1, 0) . Q (1, 1, 0) phi^2 dz. One homogeneous layer with
+/// phi = -z is the Koiter section of MODEL.md section 3 (C, D, nu; B = 0, N_e = 0,
+/// M_e = -D (1 + nu) (1, 1), w_e = 2 D (1 + nu)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Section {
-    pub c: f64,
-    pub d: f64,
-    pub nu: f64,
+    pub a: [[f64; 3]; 3],
+    pub b: [[f64; 3]; 3],
+    pub d: [[f64; 3]; 3],
+    pub n_e: [f64; 2],
+    pub m_e: [f64; 2],
+    pub w_e: f64,
 }
 
 impl Section {
+    /// The homogeneous section of thickness h (E, nu) under the gradient stimulus
+    /// (phi = -z): the shell of MODEL.md section 3.
     pub fn new(e: f64, h: f64, nu: f64) -> Self {
-        Section {
-            c: e * h / (1.0 - nu * nu),
-            d: e * h.powi(3) / (12.0 * (1.0 - nu * nu)),
+        Self::layered(&[Layer {
+            z0: -0.5 * h,
+            z1: 0.5 * h,
+            e,
             nu,
+            phi0: 0.0,
+            phi1: -1.0,
+        }])
+    }
+
+    /// The section of `layers`, integrated exactly (polynomials in z).
+    pub fn layered(layers: &[Layer]) -> Self {
+        let mut s = Section {
+            a: [[0.0; 3]; 3],
+            b: [[0.0; 3]; 3],
+            d: [[0.0; 3]; 3],
+            n_e: [0.0; 2],
+            m_e: [0.0; 2],
+            w_e: 0.0,
+        };
+        for l in layers {
+            // Int z^n dz over the layer.
+            let m = |n: i32| (l.z1.powi(n + 1) - l.z0.powi(n + 1)) / (n + 1) as f64;
+            let c = l.e / (1.0 - l.nu * l.nu);
+            let q = [
+                [c, c * l.nu, 0.0],
+                [c * l.nu, c, 0.0],
+                [0.0, 0.0, c * 2.0 * (1.0 - l.nu)],
+            ];
+            for i in 0..3 {
+                for j in 0..3 {
+                    s.a[i][j] += q[i][j] * m(0);
+                    s.b[i][j] += q[i][j] * m(1);
+                    s.d[i][j] += q[i][j] * m(2);
+                }
+            }
+            // Q (1, 1, 0) = c (1 + nu) (1, 1, 0).
+            let q1 = c * (1.0 + l.nu);
+            let (p0, p1) = (l.phi0, l.phi1);
+            for i in 0..2 {
+                s.n_e[i] += q1 * (p0 * m(0) + p1 * m(1));
+                s.m_e[i] += q1 * (p0 * m(1) + p1 * m(2));
+            }
+            s.w_e += 2.0 * q1 * (p0 * p0 * m(0) + 2.0 * p0 * p1 * m(1) + p1 * p1 * m(2));
         }
+        s
+    }
+
+    /// The 1D (axisymmetric) stiffness of the strains (g_s, g_t, p_s, p_t): 4 x 4.
+    pub fn stiffness_1d(&self) -> [[f64; 4]; 4] {
+        let mut k = [[0.0; 4]; 4];
+        for i in 0..2 {
+            for j in 0..2 {
+                k[i][j] = self.a[i][j];
+                k[i][j + 2] = self.b[i][j];
+                k[i + 2][j] = self.b[j][i];
+                k[i + 2][j + 2] = self.d[i][j];
+            }
+        }
+        k
+    }
+
+    /// The eigen-resultants of the 1D strains per unit stimulus, (N_e, M_e): the stresses
+    /// fall by s times these.
+    pub fn eigen_1d(&self) -> [f64; 4] {
+        [self.n_e[0], self.n_e[1], self.m_e[0], self.m_e[1]]
+    }
+
+    /// The section's free state per unit stimulus: the strains (g_s, g_t, p_s, p_t) at
+    /// which the stresses vanish under s = 1, S x = (N_e, M_e) (its equibiaxial curvature
+    /// change is -kappa_free: the section curls to kappa_free per unit stimulus).
+    pub fn free_state(&self) -> [f64; 4] {
+        let mut m = self.stiffness_1d();
+        let mut x = self.eigen_1d();
+        // Gaussian elimination (S is symmetric positive definite).
+        for c in 0..4 {
+            for r in c + 1..4 {
+                let f = m[r][c] / m[c][c];
+                for k in c..4 {
+                    m[r][k] -= f * m[c][k];
+                }
+                x[r] -= f * x[c];
+            }
+        }
+        for c in (0..4).rev() {
+            for k in c + 1..4 {
+                x[c] -= m[c][k] * x[k];
+            }
+            x[c] /= m[c][c];
+        }
+        x
+    }
+
+    /// The natural curvature per unit stimulus (1/mm): 1 for the gradient section;
+    /// Timoshenko's bimetal curvature per unit mismatch for a bilayer of one nu.
+    pub fn free_curvature(&self) -> f64 {
+        -self.free_state()[2]
+    }
+
+    /// The stress resultants (N_s, N_t, M_s, M_t) = dW/d(g_s, g_t, p_s, p_t) at strains
+    /// `e` and stimulus `s` (N/mm, N mm/mm).
+    pub fn stresses_1d(&self, e: &[f64; 4], s: f64) -> [f64; 4] {
+        let (k, f) = (self.stiffness_1d(), self.eigen_1d());
+        std::array::from_fn(|i| (0..4).map(|j| k[i][j] * e[j]).sum::<f64>() - s * f[i])
     }
 }
 
-/// Membrane and bending energy per reference area (N/mm), for the local stimulus `kappa`:
+/// Membrane and bending energy per reference area (N/mm) of the strains
+/// e = (g_s, g_t, p_s, p_t) under the local stimulus `s` ([`Section`]'s W, the coupling
+/// and the eigenstrain's constant counted with the bending part):
 ///
 /// ```text
-///     w_m = C/2 (g_s^2 + g_t^2 + 2 nu g_s g_t)
-///     w_b = D/2 ((p_s+kappa)^2 + (p_t+kappa)^2 + 2 nu (p_s+kappa)(p_t+kappa))
+///     w_m = 1/2 e_m . A e_m - s N_e . e_m
+///     w_b = e_m . B p + 1/2 p . D p - s M_e . p + 1/2 s^2 w_e
 /// ```
-pub fn energy_density<T: Real>(e: &[T; 4], kappa: f64, sec: &Section) -> (T, T) {
+///
+/// For the homogeneous gradient section, w_m = C/2 (g_s^2 + g_t^2 + 2 nu g_s g_t) and
+/// w_b = D/2 ((p_s+kappa)^2 + (p_t+kappa)^2 + 2 nu (p_s+kappa)(p_t+kappa)).
+pub fn energy_density<T: Real>(e: &[T; 4], s: f64, sec: &Section) -> (T, T) {
     let [g_s, g_t, p_s, p_t] = *e;
-    let w_m = (g_s * g_s + g_t * g_t + g_s * g_t * (2.0 * sec.nu)) * (0.5 * sec.c);
-    let b_s = p_s + kappa;
-    let b_t = p_t + kappa;
-    let w_b = (b_s * b_s + b_t * b_t + b_s * b_t * (2.0 * sec.nu)) * (0.5 * sec.d);
+    let (a, b, d) = (&sec.a, &sec.b, &sec.d);
+    let w_m = g_s * g_s * (0.5 * a[0][0]) + g_s * g_t * a[0][1] + g_t * g_t * (0.5 * a[1][1])
+        - g_s * (s * sec.n_e[0])
+        - g_t * (s * sec.n_e[1]);
+    let w_b = g_s * p_s * b[0][0]
+        + g_s * p_t * b[0][1]
+        + g_t * p_s * b[1][0]
+        + g_t * p_t * b[1][1]
+        + p_s * p_s * (0.5 * d[0][0])
+        + p_s * p_t * d[0][1]
+        + p_t * p_t * (0.5 * d[1][1])
+        - p_s * (s * sec.m_e[0])
+        - p_t * (s * sec.m_e[1])
+        + 0.5 * s * s * sec.w_e;
     (w_m, w_b)
 }
 
-/// d w / d kappa_local = D (1 + nu) (p_s + p_t + 2 kappa) (N), the density of the stimulus'
-/// generalised force; it is linear in kappa, so its q-derivatives are those of the strains.
-pub fn energy_density_kappa<T: Real>(e: &[T; 4], kappa: f64, sec: &Section) -> T {
-    (e[2] + e[3] + 2.0 * kappa) * (sec.d * (1.0 + sec.nu))
+/// d w / d s = -F . e + s w_e (N), the density of the stimulus' generalised force (for
+/// the homogeneous gradient section D (1 + nu) (p_s + p_t + 2 kappa)); it is linear in s,
+/// so its q-derivatives are those of the strains.
+pub fn energy_density_kappa<T: Real>(e: &[T; 4], s: f64, sec: &Section) -> T {
+    let f = sec.eigen_1d();
+    e[0] * (-f[0]) - e[1] * f[1] - e[2] * f[2] - e[3] * f[3] + s * sec.w_e
 }
 
 #[cfg(test)]

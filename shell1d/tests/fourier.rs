@@ -189,12 +189,8 @@ fn energy_2d(
     let (n, v, corr) = (pert.n, pert.local, pert.corr);
     let mut total = 0.0;
     for e in 0..m.n_elements() {
-        let (modulus, kappa) = if m.element_active(e) {
-            (m.params.e_active, kappa)
-        } else {
-            (m.params.e_passive, 0.0)
-        };
-        let sec = Section::new(modulus, m.params.h, m.params.nu);
+        let kappa = if m.element_active(e) { kappa } else { 0.0 };
+        let sec = *m.element_section(e);
         let a = m.element_dofs(e, u);
         let le = m.element_length(e);
         let s_a = m.nodes_s[e];

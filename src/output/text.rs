@@ -30,7 +30,11 @@ fn common_lines(r: &CapResult, out: &mut Vec<String>) {
         fmt(r.kappa_c, 8),
         error_note(r)
     ));
-    if let Some(e) = r.solid().and_then(|s| s.eps_c) {
+    if let Some(e) = r
+        .solid()
+        .and_then(|s| s.eps_c)
+        .or_else(|| r.shell().and_then(|s| s.eps_c))
+    {
         out.push(format!(
             "  eps_c                {e:.6e}   (bilayer mismatch at the fold)"
         ));
@@ -40,13 +44,15 @@ fn common_lines(r: &CapResult, out: &mut Vec<String>) {
         "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",
         fmt(r.prefactor, 5)
     ));
+    // A general body has no depth (NaN): shown as "-".
+    let finite = |v: f64| Some(v).filter(|v| v.is_finite());
     out.push(format!(
-        "  depth                {:.4}   (theta / sqrt(h/R))",
-        r.depth
+        "  depth                {}   (theta / sqrt(h/R))",
+        fmt(finite(r.depth), 4)
     ));
     out.push(format!(
-        "  theta_a/sqrt(h/R)    {:.4}",
-        r.theta_a_over_sqrt_h_r
+        "  theta_a/sqrt(h/R)    {}",
+        fmt(finite(r.theta_a_over_sqrt_h_r), 4)
     ));
     out.push(format!(
         "  kappa_c/kappa_c^full {}",
@@ -216,6 +222,7 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
     let mut rows: Vec<(&str, &ModelOutcome)> =
         vec![("shell", &r.shell), ("solid (gradient)", &r.solid)];
     if let Some(b) = &r.bilayer {
+        rows.push(("shell (bilayer, layered)", &b.shell_laminate));
         rows.push(("shell (bilayer E_eq)", &b.shell_bilayer_equivalent));
         rows.push(("solid (bilayer)", &b.solid_bilayer));
     }
@@ -274,9 +281,29 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
     ));
     if let Some(b) = &r.bilayer {
         out.push(format!(
+            "eps_c(solid bilayer) / eps_c(layered shell) = {}",
+            show(
+                b.ratio_bilayer_laminate,
+                b.ratio_bilayer_laminate_uncertainty
+            )
+        ));
+        out.push(format!(
             "kappa_c(solid bilayer) / kappa_c(shell, E_eq) = {}",
             show(b.ratio_bilayer_shell, b.ratio_bilayer_uncertainty)
         ));
+        let off = |r: Option<f64>| r.map(|x| (x - 1.0).abs());
+        if let (Some(l), Some(e)) = (off(b.ratio_bilayer_laminate), off(b.ratio_bilayer_shell)) {
+            out.push(format!(
+                "the {} holds best: the solid bilayer snaps {:.2} % from the layered shell, {:.2} % from the one-modulus shell",
+                if l <= e {
+                    "layered-shell reduction"
+                } else {
+                    "one-modulus reduction"
+                },
+                100.0 * l,
+                100.0 * e
+            ));
+        }
     }
     out.join("\n")
 }

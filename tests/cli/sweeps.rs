@@ -312,6 +312,19 @@ fn compare_json_has_both_models_and_the_ratio() {
             .contains("E_eq")
     );
     assert!(v["ratio_bilayer_shell"].is_number());
+    // The layered shell of the same bilayer: eps_c and kappa_c (Timoshenko's curvature at
+    // eps_c, the same per unit eps as the solid's: the section's free curvature), and the
+    // ratio of eps_c.
+    let (lam, sol) = (&v["shell_laminate"], &v["solid_bilayer"]);
+    let per = |o: &serde_json::Value| o["kappa_c"].as_f64().unwrap() / o["eps_c"].as_f64().unwrap();
+    assert!(
+        (per(lam) / per(sol) - 1.0).abs() < 1e-12,
+        "{} {}",
+        per(lam),
+        per(sol)
+    );
+    let ratio = sol["eps_c"].as_f64().unwrap() / lam["eps_c"].as_f64().unwrap();
+    assert!((v["ratio_bilayer_laminate"].as_f64().unwrap() / ratio - 1.0).abs() < 1e-12);
 }
 
 #[test]
