@@ -292,6 +292,10 @@ pub struct StimulusSection {
     /// Bilayer: inner layer modulus (MPa).
     #[serde(rename = "E_inner", skip_serializing_if = "Option::is_none")]
     pub e_inner: Option<f64>,
+    /// The measured map from a physical quantity to the stimulus ([`crate::calibration`]):
+    /// results then carry `stimulus_c`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<crate::calibration::CalibrationSection>,
 }
 
 impl Default for StimulusSection {
@@ -301,6 +305,7 @@ impl Default for StimulusSection {
             outer_fraction: None,
             e_outer: None,
             e_inner: None,
+            calibration: None,
         }
     }
 }
@@ -1167,6 +1172,18 @@ impl Case {
             ));
         }
         self.validate_loads()?;
+        if let Some(c) = &self.stimulus.calibration {
+            if self.load.parameter != LoadParameter::Kappa {
+                return Err(invalid(
+                    "stimulus.calibration",
+                    format!(
+                        "maps the stimulus, but the path follows a load (load.parameter = \"{}\"): remove it or follow the stimulus",
+                        self.load.parameter
+                    ),
+                ));
+            }
+            c.validate(self.stimulus.kind == StimulusKind::Bilayer)?;
+        }
         self.validate_body()
     }
 

@@ -29,6 +29,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod body;
+pub mod calibration;
 pub mod case;
 pub mod classical;
 pub mod continuation;

@@ -88,6 +88,11 @@ pub struct CapResult {
     /// At the fold (rad, rad, mm).
     pub dbeta_out: Option<f64>,
     pub dbeta_in: Option<f64>,
+    /// The source paper's equivalent rotation at the fold,
+    /// dbeta_out - dbeta_in (1 - theta_a/theta) (rad; dbeta_out for a fully active cap);
+    /// its energy argument postulates dbeta_eq ~ theta at the snap.
+    #[serde(default)]
+    pub dbeta_eq: Option<f64>,
     pub apex_deflection: Option<f64>,
     /// Whether the fold was located by the augmented system (else: interpolated).
     pub fold_located: Option<bool>,
@@ -99,6 +104,9 @@ pub struct CapResult {
     /// The decimated path, when asked for (`keep_path`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathSummary>,
+    /// With `[stimulus.calibration]`: the physical quantity's value at the fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stimulus_c: Option<crate::calibration::StimulusValue>,
     #[serde(flatten)]
     pub extras: ModelExtras,
 }

@@ -376,6 +376,10 @@ impl<M: CapModel> CapRun<M> {
             kappa_c_over_full: d.kappa_c_over_full,
             dbeta_out: o.map(|o| o.dbeta_out),
             dbeta_in: o.and_then(|o| o.dbeta_in),
+            dbeta_eq: o.filter(|_| !self.model.is_body()).map(|o| {
+                let f = case.theta_a_eff() / case.cap.theta;
+                o.dbeta_out - o.dbeta_in.unwrap_or(0.0) * (1.0 - f)
+            }),
             apex_deflection: o.map(|o| o.apex_deflection),
             fold_located: self.snap.as_ref().map(|s| s.located),
             outcome: self.outcome(),
@@ -384,6 +388,15 @@ impl<M: CapModel> CapRun<M> {
             path_points: self.path.points.len(),
             seconds: self.seconds,
             path: options.keep_path.then(|| self.path_summary()),
+            stimulus_c: case.stimulus.calibration.as_ref().and_then(|c| {
+                use crate::calibration::Calibrated;
+                let snap = self.snap.as_ref()?;
+                match c.calibrated() {
+                    Calibrated::Kappa => snap.kappa_c.map(|k| c.value_at(k)),
+                    // The bilayer's path parameter is eps in both models.
+                    Calibrated::Eps => Some(c.value_at(snap.value)),
+                }
+            }),
             extras: self
                 .model
                 .extras(case, &self.path, &self.settings, options.modes),

@@ -39,6 +39,19 @@ fn common_lines(r: &CapResult, out: &mut Vec<String>) {
             "  eps_c                {e:.6e}   (bilayer mismatch at the fold)"
         ));
     }
+    if let Some(v) = &r.stimulus_c {
+        out.push(format!(
+            "  {:<20} {:.6e} {}{}",
+            format!("{}_c", v.quantity),
+            v.value,
+            v.unit,
+            if v.extrapolated {
+                "   (EXTRAPOLATED beyond the calibration table)"
+            } else {
+                "   (from the calibration)"
+            }
+        ));
+    }
     out.push(format!("  kappa_c R            {}", fmt(r.kappa_c_r, 6)));
     out.push(format!(
         "  prefactor C          {}   (kappa_c R (1+nu) sqrt(h/R) / theta)",
@@ -63,6 +76,10 @@ fn common_lines(r: &CapResult, out: &mut Vec<String>) {
         fmt(r.dbeta_out, 5)
     ));
     out.push(format!("  dbeta_in at fold     {} rad", fmt(r.dbeta_in, 5)));
+    out.push(format!(
+        "  dbeta_eq at fold     {} rad   (dbeta_out - dbeta_in (1 - theta_a/theta); the paper's snap criterion ~ theta)",
+        fmt(r.dbeta_eq, 5)
+    ));
     out.push(format!(
         "  apex deflection      {} mm",
         fmt(r.apex_deflection, 5)

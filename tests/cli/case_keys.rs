@@ -95,6 +95,16 @@ const ROWS: &[Row] = &[
     ),
     ("stimulus.kind", &[], BILAYER, Changes, Changes),
     (
+        "stimulus.calibration",
+        &[],
+        &[(
+            "stimulus.calibration",
+            "{ quantity = \"B\", unit = \"T\", slope = 0.097, intercept = 0.01 }",
+        )],
+        Changes,
+        Changes,
+    ),
+    (
         "stimulus.outer_fraction",
         BILAYER,
         &[("stimulus.outer_fraction", "0.4")],
@@ -246,6 +256,7 @@ const ROWS: &[Row] = &[
 fn case_keys() -> BTreeSet<String> {
     let all = "[active]\nconfig = \"edge\"\ntheta_a = 0.4\nprofile = { psi = [0.0, 0.8], factor = [1.0, 1.0] }\n\
                [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
+               calibration = { quantity = \"B\", unit = \"T\", slope = 0.1 }\n\
                [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\n";
     let mut t = Case::from_toml(all, "all keys").unwrap().to_table();
     // fraction is the other way of giving theta_a.

@@ -375,3 +375,90 @@ fn a_cap_without_a_fold_is_not_reported_up_to_kappa_c() {
         "{out}"
     );
 }
+
+/// `[stimulus.calibration]`: the physical value at the fold maps back to kappa_c (or to
+/// eps_c for a bilayer's eps table) to 1e-12, in range and flagged outside it; refused
+/// on a load path.
+#[test]
+fn calibrated_stimulus_round_trips_to_kappa_c() {
+    use snapcap::case::{Case, parse_value};
+    use snapcap::harness::{RunOptions, outcome_of};
+    use snapcap::record::Model;
+    let options = RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+        modes: 0,
+    };
+    let with = |sets: &[(&str, &str)]| {
+        let o: Vec<(String, toml::Value)> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), parse_value(v)))
+            .collect();
+        Case::default().with_overrides(&o).unwrap()
+    };
+    // The source paper's magnet: linear in B with slope 0.097 and an offset (here in
+    // 1/mm per T), as a table of three points.
+    let table = "{ quantity = \"B\", unit = \"T\", value = [0.5, 1.0, 1.5], kappa = [0.0585, 0.107, 0.1555] }";
+    let c = with(&[("stimulus.calibration", table), ("solid.n_merid", "24")]);
+    let cal = c.stimulus.calibration.clone().unwrap();
+    for model in [Model::Shell, Model::Solid] {
+        let r = outcome_of(model, &c, &options);
+        let r = r.result().expect("solved");
+        let b = r.stimulus_c.as_ref().expect("stimulus_c");
+        assert_eq!((b.quantity.as_str(), b.unit.as_str()), ("B", "T"));
+        assert!(!b.extrapolated);
+        let k = r.kappa_c.unwrap();
+        assert!((cal.stimulus(b.value) / k - 1.0).abs() < 1e-12, "{model:?}");
+        assert!(
+            (b.value - (k - 0.0100) / 0.097).abs() < 1e-9,
+            "{model:?}: linear table"
+        );
+    }
+    // A table whose range ends below kappa_c: the value is extrapolated, and says so.
+    let short = "{ quantity = \"B\", unit = \"T\", value = [0.1, 0.5], kappa = [0.0197, 0.0585] }";
+    let r = outcome_of(
+        Model::Shell,
+        &with(&[("stimulus.calibration", short)]),
+        &options,
+    );
+    assert!(
+        r.result()
+            .unwrap()
+            .stimulus_c
+            .as_ref()
+            .unwrap()
+            .extrapolated
+    );
+    // A bilayer's eps table maps eps_c.
+    let eps = "{ quantity = \"T\", unit = \"K\", value = [300.0, 400.0], eps = [0.0, 0.1] }";
+    let c = with(&[
+        ("stimulus.kind", "\"bilayer\""),
+        ("stimulus.calibration", eps),
+    ]);
+    let r = outcome_of(Model::Shell, &c, &options);
+    let r = r.result().unwrap();
+    let eps_c = r.shell().unwrap().eps_c.unwrap();
+    let t = r.stimulus_c.as_ref().unwrap().value;
+    assert!((t - (300.0 + 1000.0 * eps_c)).abs() < 1e-9);
+    // Refused: on a load path; an eps map without a bilayer (the CLI names the key).
+    let (code, _, err) = crate::common::run(&[
+        "shell",
+        "--set",
+        &format!("stimulus.calibration={table}"),
+        "--set",
+        "load.parameter=\"pressure\"",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("stimulus.calibration") && err.contains("follows a load"),
+        "{err}"
+    );
+    let (code, _, err) =
+        crate::common::run(&["shell", "--set", &format!("stimulus.calibration={eps}")]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("stimulus.calibration.eps") && err.contains("not a bilayer"),
+        "{err}"
+    );
+}

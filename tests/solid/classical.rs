@@ -185,3 +185,97 @@ fn free_caps_under_an_edge_moment_approach_the_shell_and_geckeler() {
         assert!(rows[2].1.abs() < 1e-3 && rows[2].2.abs() < 1e-3, "{rows:?}");
     }
 }
+
+/// The shell reductions of a bilayer (issue 12): the solid bilayer's eps_c against the
+/// layered shell of the same bilayer (ratio_bilayer_laminate), and its kappa_c against
+/// the one-modulus shell of the bending-equivalent modulus (ratio_bilayer_shell), for the
+/// pink/green halves (h/R = 0.04, 0.015, 0.005) and a thin soft outer layer (fraction
+/// 0.3; h/R = 0.015, 0.005, 0.0025: at 0.04 the solid does not fold before its outer layer
+/// has shrunk by eps ~ 1), fully active, depth 4; and partially active caps (edge 0.5,
+/// bulk 0.9) at h/R = 0.015.
+/// CHECKS: the layered shell is the thin limit of the solid bilayer: |ratio - 1| falls
+/// with h/R at first order ((ratio - 1)/(h/R) settles within 35 % over the two thinnest
+/// caps): the solid's growth is finite, eps_c ~ h/R (several times that for the soft
+/// layer), and each layer's stiffness per reference volume scales with its growth's
+/// J_g = (1 -/+ eps)^3, an O(eps) effect the shell's linear eigenstrain does not have. The
+/// one-modulus shell is not the limit: its membrane stiffness is not the section's, and
+/// its ratio stays away from 1 as h/R falls (more than 5 % off at the thinnest cap).
+#[test]
+fn the_layered_shell_is_the_thin_limit_of_the_solid_bilayer() {
+    let opts = RunOptions {
+        error_estimates: false,
+        ..TO_FOLD
+    };
+    let pairs: [(&str, &str, [f64; 3]); 2] = [
+        ("pink/green halves", "0.5", [0.04, 0.015, 0.005]),
+        ("soft outer layer 0.3", "0.3", [0.015, 0.005, 0.0025]),
+    ];
+    let rows: Vec<(usize, f64, f64, f64)> = pairs
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(k, (_, fraction, thin))| {
+            thin.iter().map(move |&h_r: &f64| {
+                let c = case(&[
+                    ("cap.R", format!("{}", 1.0 / h_r)),
+                    ("cap.h", "1.0".into()),
+                    ("cap.theta", format!("{}", 4.0 * h_r.sqrt())),
+                    ("stimulus.kind", "\"bilayer\"".into()),
+                    ("stimulus.outer_fraction", fraction.to_string()),
+                ]);
+                let r = snapcap::harness::compare(&c, opts);
+                let b = r.bilayer.unwrap();
+                (
+                    k,
+                    h_r,
+                    b.ratio_bilayer_laminate.unwrap(),
+                    b.ratio_bilayer_shell.unwrap(),
+                )
+            })
+        })
+        .collect();
+    for (k, (name, _, _)) in pairs.iter().enumerate() {
+        let of: Vec<_> = rows.iter().filter(|r| r.0 == k).collect();
+        for r in &of {
+            println!(
+                "{name}, h/R {}: eps_c(solid)/eps_c(layered shell) = {:.5} ((r-1)/(h/R) = {:+.3}); kappa_c(solid)/kappa_c(one-modulus shell) = {:.5}",
+                r.1,
+                r.2,
+                (r.2 - 1.0) / r.1,
+                r.3
+            );
+        }
+        let c: Vec<f64> = of.iter().map(|r| (r.2 - 1.0) / r.1).collect();
+        assert!(
+            (c[2] - c[1]).abs() < 0.35 * c[1].abs(),
+            "{name}: not first order: {c:?}"
+        );
+        assert!(
+            (of[2].2 - 1.0).abs() < (of[1].2 - 1.0).abs()
+                && (of[1].2 - 1.0).abs() < (of[0].2 - 1.0).abs()
+        );
+        assert!(
+            (of[2].3 - 1.0).abs() > 0.05,
+            "{name}: the one-modulus shell reached 1"
+        );
+    }
+    for (config, fraction) in [("edge", "0.5"), ("bulk", "0.9")] {
+        let h_r: f64 = 0.015;
+        let c = case(&[
+            ("cap.R", format!("{}", 1.0 / h_r)),
+            ("cap.h", "1.0".into()),
+            ("cap.theta", format!("{}", 4.0 * h_r.sqrt())),
+            ("stimulus.kind", "\"bilayer\"".into()),
+            ("active.config", format!("\"{config}\"")),
+            ("active.fraction", fraction.into()),
+        ]);
+        let b = snapcap::harness::compare(&c, opts).bilayer.unwrap();
+        let (l, e) = (b.ratio_bilayer_laminate, b.ratio_bilayer_shell);
+        println!("{config} {fraction}, h/R {h_r}: laminate {l:?}, one-modulus {e:?}");
+        if let (Some(l), Some(e)) = (l, e) {
+            assert!(
+                (l - 1.0).abs() < (e - 1.0).abs(),
+                "the layered shell holds best"
+            );
+        }
+    }
+}
