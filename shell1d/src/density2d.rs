@@ -45,7 +45,7 @@ pub fn density_2d<T: Real>(g: &[T; 15], p: &RefPoint, kappa: f64, sec: &Section)
     let k12 = dot(gxt, n) * (1.0 / (p.j0 * p.r0));
     // W = 1/2 E . S E - s F . E + 1/2 s^2 w_e ([`Section`]), E = (e11, e22, e12, k11, k22, k12).
     let strain = [e11, e22, e12, k11, k22, k12];
-    let (stiff, f) = (stiffness_2d(sec), eigen_2d(sec));
+    let (stiff, f) = (sec.stiffness_2d(), sec.eigen_2d());
     let mut w = e11 * 0.0 + 0.5 * kappa * kappa * sec.w_e;
     for i in 0..6 {
         for j in 0..6 {
@@ -58,25 +58,6 @@ pub fn density_2d<T: Real>(g: &[T; 15], p: &RefPoint, kappa: f64, sec: &Section)
         }
     }
     w
-}
-
-/// The section's 6 x 6 stiffness of (e11, e22, e12, k11, k22, k12): [[A, B], [B^T, D]].
-pub fn stiffness_2d(sec: &Section) -> [[f64; 6]; 6] {
-    let mut k = [[0.0; 6]; 6];
-    for i in 0..3 {
-        for j in 0..3 {
-            k[i][j] = sec.a[i][j];
-            k[i][j + 3] = sec.b[i][j];
-            k[i + 3][j] = sec.b[j][i];
-            k[i + 3][j + 3] = sec.d[i][j];
-        }
-    }
-    k
-}
-
-/// The section's eigen-resultants of the 6 strains per unit stimulus: (N_e, 0, M_e, 0).
-pub fn eigen_2d(sec: &Section) -> [f64; 6] {
-    [sec.n_e[0], sec.n_e[1], 0.0, sec.m_e[0], sec.m_e[1], 0.0]
 }
 
 /// The volume density of a follower pressure's potential p V, per dxi dt, in the rotating
@@ -147,7 +128,7 @@ pub fn density_2d_hessian(
         }
     }
     // Section stiffness S and stresses sigma = S E - s F.
-    let (stiff, f) = (stiffness_2d(sec), eigen_2d(sec));
+    let (stiff, f) = (sec.stiffness_2d(), sec.eigen_2d());
     let sigma: [f64; 6] = std::array::from_fn(|i| {
         (0..6).map(|j| stiff[i][j] * strains[j]).sum::<f64>() - kappa * f[i]
     });

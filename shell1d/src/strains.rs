@@ -64,6 +64,9 @@ pub fn strains<T: Real>(q: &[T; 5], p: &RefPoint) -> [T; 4] {
 
 /// Section stiffnesses of one region: `C = E h / (1 - nu^2)` (N/mm) and
 /// `D = E h^3 / (12 (1 - nu^2))` (N mm).
+/// The 2D strains' indices of the axisymmetric ones (g_s, g_t, p_s, p_t).
+const AXISYMMETRIC: [usize; 4] = [0, 1, 3, 4];
+
 /// One layer of a shell section: from `z0` to `z1` (mm, distance from the midsurface,
 /// positive outward), Young's modulus `e` (MPa), Poisson ratio `nu`, and the in-plane
 /// isotropic eigenstrain per unit stimulus `phi(z) = phi0 + phi1 z` (the gradient
@@ -155,24 +158,38 @@ impl Section {
         s
     }
 
-    /// The 1D (axisymmetric) stiffness of the strains (g_s, g_t, p_s, p_t): 4 x 4.
-    pub fn stiffness_1d(&self) -> [[f64; 4]; 4] {
-        let mut k = [[0.0; 4]; 4];
-        for i in 0..2 {
-            for j in 0..2 {
+    /// The 6 x 6 stiffness of the 2D strains (e_s, e_t, e_st, k_s, k_t, k_st):
+    /// [[A, B], [B^T, D]].
+    pub fn stiffness_2d(&self) -> [[f64; 6]; 6] {
+        let mut k = [[0.0; 6]; 6];
+        for i in 0..3 {
+            for j in 0..3 {
                 k[i][j] = self.a[i][j];
-                k[i][j + 2] = self.b[i][j];
-                k[i + 2][j] = self.b[j][i];
-                k[i + 2][j + 2] = self.d[i][j];
+                k[i][j + 3] = self.b[i][j];
+                k[i + 3][j] = self.b[j][i];
+                k[i + 3][j + 3] = self.d[i][j];
             }
         }
         k
     }
 
+    /// The eigen-resultants of the 2D strains per unit stimulus: (N_e, 0, M_e, 0).
+    pub fn eigen_2d(&self) -> [f64; 6] {
+        [self.n_e[0], self.n_e[1], 0.0, self.m_e[0], self.m_e[1], 0.0]
+    }
+
+    /// The 1D (axisymmetric) stiffness of the strains (g_s, g_t, p_s, p_t): the normal
+    /// components (0, 1, 3, 4) of [`Section::stiffness_2d`].
+    pub fn stiffness_1d(&self) -> [[f64; 4]; 4] {
+        let (k, idx) = (self.stiffness_2d(), AXISYMMETRIC);
+        std::array::from_fn(|i| std::array::from_fn(|j| k[idx[i]][idx[j]]))
+    }
+
     /// The eigen-resultants of the 1D strains per unit stimulus, (N_e, M_e): the stresses
     /// fall by s times these.
     pub fn eigen_1d(&self) -> [f64; 4] {
-        [self.n_e[0], self.n_e[1], self.m_e[0], self.m_e[1]]
+        let f = self.eigen_2d();
+        AXISYMMETRIC.map(|i| f[i])
     }
 
     /// The section's free state per unit stimulus: the strains (g_s, g_t, p_s, p_t) at

@@ -525,18 +525,33 @@ fn the_closed_form_density_hessian_is_the_jet_hessian() {
         bs0: 0.04,
         bt0: 0.035,
     };
-    let sec = Section::new(3.0, 0.9, 0.3);
-    let kappa = 0.11;
-    let gj: [Jet<15>; 15] = std::array::from_fn(|i| Jet::<15>::variable(g[i], i));
-    let jet = density_2d(&gj, &refp, kappa, &sec);
-    let closed = density_2d_hessian(&g, &refp, kappa, &sec);
-    let scale = jet.h.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
-    let worst = (0..15)
-        .flat_map(|i| (0..15).map(move |j| (i, j)))
-        .map(|(i, j)| (jet.h[i][j] - closed[i][j]).abs())
-        .fold(0.0, f64::max);
-    println!("closed-form vs jet Hessian: {worst:.2e} of {scale:.2e}");
-    assert!(worst < 1e-13 * scale, "{worst:e}");
+    // A homogeneous section, and a layered one (coupling B, membrane eigenstrain).
+    let layer = |z0: f64, z1: f64, e: f64, nu: f64, phi0: f64, phi1: f64| shell1d::strains::Layer {
+        z0,
+        z1,
+        e,
+        nu,
+        phi0,
+        phi1,
+    };
+    let layered = Section::layered(&[
+        layer(-0.6, -0.1, 2.0, 0.3, 0.5, 0.0),
+        layer(-0.1, 0.15, 0.7, 0.45, 0.0, -2.0),
+        layer(0.15, 0.4, 1.3, 0.2, -1.0, 0.0),
+    ]);
+    for sec in [Section::new(3.0, 0.9, 0.3), layered] {
+        let kappa = 0.11;
+        let gj: [Jet<15>; 15] = std::array::from_fn(|i| Jet::<15>::variable(g[i], i));
+        let jet = density_2d(&gj, &refp, kappa, &sec);
+        let closed = density_2d_hessian(&g, &refp, kappa, &sec);
+        let scale = jet.h.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+        let worst = (0..15)
+            .flat_map(|i| (0..15).map(move |j| (i, j)))
+            .map(|(i, j)| (jet.h[i][j] - closed[i][j]).abs())
+            .fold(0.0, f64::max);
+        println!("closed-form vs jet Hessian: {worst:.2e} of {scale:.2e}");
+        assert!(worst < 1e-13 * scale, "{worst:e}");
+    }
 }
 
 #[test]

@@ -329,36 +329,3 @@ fn k0_of_a_layered_cap_is_its_axisymmetric_tangent() {
     println!("layered K_0 vs tangent: {worst:e} of {scale:e}");
     assert!(worst < 1e-11 * scale);
 }
-
-/// The closed-form Hessian of the 2D density with a layered section (coupling B, membrane
-/// eigenstrain) equals the jets' Hessian of the density itself.
-#[test]
-fn the_layered_density_hessian_is_the_jet_hessian() {
-    use shell1d::fourier::{density_2d, density_2d_hessian};
-    use shell1d::jet::Jet;
-    use shell1d::strains::RefPoint;
-    let g: [f64; 15] = std::array::from_fn(|i| {
-        let base = [
-            1.3, 0.2, -0.7, 0.15, 4.1, 0.3, 0.05, -0.02, 0.04, 0.01, 1.2, 0.03,
-        ];
-        base.get(i).copied().unwrap_or(-4.0 + 0.1 * i as f64) + 0.01 * (i as f64).cos()
-    });
-    let refp = RefPoint {
-        r0: 4.0,
-        j0: 1.4,
-        bs0: 0.04,
-        bt0: 0.035,
-    };
-    let sec = Section::layered(&three_layers());
-    let s = 0.11;
-    let gj: [Jet<15>; 15] = std::array::from_fn(|i| Jet::<15>::variable(g[i], i));
-    let jet = density_2d(&gj, &refp, s, &sec);
-    let closed = density_2d_hessian(&g, &refp, s, &sec);
-    let scale = jet.h.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
-    let worst = (0..15)
-        .flat_map(|i| (0..15).map(move |j| (i, j)))
-        .map(|(i, j)| (jet.h[i][j] - closed[i][j]).abs())
-        .fold(0.0, f64::max);
-    println!("layered closed-form vs jet Hessian: {worst:.2e} of {scale:.2e}");
-    assert!(worst < 1e-13 * scale, "{worst:e}");
-}
