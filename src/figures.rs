@@ -535,26 +535,58 @@ pub fn report(
     }
     // (e) the thin-shell map.
     // (h/R, ratio, its uncertainty) per stimulus and depth.
+    // A bilayer gives two reductions: the layered shell (the record's shell) and the
+    // one-modulus shell (its shell_bilayer_equivalent).
     let mut map: BTreeMap<String, Vec<(f64, f64, f64)>> = BTreeMap::new();
     for r in records {
         let (radius, h, theta, _, config) = geometry(r);
-        let Some(ratio) = r.ratio_solid_shell() else {
-            continue;
-        };
         if config != ActiveConfig::Full {
             continue;
         }
+        let depth = depth_key(radius, h, theta);
         let kind = r.case.stimulus.kind;
-        let uncertainty = r.ratio.and_then(|q| q.ratio_uncertainty).unwrap_or(0.0);
-        map.entry(format!("{kind}, depth {}", depth_key(radius, h, theta)))
-            .or_default()
-            .push((h / radius, ratio, uncertainty));
+        let layers = match (kind, r.case.stimulus.outer_fraction) {
+            (crate::case::StimulusKind::Bilayer, Some(f)) if f != 0.5 => {
+                format!(" (outer fraction {f})")
+            }
+            _ => String::new(),
+        };
+        let mut add = |name: String, ratio: Option<f64>, uncertainty: Option<f64>| {
+            if let Some(ratio) = ratio {
+                map.entry(name)
+                    .or_default()
+                    .push((h / radius, ratio, uncertainty.unwrap_or(0.0)));
+            }
+        };
+        match kind {
+            crate::case::StimulusKind::Gradient => add(
+                format!("gradient, depth {depth}"),
+                r.ratio_solid_shell(),
+                r.ratio.and_then(|q| q.ratio_uncertainty),
+            ),
+            crate::case::StimulusKind::Bilayer => {
+                add(
+                    format!("bilayer{layers} / layered shell, depth {depth}"),
+                    r.ratio_solid_shell(),
+                    r.ratio.and_then(|q| q.ratio_uncertainty),
+                );
+                add(
+                    format!("bilayer{layers} / one-modulus shell, depth {depth}"),
+                    r.ratio_bilayer_shell.and_then(|q| q.value),
+                    r.ratio_bilayer_shell.and_then(|q| q.uncertainty),
+                );
+            }
+        }
     }
     let mut thin_rows = Vec::new();
+    let mut limits = serde_json::Map::new();
     let mut series: Vec<Series> = map
         .into_iter()
         .map(|(name, mut pts)| {
             pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+            if let Some((limit, order)) = thin_limit(&pts) {
+                limits.insert(name.clone(), json!({ "limit": limit, "order": order }));
+            }
             for p in &pts {
                 thin_rows.push(vec![
                     name.clone(),
@@ -581,9 +613,10 @@ pub fn report(
         });
     }
     summary["thin_shell_map"] = json!(thin_rows);
+    summary["thin_limit"] = serde_json::Value::Object(limits);
     let fig_e = Figure {
         file: "e_thin_shell_map",
-        title: "(e) thin-shell map: kappa_c(solid) / kappa_c(shell), fully active".into(),
+        title: "(e) thin-shell map: solid / shell at the fold, fully active".into(),
         x_label: "h / R".into(),
         y_label: "kappa_c(solid) / kappa_c(shell)".into(),
         series,
@@ -644,6 +677,38 @@ pub fn report(
     )
     .map_err(|e| e.to_string())?;
     Ok((written, skipped, summary))
+}
+
+/// The thin-limit behaviour of a ratio r(x), x = h/R, from its three thinnest points
+/// (sorted by x): the order p of r - r0 ~ c x^p, from (r1 - r2)/(r2 - r3) =
+/// (x1^p - x2^p)/(x2^p - x3^p) by bisection on p in [0.1, 6], and the limit r0 by
+/// Richardson extrapolation of the two thinnest with that order. None with fewer than
+/// three points or no order in the range (a ratio that does not settle).
+pub fn thin_limit(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let [(x1, r1, _), (x2, r2, _), (x3, r3, _)] = [points[2], points[1], points[0]];
+    if r2 == r3 {
+        return Some((r3, f64::INFINITY));
+    }
+    let target = (r1 - r2) / (r2 - r3);
+    let f = |p: f64| (x1.powf(p) - x2.powf(p)) / (x2.powf(p) - x3.powf(p)) - target;
+    let (mut lo, mut hi) = (0.1, 6.0);
+    if f(lo) * f(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let p = 0.5 * (lo + hi);
+    let limit = r3 - (r2 - r3) * x3.powf(p) / (x2.powf(p) - x3.powf(p));
+    Some((limit, p))
 }
 
 /// The per-case table as CSV and Markdown.
@@ -774,4 +839,18 @@ fn path_series(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    /// The limit and order of r = 1.02 + 3 x^1.5 are recovered from three points.
+    #[test]
+    fn thin_limit_recovers_limit_and_order() {
+        let pts: Vec<(f64, f64, f64)> = [0.005, 0.015, 0.04]
+            .iter()
+            .map(|&x: &f64| (x, 1.02 + 3.0 * x.powf(1.5), 0.0))
+            .collect();
+        let (limit, order) = super::thin_limit(&pts).unwrap();
+        assert!((limit - 1.02).abs() < 1e-10 && (order - 1.5).abs() < 1e-10);
+    }
 }

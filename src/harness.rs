@@ -154,7 +154,29 @@ pub fn evaluate_case_with(
     let solid = models
         .contains(&Model::Solid)
         .then(|| outcome_with(Model::Solid, case, &options, twins));
-    record(case, models, shell, solid)
+    let mut r = record(case, models, shell, solid);
+    if case.stimulus.kind == StimulusKind::Bilayer
+        && let Some(solid) = &r.solid
+        && r.shell.is_some()
+    {
+        let eq = one_modulus_shell(case, &options);
+        r.ratio_bilayer_shell = Some(Ratio::of(solid, &eq));
+        r.shell_bilayer_equivalent = Some(eq);
+    }
+    r
+}
+
+/// The one-modulus stand-in of a bilayer case ([`crate::shell::bilayer_equivalent_case`]),
+/// its record saying which modulus it stands in with.
+fn one_modulus_shell(case: &Case, options: &RunOptions) -> ModelOutcome {
+    let (eq_case, note) = crate::shell::bilayer_equivalent_case(case);
+    let mut eq = outcome::<ShellProblem>(&eq_case, options);
+    if let ModelOutcome::Solved(r) = &mut eq
+        && let crate::record::ModelExtras::Shell(x) = &mut r.extras
+    {
+        x.shell_modulus = Some(note);
+    }
+    eq
 }
 
 /// The record of a case from its models' outcomes.
@@ -177,6 +199,8 @@ pub fn record(
         ratio,
         index: None,
         values: None,
+        shell_bilayer_equivalent: None,
+        ratio_bilayer_shell: None,
     }
 }
 
@@ -206,13 +230,7 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
         // one-modulus stand-in driven by Timoshenko's kappa.
         let laminate = outcome::<ShellProblem>(case, &options);
         let solid_bilayer = outcome::<SolidProblem>(case, &options);
-        let (eq_case, note) = crate::shell::bilayer_equivalent_case(case);
-        let mut shell_eq = outcome::<ShellProblem>(&eq_case, &options);
-        if let ModelOutcome::Solved(r) = &mut shell_eq
-            && let crate::record::ModelExtras::Shell(x) = &mut r.extras
-        {
-            x.shell_modulus = Some(note);
-        }
+        let shell_eq = one_modulus_shell(case, &options);
         let r = Ratio::of(&solid_bilayer, &shell_eq);
         let rl = Ratio::of(&solid_bilayer, &laminate);
         BilayerComparison {

@@ -330,6 +330,14 @@ pub struct CaseRecord {
     pub solid: Option<ModelOutcome>,
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub ratio: Option<SolidShellRatio>,
+    /// A bilayer case solved by both models: the source paper's one-modulus shell (the
+    /// bending-equivalent modulus, driven by Timoshenko's kappa), beside the layered shell
+    /// that `shell` is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell_bilayer_equivalent: Option<ModelOutcome>,
+    /// kappa_c(solid bilayer) / kappa_c(one-modulus shell), and its uncertainty.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio_bilayer_shell: Option<Ratio>,
     /// A sweep case's position in the grid.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub index: Option<usize>,
