@@ -119,10 +119,6 @@ fn bad_meshes_are_refused_with_clear_errors() {
             gmsh(&dir, "left", &square(-1.0, 1.0, false, true), "msh41"),
             "left of the axis",
         ),
-        (
-            gmsh(&dir, "inverted", &square(0.0, 1.0, true, true), "msh41"),
-            "non-positive Jacobian",
-        ),
     ];
     // A truncated copy of a good file.
     let good = gmsh(&dir, "good", &square(0.0, 1.0, false, true), "msh41");
@@ -141,10 +137,51 @@ fn bad_meshes_are_refused_with_clear_errors() {
             mesh.display()
         );
     }
-    // The good square is a valid body (no panic on a general mesh; no midsurface though).
-    let (code, err) = snapcap(&["solid", "--mesh", good.to_str().unwrap(), "--json"]);
-    assert_eq!(code, 2);
-    assert!(err.contains("midsurface"), "{err}");
+    // The good square is a valid body (no panic on a general mesh; no midsurface though),
+    // and so is the same square drawn clockwise: gmsh then writes clockwise elements,
+    // which the reader renumbers (the same cells), so both give the same answer.
+    let clockwise = gmsh(&dir, "clockwise", &square(0.0, 1.0, true, true), "msh41");
+    for m in [&good, &clockwise] {
+        let (code, err) = snapcap(&["solid", "--mesh", m.to_str().unwrap(), "--json"]);
+        assert_eq!(code, 2);
+        assert!(err.contains("midsurface"), "{err}");
+    }
+    let read = |m: &std::path::Path| solid2d::gmsh::read_msh(m).unwrap();
+    let (a, b) = (read(&good), read(&clockwise));
+    assert_eq!(a.cells.len(), b.cells.len());
+    // A folded element (its centre node moved out across an edge) is refused, naming it.
+    let mut folded = read(&good);
+    let r_of = |m: &solid2d::mesh::Mesh, n: usize| m.nodes[n][0];
+    let ci = (0..folded.cells.len())
+        .max_by(|&a, &b| {
+            let ra = r_of(&folded, *folded.cells[a].nodes.last().unwrap());
+            let rb = r_of(&folded, *folded.cells[b].nodes.last().unwrap());
+            ra.partial_cmp(&rb).unwrap()
+        })
+        .unwrap();
+    let c = &folded.cells[ci];
+    let centre = *c.nodes.last().unwrap();
+    let corner = c.nodes[..4]
+        .iter()
+        .copied()
+        .max_by(|&a, &b| r_of(&folded, a).partial_cmp(&r_of(&folded, b)).unwrap())
+        .unwrap();
+    let (x0, xc) = (folded.nodes[corner], folded.nodes[centre]);
+    // Beyond the outermost corner: the cell folds over itself (still in R > 0).
+    folded.nodes[centre] = [x0[0] + 2.0 * (x0[0] - xc[0]), x0[1] + 2.0 * (x0[1] - xc[1])];
+    let body = solid2d::model::BodySpec {
+        material: &|_| solid2d::material::NeoHookean::from_young(1.0, 0.3),
+        growth: &|_, _| 0.0,
+    };
+    let boundary = solid2d::model::Boundary::axis_and_apex(&folded).unwrap();
+    let err = solid2d::model::SolidModel::new(folded, &body, &boundary, 1.0, 1.0)
+        .err()
+        .expect("a folded cell is refused")
+        .to_string();
+    assert!(
+        err.contains(&format!("cell {ci}")) && err.contains("non-positive Jacobian"),
+        "{err}"
+    );
     // A missing gmsh binary says how to install it.
     let out = Command::new(env!("CARGO_BIN_EXE_snapcap"))
         .args(["solid", "--mesher", "gmsh", "--json"])
