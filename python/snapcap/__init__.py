@@ -162,7 +162,9 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
     ``kappa_c`` (1/mm; None without a fold), ``kappa_c_R``, ``prefactor``
     C = kappa_c R (1 + nu) sqrt(h/R) / theta, ``depth`` theta/sqrt(h/R), ``dbeta_out``,
     ``dbeta_in`` (rad), ``apex_deflection`` (mm), ``kappa_c_full``, ``kappa_c_error``,
-    ``bifurcation`` ({value, n, before_fold} or None), ...
+    ``bifurcation`` ({value, n, before_fold} or None), ``load_parameter`` and
+    ``load_c`` (the path parameter at the fold), ``dbeta_eq``, ``eps_c`` (a bilayer: the
+    layered section's mismatch at the fold), ``stimulus_c`` (with a calibration), ...
 
     path: also return the followed path as numpy arrays under ``"path"``: ``s``
         (arclength), ``parameter`` (the path parameter), ``kappa`` (1/mm; nan on a load
@@ -183,16 +185,18 @@ def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = 
           **keys: Any) -> Dict[str, Any]:
     """The 2D axisymmetric finite-strain solid's snap-through: ``snapcap solid --json``.
 
-    As :func:`shell`, plus ``stimulus``, ``eps_c`` (a bilayer's mismatch at the fold) and
-    ``pressure_dofs``; ``path=True`` gives the common path columns (no energies or
-    harmonics).
+    As :func:`shell`, plus ``stimulus``, ``eps_c`` (a bilayer's mismatch at the fold),
+    ``pressure_dofs`` and, for a general body (``solid.regions``), ``observed``;
+    ``path=True`` gives the common path columns (no energies or harmonics).
     """
     return _solve("solid", case, path, None, error_estimates, stop_at_fold, vtk, keys)
 
 
 def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
     """Both models on one cap: ``snapcap compare --json`` (``shell``, ``solid``, the
-    ratio kappa_c(solid)/kappa_c(shell) with its uncertainty, the thin-shell bound)."""
+    ratio kappa_c(solid)/kappa_c(shell) with its uncertainty; for a bilayer also
+    ``shell_laminate``, ``shell_bilayer_equivalent``, ``solid_bilayer`` and both bilayer
+    ratios)."""
     record, failed = _snapcap.compare(**_case_args(case, keys))
     result: Dict[str, Any] = json.loads(record)
     if failed is not None:
