@@ -5,11 +5,7 @@ fn main() {
     let case = a.get(1).map(|s| s.as_str()).unwrap_or("edge");
     let base = match case {
         "bilayer" => SolidCapParams {
-            stimulus: Stimulus::Bilayer {
-                outer_fraction: 0.5,
-                e_outer: 0.23,
-                e_inner: 0.96,
-            },
+            stimulus: Stimulus::bilayer(0.5, 0.23, 0.96, 0.5),
             ..SolidCapParams::reference_cap()
         },
         _ => SolidCapParams {

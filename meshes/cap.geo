@@ -4,17 +4,34 @@
 //   R, h, theta          cap radius, thickness (mm), opening angle (rad)
 //   config               0 full, 1 edge (active psi >= theta - theta_a), 2 bulk (psi <= theta_a)
 //   theta_a              active region size (rad)
-//   zeta_s, bilayer      layer interface at zeta = zeta_s (mm) when bilayer = 1
+//   n_za, za_1..za_8     a laminate's layer interfaces in the active region (zeta, mm,
+//                        ascending from the inner face; n_za of them, at most 8)
+//   n_zp, zp_1..zp_8     the same for the passive region's laminate
 //   n_thick, n_merid     elements through the thickness and along the meridian
 //   quads                1: 9-node quadrilaterals (transfinite, recombined); 0: 6-node triangles
 //   incomplete           1: 8-node quadrilaterals instead of 9-node
 // Physical groups (the naming convention snapcap reads):
-//   surfaces "active", "passive" (and "outer", "inner" for a bilayer's layers);
+//   surfaces "active", "passive" (and "layer_1", "layer_2", ... of the active laminate,
+//   from the inner face outwards, "passive_layer_1", ... of the passive one);
 //   curves "axis" (psi = 0), "inner_surface", "outer_surface", "edge" (psi = theta);
 //   point "apex" (the midsurface on the axis, whose z is held).
 // Usage: gmsh -2 -format msh41 -setnumber R 25 ... cap.geo -o cap.msh
-DefineConstant[ R = 25, h = 1, theta = 0.8, config = 0, theta_a = 0.8, zeta_s = 0,
-                bilayer = 0, n_thick = 2, n_merid = 40, quads = 1, incomplete = 0 ];
+DefineConstant[ R = 25, h = 1, theta = 0.8, config = 0, theta_a = 0.8,
+                n_thick = 2, n_merid = 40, quads = 1, incomplete = 0,
+                n_za = 0, za_1 = 0, za_2 = 0, za_3 = 0, za_4 = 0,
+                za_5 = 0, za_6 = 0, za_7 = 0, za_8 = 0,
+                n_zp = 0, zp_1 = 0, zp_2 = 0, zp_3 = 0, zp_4 = 0,
+                zp_5 = 0, zp_6 = 0, zp_7 = 0, zp_8 = 0 ];
+za_all[] = {za_1, za_2, za_3, za_4, za_5, za_6, za_7, za_8};
+zp_all[] = {zp_1, zp_2, zp_3, zp_4, zp_5, zp_6, zp_7, zp_8};
+za[] = {};
+For k In {1:n_za}
+  za[] += {za_all[k-1]};
+EndFor
+zp[] = {};
+For k In {1:n_zp}
+  zp[] += {zp_all[k-1]};
+EndFor
 
 psis[] = {0};
 psi_i = -1;
@@ -29,15 +46,22 @@ If (psi_i > 0)
 EndIf
 psis[] += {theta};
 
-zetas[] = {-h/2};
-If (bilayer == 1 && zeta_s > -h/2 && zeta_s < 0)
-  zetas[] += {zeta_s};
-EndIf
-zetas[] += {0};
-If (bilayer == 1 && zeta_s > 0 && zeta_s < h/2)
-  zetas[] += {zeta_s};
-EndIf
-zetas[] += {h/2};
+// The cuts through the thickness: both faces, the midsurface and every layer interface,
+// sorted, each once.
+cuts[] = {-h/2, 0, h/2};
+cuts[] += za[];
+cuts[] += zp[];
+cuts[] = Unique(cuts[]); // sorted, duplicates removed
+zetas[] = {};
+For k In {0:#cuts[]-1}
+  If (cuts[k] >= -h/2 && cuts[k] <= h/2)
+    If (#zetas[] == 0)
+      zetas[] += {cuts[k]};
+    ElseIf (cuts[k] - zetas[#zetas[]-1] > 1e-9*h)
+      zetas[] += {cuts[k]};
+    EndIf
+  EndIf
+EndFor
 np = #psis[];
 nz = #zetas[];
 
@@ -77,8 +101,11 @@ EndFor
 
 active[] = {};
 passive[] = {};
-outer[] = {};
-inner[] = {};
+// The surfaces of each layer, by their layer number (1 = the innermost).
+lay_s[] = {};
+lay_k[] = {};
+play_s[] = {};
+play_k[] = {};
 For i In {0:np-2}
   For j In {0:nz-2}
     loop = newll;
@@ -96,15 +123,27 @@ For i In {0:np-2}
     If (config == 2 && psi_i > 0 && i == 1)
       is_active = 0;
     EndIf
+    zmid = 0.5*(zetas[j] + zetas[j+1]);
     If (is_active == 1)
       active[] += {s};
+      k = 1;
+      For q In {1:n_za}
+        If (zmid > za[q-1])
+          k = q + 1;
+        EndIf
+      EndFor
+      lay_s[] += {s};
+      lay_k[] += {k};
     Else
       passive[] += {s};
-    EndIf
-    If (zetas[j] >= zeta_s)
-      outer[] += {s};
-    Else
-      inner[] += {s};
+      k = 1;
+      For q In {1:n_zp}
+        If (zmid > zp[q-1])
+          k = q + 1;
+        EndIf
+      EndFor
+      play_s[] += {s};
+      play_k[] += {k};
     EndIf
   EndFor
 EndFor
@@ -113,9 +152,27 @@ Physical Surface("active", 1) = {active[]};
 If (#passive[] > 0)
   Physical Surface("passive", 2) = {passive[]};
 EndIf
-If (bilayer == 1)
-  Physical Surface("outer", 3) = {outer[]};
-  Physical Surface("inner", 4) = {inner[]};
+If (n_za > 0)
+  For k In {1:n_za+1}
+    sel[] = {};
+    For q In {0:#lay_s[]-1}
+      If (lay_k[q] == k)
+        sel[] += {lay_s[q]};
+      EndIf
+    EndFor
+    Physical Surface(Sprintf("layer_%g", k), 100 + k) = {sel[]};
+  EndFor
+EndIf
+If (n_zp > 0 && #play_s[] > 0)
+  For k In {1:n_zp+1}
+    sel[] = {};
+    For q In {0:#play_s[]-1}
+      If (play_k[q] == k)
+        sel[] += {play_s[q]};
+      EndIf
+    EndFor
+    Physical Surface(Sprintf("passive_layer_%g", k), 200 + k) = {sel[]};
+  EndFor
 EndIf
 axis[] = {};
 For j In {0:nz-2}

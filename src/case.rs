@@ -114,6 +114,8 @@ choice!(
         Gradient = "gradient",
         /// Outer layer g = 1 - eps, inner g = 1 + eps, own moduli.
         Bilayer = "bilayer",
+        /// A laminate of `[[stimulus.layers]]`, each layer g = 1 + eigenstrain s.
+        Layers = "layers",
     }
 );
 choice!(
@@ -296,6 +298,42 @@ pub struct StimulusSection {
     /// results then carry `stimulus_c`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<crate::calibration::CalibrationSection>,
+    /// `kind = "layers"`: the active region's laminate, listed from the inner face
+    /// (rho = R - h/2) outwards.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers: Option<Vec<LayerSpec>>,
+    /// A laminate stimulus' passive region as its own laminate (no eigenstrain), from
+    /// the inner face outwards; without it the passive region is homogeneous (E_passive).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub passive_layers: Option<Vec<LayerSpec>>,
+}
+
+/// One layer of `[[stimulus.layers]]` / `[[stimulus.passive_layers]]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LayerSpec {
+    /// Its thickness as a fraction of h; the fractions sum to 1.
+    pub fraction: f64,
+    /// Young's modulus (MPa).
+    #[serde(rename = "E")]
+    pub e: f64,
+    /// Poisson ratio (default material.nu).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nu: Option<f64>,
+    /// The in-plane (shell) and isotropic (solid) eigenstrain per unit stimulus: the
+    /// solid's growth g = 1 + eigenstrain s (a bilayer's outer layer is -1, its inner +1).
+    /// Refused in passive layers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eigenstrain: Option<f64>,
+}
+
+/// A resolved layer: thickness fraction, E (MPa), nu, eigenstrain per unit stimulus.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ply {
+    pub fraction: f64,
+    pub e: f64,
+    pub nu: f64,
+    pub eigenstrain: f64,
 }
 
 impl Default for StimulusSection {
@@ -306,6 +344,8 @@ impl Default for StimulusSection {
             e_outer: None,
             e_inner: None,
             calibration: None,
+            layers: None,
+            passive_layers: None,
         }
     }
 }
@@ -597,6 +637,8 @@ pub mod limits {
     /// E_active / E_passive (the source paper studies 0.005 to 200): beyond 1e4 the
     /// tangent's conditioning loses the fold's digits.
     pub const E_RATIO_MAX: f64 = 1e4;
+    /// Layers of a laminate section (the gmsh template takes LAYERS_MAX - 1 interfaces).
+    pub const LAYERS_MAX: usize = 9;
     /// Shell elements: at least 8 (the error estimate halves the mesh, and each segment
     /// of the meridian needs two); at most one per h/50 of meridian (shorter elements add
     /// round-off and nothing a shell theory resolves), and 20000.
@@ -871,6 +913,160 @@ impl Case {
         }
     }
 
+    /// The rules of `[[stimulus.layers]]` and `[[stimulus.passive_layers]]`.
+    fn validate_layers(&self) -> Result<(), CaseError> {
+        use limits::*;
+        let st = &self.stimulus;
+        if st.kind == StimulusKind::Layers && st.layers.is_none() {
+            return Err(invalid(
+                "stimulus.layers",
+                "kind = \"layers\" needs the laminate: [[stimulus.layers]] with fraction, E, eigenstrain (and nu) of each layer, from the inner face outwards",
+            ));
+        }
+        if st.kind != StimulusKind::Layers && st.layers.is_some() {
+            return Err(invalid(
+                "stimulus.layers",
+                format!(
+                    "only kind = \"layers\" takes a layer list (stimulus.kind = \"{}\"): set kind = \"layers\" or remove [[stimulus.layers]]",
+                    st.kind
+                ),
+            ));
+        }
+        if st.passive_layers.is_some() {
+            if !self.is_laminate() {
+                return Err(invalid(
+                    "stimulus.passive_layers",
+                    format!(
+                        "a passive laminate goes with a laminate stimulus (kind = \"bilayer\" or \"layers\"), not kind = \"{}\"",
+                        st.kind
+                    ),
+                ));
+            }
+            if self.active.config == ActiveConfig::Full {
+                return Err(invalid(
+                    "stimulus.passive_layers",
+                    "active.config = \"full\" has no passive region: remove [[stimulus.passive_layers]] or choose edge or bulk",
+                ));
+            }
+            if self.material.e_passive != MaterialSection::default().e_passive {
+                return Err(invalid(
+                    "material.E_passive",
+                    "the passive region is the laminate [[stimulus.passive_layers]], whose layers carry their own E: remove material.E_passive",
+                ));
+            }
+        }
+        if self.is_laminate() && self.material.e_active != MaterialSection::default().e_active {
+            return Err(invalid(
+                "material.E_active",
+                "the active region is a laminate whose layers carry their own moduli (E_outer/E_inner or [[stimulus.layers]]): remove material.E_active",
+            ));
+        }
+        for (key, list, active) in [
+            ("stimulus.layers", &st.layers, true),
+            ("stimulus.passive_layers", &st.passive_layers, false),
+        ] {
+            let Some(list) = list else { continue };
+            if list.is_empty() || list.len() > LAYERS_MAX {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "{} layers: allowed 1..={LAYERS_MAX} (the gmsh template takes {} interfaces)",
+                        list.len(),
+                        LAYERS_MAX - 1
+                    ),
+                ));
+            }
+            for (i, l) in list.iter().enumerate() {
+                let at = |f: &str| format!("{key}[{i}].{f}");
+                if !(l.fraction.is_finite() && l.fraction > 0.0 && l.fraction <= 1.0) {
+                    return Err(invalid(
+                        &at("fraction"),
+                        format!(
+                            "{} is out of range: allowed 0 < fraction <= 1 (of h)",
+                            short(l.fraction)
+                        ),
+                    ));
+                }
+                if !(l.e.is_finite() && l.e > 0.0) {
+                    return Err(invalid(
+                        &at("E"),
+                        format!(
+                            "{} is not a modulus: allowed E > 0 MPa ({} to {})",
+                            short(l.e),
+                            short(E_MIN),
+                            short(E_MAX)
+                        ),
+                    ));
+                }
+                if !(E_MIN..=E_MAX).contains(&l.e) {
+                    return Err(invalid(
+                        &at("E"),
+                        format!(
+                            "{} is out of range: allowed {} <= E <= {} MPa",
+                            short(l.e),
+                            short(E_MIN),
+                            short(E_MAX)
+                        ),
+                    ));
+                }
+                if let Some(nu) = l.nu
+                    && !(nu > -1.0 && nu <= 0.5)
+                {
+                    return Err(invalid(
+                        &at("nu"),
+                        format!("{} is out of range: allowed -1 < nu <= 0.5", short(nu)),
+                    ));
+                }
+                match (l.eigenstrain, active) {
+                    (Some(e), true) if !e.is_finite() => {
+                        return Err(invalid(&at("eigenstrain"), "must be a finite number"));
+                    }
+                    (Some(_), false) => {
+                        return Err(invalid(
+                            &at("eigenstrain"),
+                            "a passive layer does not take the stimulus: remove its eigenstrain",
+                        ));
+                    }
+                    _ => {}
+                }
+            }
+            let sum: f64 = list.iter().map(|l| l.fraction).sum();
+            if (sum - 1.0).abs() > 1e-9 {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "the layers' fractions sum to {} (of h): they must sum to 1",
+                        short(sum)
+                    ),
+                ));
+            }
+            let (lo, hi) = list
+                .iter()
+                .fold((f64::MAX, 0.0f64), |(a, b), l| (a.min(l.e), b.max(l.e)));
+            if hi / lo > E_RATIO_MAX {
+                return Err(invalid(
+                    key,
+                    format!(
+                        "the layers' moduli span a ratio of {}: allowed up to {} (beyond, the tangent's conditioning loses the fold's digits)",
+                        short(hi / lo),
+                        short(E_RATIO_MAX)
+                    ),
+                ));
+            }
+        }
+        if st.kind == StimulusKind::Layers {
+            let plies = self.plies().unwrap_or_default();
+            let k = crate::laminate::free_curvature(&plies, self.cap.h);
+            if !(k.abs() * self.cap.radius > 1e-12) {
+                return Err(invalid(
+                    "stimulus.layers",
+                    "the layers' eigenstrains do not bend the free laminate (its natural curvature per unit stimulus is 0): a uniform or symmetric eigenstrain only swells the cap; give the layers different eigenstrains, asymmetric about the midsurface's stiffness centre",
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// theta_a of a valid case (theta for the full cap).
     pub fn theta_a_eff(&self) -> f64 {
         match self.active.config {
@@ -889,6 +1085,66 @@ impl Case {
             s.e_outer.unwrap_or(0.23),
             s.e_inner.unwrap_or(0.96),
         )
+    }
+
+    /// Whether the stimulus is a laminate's mismatch (a bilayer or `[[stimulus.layers]]`):
+    /// the path parameter is then the stimulus s (eps for a bilayer), kappa_c the free
+    /// laminate's curvature at s_c.
+    pub fn is_laminate(&self) -> bool {
+        matches!(
+            self.stimulus.kind,
+            StimulusKind::Bilayer | StimulusKind::Layers
+        )
+    }
+
+    /// The active region's laminate, from the inner face outwards (None for the
+    /// gradient): a bilayer is two plies (inner E_inner, +1; outer E_outer, -1).
+    pub fn plies(&self) -> Option<Vec<Ply>> {
+        let nu = self.material.nu;
+        match self.stimulus.kind {
+            StimulusKind::Gradient => None,
+            StimulusKind::Bilayer => {
+                let (f, eo, ei) = self.bilayer_layers();
+                Some(vec![
+                    Ply {
+                        fraction: 1.0 - f,
+                        e: ei,
+                        nu,
+                        eigenstrain: 1.0,
+                    },
+                    Ply {
+                        fraction: f,
+                        e: eo,
+                        nu,
+                        eigenstrain: -1.0,
+                    },
+                ])
+            }
+            StimulusKind::Layers => Some(Self::resolve(
+                self.stimulus.layers.as_deref().unwrap_or(&[]),
+                nu,
+            )),
+        }
+    }
+
+    /// The passive region's laminate, if the case gives one.
+    pub fn passive_plies(&self) -> Option<Vec<Ply>> {
+        self.stimulus
+            .passive_layers
+            .as_deref()
+            .map(|l| Self::resolve(l, self.material.nu))
+    }
+
+    fn resolve(layers: &[LayerSpec], nu: f64) -> Vec<Ply> {
+        layers
+            .iter()
+            .map(|l| Ply {
+                fraction: l.fraction,
+                e: l.e,
+                nu: l.nu.unwrap_or(nu),
+                eigenstrain: l.eigenstrain.unwrap_or(0.0),
+            })
+            .collect()
     }
 
     /// The same cap with the whole cap active and a uniform stimulus: the reference
@@ -1033,6 +1289,7 @@ impl Case {
                 ));
             }
         }
+        self.validate_layers()?;
         if self.stimulus.kind != StimulusKind::Bilayer {
             for (field, set) in [
                 (
@@ -1182,7 +1439,7 @@ impl Case {
                     ),
                 ));
             }
-            c.validate(self.stimulus.kind == StimulusKind::Bilayer)?;
+            c.validate(self.is_laminate())?;
         }
         self.validate_body()
     }

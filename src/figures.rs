@@ -533,6 +533,83 @@ pub fn report(
         write_figure(dir, fig)?;
         written.push(fig.file.to_string());
     }
+    // (g) the source paper's energy argument: dbeta_eq / theta at the fold against
+    // theta_a / sqrt(h/R), partially active caps, per model, configuration and depth; the
+    // summary says how constant it is (the paper postulates dbeta_eq ~ theta at snap).
+    let mut eq: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    let mut eq_stats: BTreeMap<String, Vec<(String, f64)>> = BTreeMap::new();
+    for r in records {
+        let (radius, h, theta, ta, config) = geometry(r);
+        if config == ActiveConfig::Full {
+            continue;
+        }
+        for m in [Model::Shell, Model::Solid] {
+            let Some(d) = r.result(m).and_then(|x| x.dbeta_eq) else {
+                continue;
+            };
+            let depth = depth_key(radius, h, theta);
+            eq.entry(format!("{}, {config}, depth {depth}", m.name()))
+                .or_default()
+                .push((ta / (h / radius).sqrt(), d / theta));
+            eq_stats
+                .entry(format!("{}, {config}", m.name()))
+                .or_default()
+                .push((depth, d / theta));
+        }
+    }
+    let mut eq_summary = serde_json::Map::new();
+    for (name, v) in &eq_stats {
+        let y: Vec<f64> = v.iter().map(|p| p.1).collect();
+        let n = y.len() as f64;
+        let mean = y.iter().sum::<f64>() / n;
+        let sd = (y.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+        let (lo, hi) = y
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        let mut per_depth: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
+        for (d, x) in v {
+            let e = per_depth.entry(d.as_str()).or_default();
+            e.0 += x;
+            e.1 += 1;
+        }
+        eq_summary.insert(
+            name.clone(),
+            json!({
+                "cases": y.len(),
+                "mean": mean,
+                "relative_spread": finite(sd / mean.abs()),
+                "min": lo,
+                "max": hi,
+                "mean_per_depth": per_depth
+                    .iter()
+                    .map(|(d, (s, k))| (d.to_string(), json!(s / *k as f64)))
+                    .collect::<serde_json::Map<_, _>>(),
+            }),
+        );
+    }
+    summary["dbeta_eq_over_theta"] = serde_json::Value::Object(eq_summary);
+    let fig_g = Figure {
+        file: "g_dbeta_eq_at_fold",
+        title: "(g) dbeta_eq / theta at the fold (the paper: dbeta_eq ~ theta at snap)".into(),
+        x_label: "theta_a / sqrt(h/R)".into(),
+        y_label: "dbeta_eq / theta at the fold".into(),
+        series: eq
+            .into_iter()
+            .map(|(name, mut pts)| {
+                pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+                Series::line(name, pts)
+            })
+            .collect(),
+        markers: 3,
+    };
+    if fig_g.series.is_empty() {
+        skipped.push("g_dbeta_eq_at_fold: no partially active records with a fold".into());
+    } else {
+        write_figure(dir, &fig_g)?;
+        written.push(fig_g.file.into());
+    }
     // (e) the thin-shell map.
     // (h/R, ratio, its uncertainty) per stimulus and depth.
     // A bilayer gives two reductions: the layered shell (the record's shell) and the
@@ -545,11 +622,15 @@ pub fn report(
         }
         let depth = depth_key(radius, h, theta);
         let kind = r.case.stimulus.kind;
-        let layers = match (kind, r.case.stimulus.outer_fraction) {
+        let label = match (kind, r.case.stimulus.outer_fraction) {
             (crate::case::StimulusKind::Bilayer, Some(f)) if f != 0.5 => {
-                format!(" (outer fraction {f})")
+                format!("bilayer (outer fraction {f})")
             }
-            _ => String::new(),
+            (crate::case::StimulusKind::Layers, _) => format!(
+                "laminate ({} layers)",
+                r.case.stimulus.layers.as_ref().map_or(0, |l| l.len())
+            ),
+            _ => "bilayer".to_string(),
         };
         let mut add = |name: String, ratio: Option<f64>, uncertainty: Option<f64>| {
             if let Some(ratio) = ratio {
@@ -564,14 +645,14 @@ pub fn report(
                 r.ratio_solid_shell(),
                 r.ratio.and_then(|q| q.ratio_uncertainty),
             ),
-            crate::case::StimulusKind::Bilayer => {
+            crate::case::StimulusKind::Bilayer | crate::case::StimulusKind::Layers => {
                 add(
-                    format!("bilayer{layers} / layered shell, depth {depth}"),
+                    format!("{label} / layered shell, depth {depth}"),
                     r.ratio_solid_shell(),
                     r.ratio.and_then(|q| q.ratio_uncertainty),
                 );
                 add(
-                    format!("bilayer{layers} / one-modulus shell, depth {depth}"),
+                    format!("{label} / one-modulus shell, depth {depth}"),
                     r.ratio_bilayer_shell.and_then(|q| q.value),
                     r.ratio_bilayer_shell.and_then(|q| q.uncertainty),
                 );
@@ -585,13 +666,21 @@ pub fn report(
         .map(|(name, mut pts)| {
             pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
             if let Some((limit, order)) = thin_limit(&pts) {
-                limits.insert(name.clone(), json!({ "limit": limit, "order": order }));
+                let (du, dp) = thin_limit_uncertainty(&pts).unwrap_or((f64::NAN, f64::NAN));
+                limits.insert(
+                    name.clone(),
+                    json!({
+                        "limit": limit, "limit_uncertainty": finite(du),
+                        "order": order, "order_uncertainty": finite(dp),
+                    }),
+                );
             }
             for p in &pts {
                 thin_rows.push(vec![
                     name.clone(),
                     format!("{:.4}", p.0),
                     format!("{:.5}", p.1),
+                    format!("{:.1e}", p.2),
                 ]);
             }
             Series {
@@ -711,6 +800,37 @@ pub fn thin_limit(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     Some((limit, p))
 }
 
+/// A finite number as JSON, NaN or infinity as null.
+fn finite(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        serde_json::Value::Null
+    }
+}
+
+/// How far the thin limit and its order move within the three thinnest points'
+/// uncertainties: the largest change of (limit, order) over the 8 corners r_i +/- u_i
+/// (None where a corner has no order in the range: the points do not fix the limit).
+pub fn thin_limit_uncertainty(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
+    let (limit, order) = thin_limit(points)?;
+    if points.len() < 3 {
+        return None;
+    }
+    let (mut dl, mut dp) = (0.0f64, 0.0f64);
+    for corner in 0..8 {
+        let mut pts = points[..3].to_vec();
+        for (i, p) in pts.iter_mut().enumerate() {
+            let sign = if corner >> i & 1 == 1 { 1.0 } else { -1.0 };
+            p.1 += sign * p.2;
+        }
+        let (l, o) = thin_limit(&pts)?;
+        dl = dl.max((l - limit).abs());
+        dp = dp.max((o - order).abs());
+    }
+    Some((dl, dp))
+}
+
 /// The per-case table as CSV and Markdown.
 fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
     let header = [
@@ -731,8 +851,31 @@ fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
         "depth",
         "dbeta_out_shell",
         "dbeta_out_solid",
+        "dbeta_eq_shell",
+        "dbeta_eq_solid",
+        "eps_c_shell",
+        "eps_c_solid",
+        "stimulus_quantity",
+        "stimulus_c_shell",
+        "stimulus_c_solid",
         "error",
     ];
+    // The physical stimulus at the fold, "(extrapolated)" when outside the table.
+    let stimulus_c = |x: Option<&crate::record::CapResult>| {
+        x.and_then(|x| x.stimulus_c.as_ref())
+            .map(|v| {
+                format!(
+                    "{:.6}{}",
+                    v.value,
+                    if v.extrapolated {
+                        " (extrapolated)"
+                    } else {
+                        ""
+                    }
+                )
+            })
+            .unwrap_or_default()
+    };
     let mut rows = Vec::new();
     for r in records {
         let (radius, h, theta, ta, config) = geometry(r);
@@ -765,6 +908,18 @@ fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
             f(sh.map(|x| x.depth)),
             f(sh.and_then(|x| x.dbeta_out)),
             f(so.and_then(|x| x.dbeta_out)),
+            f(sh.and_then(|x| x.dbeta_eq)),
+            f(so.and_then(|x| x.dbeta_eq)),
+            f(sh.and_then(|x| x.eps_c())),
+            f(so.and_then(|x| x.eps_c())),
+            r.case
+                .stimulus
+                .calibration
+                .as_ref()
+                .map(|c| format!("{} ({})", c.quantity, c.unit))
+                .unwrap_or_default(),
+            stimulus_c(sh),
+            stimulus_c(so),
             err.join("; "),
         ]);
     }

@@ -155,7 +155,7 @@ pub fn evaluate_case_with(
         .contains(&Model::Solid)
         .then(|| outcome_with(Model::Solid, case, &options, twins));
     let mut r = record(case, models, shell, solid);
-    if case.stimulus.kind == StimulusKind::Bilayer
+    if case.is_laminate()
         && let Some(solid) = &r.solid
         && r.shell.is_some()
     {
@@ -222,10 +222,19 @@ pub fn comparable(case: &Case) -> Result<(), Failure> {
 pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
     let mut gradient = case.clone();
     gradient.stimulus.kind = StimulusKind::Gradient;
+    // The gradient twin is a homogeneous cap: no layers (an eps calibration has no
+    // meaning for it; a kappa one keeps its).
+    gradient.stimulus.layers = None;
+    gradient.stimulus.passive_layers = None;
+    if let Some(c) = &gradient.stimulus.calibration
+        && c.calibrated() == crate::calibration::Calibrated::Eps
+    {
+        gradient.stimulus.calibration = None;
+    }
     let shell = outcome::<ShellProblem>(&gradient, &options);
     let solid = outcome::<SolidProblem>(&gradient, &options);
     let ratio = Ratio::of(&solid, &shell).into();
-    let bilayer = (case.stimulus.kind == StimulusKind::Bilayer).then(|| {
+    let bilayer = case.is_laminate().then(|| {
         // The same bilayer in both models (the layered shell), and the source paper's
         // one-modulus stand-in driven by Timoshenko's kappa.
         let laminate = outcome::<ShellProblem>(case, &options);

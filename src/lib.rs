@@ -36,6 +36,7 @@ pub mod continuation;
 pub mod exit;
 pub mod figures;
 pub mod harness;
+pub mod laminate;
 pub mod linalg;
 pub mod model;
 pub mod optimize;

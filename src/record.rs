@@ -199,6 +199,14 @@ impl CapResult {
         }
     }
 
+    /// A laminate's stimulus (eps of a bilayer) at the first fold, either model.
+    pub fn eps_c(&self) -> Option<f64> {
+        match &self.extras {
+            ModelExtras::Shell(s) => s.eps_c,
+            ModelExtras::Solid(s) => s.eps_c,
+        }
+    }
+
     pub fn shell(&self) -> Option<&ShellExtras> {
         match &self.extras {
             ModelExtras::Shell(s) => Some(s),

@@ -4,7 +4,7 @@
 
 use shell1d::{Assembly, Config, LoadParameter, Loads, ShellModel, ShellParams};
 
-use crate::case::{self, Case, StimulusKind};
+use crate::case::{self, Case};
 use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
 use crate::exit::Failure;
 use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
@@ -166,9 +166,11 @@ impl CapModel for ShellProblem {
     const NAME: &'static str = "shell";
 
     /// Every key of the case is the shell's except `[solid]` (the solid's discretisation).
-    /// A bilayer stimulus is the layered section of MODEL.md section 9 (the same layers as
-    /// the solid's, driven by the mismatch eps; kappa_c is the free bilayer's curvature at
-    /// eps_c); the one-modulus stand-in is [`bilayer_equivalent_case`].
+    /// A laminate stimulus (a bilayer or `[[stimulus.layers]]`) is the layered section of
+    /// MODEL.md section 9 (the same layers as the solid's, driven by the stimulus s, the
+    /// mismatch eps of a bilayer; kappa_c is the free laminate's curvature at s_c), the
+    /// passive region its own laminate when the case gives one; the one-modulus stand-in
+    /// is [`bilayer_equivalent_case`].
     /// A pressure on the inner face (`load.surface = "inner"`) acts on the midsurface with
     /// the opposite sign. A load held at a non-zero value while another parameter is
     /// followed is applied first by a preload path ([`preload`]).
@@ -331,8 +333,12 @@ pub fn shell_params(case: &Case) -> ShellParams {
             case::LoadParameter::Pressure => LoadParameter::Pressure,
             case::LoadParameter::EdgeMoment => LoadParameter::EdgeMoment,
         },
-        active_layers: (case.stimulus.kind == StimulusKind::Bilayer).then(|| bilayer_section(case)),
-        passive_layers: None,
+        active_layers: case
+            .plies()
+            .map(|p| crate::laminate::shell_layers(&p, case.cap.h)),
+        passive_layers: case
+            .passive_plies()
+            .map(|p| crate::laminate::shell_layers(&p, case.cap.h)),
         continuous_stretch: false,
     }
 }
@@ -346,60 +352,25 @@ pub fn pressure_sign(case: &Case) -> f64 {
     }
 }
 
-/// The bilayer's active section (MODEL.md section 9): the outer layer (a fraction
-/// `outer_fraction` of h at the outer face, E_outer) with the eigenstrain -eps, the inner
-/// (E_inner) with +eps, one nu: the solid's bilayer.
-pub fn bilayer_section(case: &Case) -> Vec<shell1d::strains::Layer> {
-    let (f, e_outer, e_inner) = case.bilayer_layers();
-    let (h, nu) = (case.cap.h, case.material.nu);
-    let zs = 0.5 * h - f * h;
-    vec![
-        shell1d::strains::Layer {
-            z0: -0.5 * h,
-            z1: zs,
-            e: e_inner,
-            nu,
-            phi0: 1.0,
-            phi1: 0.0,
-        },
-        shell1d::strains::Layer {
-            z0: zs,
-            z1: 0.5 * h,
-            e: e_outer,
-            nu,
-            phi0: -1.0,
-            phi1: 0.0,
-        },
-    ]
-}
-
-/// The source paper's homogeneous stand-in for a bilayer case: the one-modulus shell
-/// under the gradient stimulus (kappa), its active modulus E_eq matching the bilayer's
-/// bending stiffness about its neutral axis (MODEL.md section 4), and the note saying so.
+/// The source paper's homogeneous stand-in for a laminate case: the one-modulus shell
+/// under the gradient stimulus (kappa), its active modulus E_eq matching the laminate's
+/// bending stiffness about its neutral axis ([`crate::laminate::equivalent_modulus`]),
+/// and the note saying so. A passive laminate is replaced by its own E_eq.
 pub fn bilayer_equivalent_case(case: &Case) -> (Case, String) {
-    let (f, eo, ei) = case.bilayer_layers();
-    let e_eq = bilayer_equivalent_modulus(case.cap.h, f, eo, ei);
+    let h = case.cap.h;
+    let e_eq = crate::laminate::equivalent_modulus(&case.plies().unwrap_or_default(), h);
     let mut c = case.clone();
     c.stimulus = case::StimulusSection::default();
     c.material.e_active = e_eq;
+    if let Some(p) = case.passive_plies() {
+        c.material.e_passive = crate::laminate::equivalent_modulus(&p, h);
+    }
     (
         c,
         format!(
-            "active modulus E_eq = {e_eq:.6} MPa: the bilayer's bending stiffness about its neutral axis, driven by kappa"
+            "active modulus E_eq = {e_eq:.6} MPa: the laminate's bending stiffness about its neutral axis, driven by kappa"
         ),
     )
-}
-
-/// The bending-equivalent modulus of a bilayer (MPa): E_eq = (12/h^3) Int E (zeta - zeta_n)^2
-/// dzeta with zeta_n = Int E zeta / Int E, for layers outer (zeta > zeta_s, E_o) and inner.
-pub fn bilayer_equivalent_modulus(h: f64, outer_fraction: f64, e_outer: f64, e_inner: f64) -> f64 {
-    let zs = 0.5 * h - outer_fraction * h;
-    let (a, b) = (-0.5 * h, 0.5 * h);
-    let m0 = e_inner * (zs - a) + e_outer * (b - zs);
-    let m1 = 0.5 * (e_inner * (zs * zs - a * a) + e_outer * (b * b - zs * zs));
-    let zn = m1 / m0;
-    let cube = |x: f64| (x - zn).powi(3) / 3.0;
-    12.0 / h.powi(3) * (e_inner * (cube(zs) - cube(a)) + e_outer * (cube(b) - cube(zs)))
 }
 
 /// The scale of the path parameter in the arclength (see [`ShellProblem`]).
@@ -568,18 +539,4 @@ pub fn profile_table(run: &ShellRun) -> Vec<ProfileRow> {
         }));
     }
     rows
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn equal_layers_have_the_homogeneous_modulus() {
-        assert!((bilayer_equivalent_modulus(1.0, 0.5, 2.0, 2.0) - 2.0).abs() < 1e-14);
-        // Unequal: between the two moduli, and symmetric in swapping the layers.
-        let e = bilayer_equivalent_modulus(1.0, 0.5, 0.23, 0.96);
-        assert!(e > 0.23 && e < 0.96);
-        assert!((e - bilayer_equivalent_modulus(1.0, 0.5, 0.96, 0.23)).abs() < 1e-14);
-    }
 }

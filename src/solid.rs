@@ -5,7 +5,7 @@
 use solid2d::cap::{ActiveRegion, CapLoading, SolidCap, SolidCapParams, Stimulus};
 use solid2d::model::{Affine, LoadPath, SolidError};
 
-use crate::case::{self, Case, GmshElements, Mesher, StimulusKind};
+use crate::case::{self, Case, GmshElements, Mesher};
 use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
 use crate::exit::Failure;
 use crate::linalg::{LinalgError, SkylineLdlt, SparseLdlt, SymmetricSolver};
@@ -403,9 +403,9 @@ impl CapModel for SolidProblem {
                 _ => ("load factor", "-"),
             };
         }
-        match (self.parameter, self.cap.params.stimulus) {
+        match (self.parameter, &self.cap.params.stimulus) {
             (case::LoadParameter::Kappa, Stimulus::Gradient) => ("kappa", "1/mm"),
-            (case::LoadParameter::Kappa, Stimulus::Bilayer { .. }) => ("eps", "-"),
+            (case::LoadParameter::Kappa, Stimulus::Layers { .. }) => ("eps", "-"),
             (case::LoadParameter::Pressure, _) => ("p", "MPa"),
             (case::LoadParameter::EdgeMoment, _) => ("M", "N mm/mm"),
         }
@@ -459,8 +459,7 @@ impl CapModel for SolidProblem {
     }
 
     fn extras(&self, case: &Case, path: &Path, _: &Settings, _modes: usize) -> ModelExtras {
-        let bilayer = case.stimulus.kind == StimulusKind::Bilayer
-            && self.parameter == case::LoadParameter::Kappa;
+        let bilayer = case.is_laminate() && self.parameter == case::LoadParameter::Kappa;
         ModelExtras::Solid(SolidExtras {
             stimulus: case.stimulus.kind,
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
@@ -487,18 +486,16 @@ impl CapModel for SolidProblem {
 }
 
 /// The solid cap's parameters of a case. The bilayer's defaults are the source paper's
-/// pair ([`Case::bilayer_layers`]).
+/// pair ([`Case::bilayer_layers`]); a laminate's layers are [`Case::plies`].
 pub fn solid_params(case: &Case) -> SolidCapParams {
-    let stimulus = match case.stimulus.kind {
-        StimulusKind::Bilayer => {
-            let (outer_fraction, e_outer, e_inner) = case.bilayer_layers();
-            Stimulus::Bilayer {
-                outer_fraction,
-                e_outer,
-                e_inner,
-            }
-        }
-        StimulusKind::Gradient => Stimulus::Gradient,
+    let stimulus = match case.plies() {
+        Some(p) => Stimulus::Layers {
+            active: crate::laminate::solid_layers(&p),
+            passive: case
+                .passive_plies()
+                .map(|p| crate::laminate::solid_layers(&p)),
+        },
+        None => Stimulus::Gradient,
     };
     let depth = case.cap.theta / (case.cap.h / case.cap.radius).sqrt();
     SolidCapParams {
@@ -559,7 +556,7 @@ fn lambda_max(p: &SolidCapParams, kappa_max_r: f64) -> f64 {
 
 /// Checks that a user's mesh of the cap section is the case's cap: inner and outer radii
 /// R -/+ h/2, the opening angle theta, the active region (edge, bulk or the whole cap) and,
-/// for a bilayer, both layers with their interface at zeta_s; each to 1e-3 of h (lengths)
+/// for a laminate, every layer between its interfaces; each to 1e-3 of h (lengths)
 /// or of theta (angles). A mismatch names both values: a mesh of another cap would answer
 /// another question.
 pub fn check_mesh(mesh: &solid2d::mesh::Mesh, p: &SolidCapParams) -> Result<(), String> {
@@ -620,21 +617,29 @@ pub fn check_mesh(mesh: &solid2d::mesh::Mesh, p: &SolidCapParams) -> Result<(), 
         }
     };
     region?;
-    if let Some(zs) = p.layer_zeta() {
-        let layer = |outer: bool| {
-            range(
+    for (name, active) in [("active", true), ("passive", false)] {
+        let Some(layers) = p.layers(active) else {
+            continue;
+        };
+        for (k, (z0, z1)) in solid2d::cap::layer_bounds(layers, p.h)
+            .into_iter()
+            .enumerate()
+        {
+            let (lo, hi) = range(
                 &mut mesh
                     .cells
                     .iter()
-                    .filter(|c| c.region.active && c.region.outer == outer)
+                    .filter(|c| c.region.active == active && c.region.layer == k)
                     .flat_map(|c| c.nodes.iter().map(|&n| rho(mesh.nodes[n]) - p.radius)),
-            )
-        };
-        let ((_, inner_top), (outer_bottom, _)) = (layer(false), layer(true));
-        if !(near(inner_top, zs, tol_l) && near(outer_bottom, zs, tol_l)) {
-            return Err(format!(
-                "the mesh's layers meet at zeta = {inner_top:.6} / {outer_bottom:.6} mm, the case's bilayer at zeta_s = {zs:.6} mm"
-            ));
+            );
+            if !(near(lo, z0, tol_l) && near(hi, z1, tol_l)) {
+                return Err(format!(
+                    "the mesh's {name} layer {} spans zeta = {lo:.6} to {hi:.6} mm, the case's {z0:.6} to {z1:.6} mm (physical surfaces {}layer_{}, counted from the inner face)",
+                    k + 1,
+                    if active { "" } else { "passive_" },
+                    k + 1
+                ));
+            }
         }
     }
     Ok(())

@@ -12,6 +12,8 @@ mod cap;
 mod classical;
 #[path = "solid/gmsh.rs"]
 mod gmsh;
+#[path = "solid/laminate.rs"]
+mod laminate;
 #[path = "solid/solvers.rs"]
 mod solvers;
 #[path = "solid/sphere.rs"]

@@ -4,9 +4,12 @@
 //! Stimuli, with zeta = rho - R:
 //! - `Gradient`: g = 1 - kappa zeta in the active region (the path parameter is kappa);
 //!   in the thin limit exactly the shell's natural-curvature stimulus.
-//! - `Bilayer`: in the active region the outer layer (zeta > split) grows by g = 1 - eps,
-//!   the inner by g = 1 + eps, each with its own modulus (the path parameter is eps); its
-//!   kappa is that of the free bilayer plate (Timoshenko's bimetal formula, biaxial moduli).
+//! - `Layers`: a laminate; in the active region layer k (listed from the inner face
+//!   zeta = -h/2 outwards) grows by g = 1 + eigenstrain_k s, each layer with its own E and
+//!   nu (the path parameter s is the mismatch strain eps of a bilayer, whose outer layer
+//!   has eigenstrain -1 and inner +1); its kappa is that of the free laminate plate
+//!   (Timoshenko's bimetal formula for two layers). The passive region is homogeneous
+//!   (E_passive) or its own laminate without growth.
 
 use crate::loads::PressureKind;
 use crate::material::NeoHookean;
@@ -23,18 +26,106 @@ pub enum ActiveRegion {
     Full,
 }
 
-/// How the growth realises the stimulus.
+/// One layer of a laminate section: a thickness fraction of h, its modulus (MPa) and
+/// Poisson ratio, and its eigenstrain per unit stimulus (g = 1 + eigenstrain s).
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layer {
+    pub fraction: f64,
+    pub e: f64,
+    pub nu: f64,
+    pub eigenstrain: f64,
+}
+
+/// Layers listed from the inner face outwards: the (zeta0, zeta1) of each (mm), zeta from
+/// -h/2 to +h/2, the last ending exactly at h/2.
+pub fn layer_bounds(layers: &[Layer], h: f64) -> Vec<(f64, f64)> {
+    let mut z0 = -0.5 * h;
+    let n = layers.len();
+    layers
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let z1 = if k + 1 == n {
+                0.5 * h
+            } else {
+                z0 + l.fraction * h
+            };
+            let b = (z0, z1);
+            z0 = z1;
+            b
+        })
+        .collect()
+}
+
+/// The index of the layer (of `layers`, from the inner face) holding zeta.
+pub fn layer_at(layers: &[Layer], h: f64, zeta: f64) -> usize {
+    layer_bounds(layers, h)
+        .iter()
+        .position(|&(_, z1)| zeta < z1)
+        .unwrap_or(layers.len().saturating_sub(1))
+}
+
+/// The natural curvature per unit stimulus of a free laminate plate (1/mm): the plate
+/// strain eps0 + k zeta that leaves N = Int Eb (eps0 + k zeta - e(zeta)) = 0 and
+/// M = Int Eb (...) zeta = 0 with the biaxial moduli Eb = E/(1 - nu) and the eigenstrain
+/// e(zeta) = eigenstrain_k of each layer; the natural curvature is -k (a gradient
+/// g = 1 - kappa zeta is e = -kappa zeta). Two layers: Timoshenko's bimetal formula.
+pub fn free_curvature(layers: &[Layer], h: f64) -> f64 {
+    let (mut a, mut b, mut d, mut n, mut m) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (l, (z0, z1)) in layers.iter().zip(layer_bounds(layers, h)) {
+        let eb = l.e / (1.0 - l.nu);
+        a += eb * (z1 - z0);
+        b += eb * (z1 * z1 - z0 * z0) / 2.0;
+        d += eb * (z1.powi(3) - z0.powi(3)) / 3.0;
+        n += eb * l.eigenstrain * (z1 - z0);
+        m += eb * l.eigenstrain * (z1 * z1 - z0 * z0) / 2.0;
+    }
+    // [a b; b d] (eps0, k) = (n, m)
+    let k = (a * m - b * n) / (a * d - b * b);
+    -k
+}
+
+/// How the growth realises the stimulus.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Stimulus {
     Gradient,
-    Bilayer {
-        /// Thickness fraction of the outer layer, in (0, 1).
-        outer_fraction: f64,
-        /// Moduli of the outer and inner layers (MPa).
-        e_outer: f64,
-        e_inner: f64,
+    /// A laminate: the active region's layers (each with its eigenstrain per unit
+    /// stimulus) and the passive region's (no growth; None: homogeneous E_passive).
+    Layers {
+        active: Vec<Layer>,
+        passive: Option<Vec<Layer>>,
     },
 }
+
+impl Stimulus {
+    /// The experiments' bilayer: an outer layer (a fraction `outer_fraction` of h at the
+    /// outer face, E_outer, eigenstrain -1) on an inner one (E_inner, +1), one nu; the
+    /// stimulus is the mismatch strain eps (g = 1 -/+ eps).
+    pub fn bilayer(outer_fraction: f64, e_outer: f64, e_inner: f64, nu: f64) -> Stimulus {
+        Stimulus::Layers {
+            active: vec![
+                Layer {
+                    fraction: 1.0 - outer_fraction,
+                    e: e_inner,
+                    nu,
+                    eigenstrain: 1.0,
+                },
+                Layer {
+                    fraction: outer_fraction,
+                    e: e_outer,
+                    nu,
+                    eigenstrain: -1.0,
+                },
+            ],
+            passive: None,
+        }
+    }
+}
+
+/// The largest ratio of an element's meridian length to a layer's thickness the built-in
+/// mesher accepts: beyond, a layer one element thick is a sliver whose tangent loses
+/// digits, and its bending across the layer is not resolved.
+pub const LAYER_ASPECT_MAX: f64 = 100.0;
 
 /// How the cap's edge face is supported (the pole's axis condition u_r = 0 always holds).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -151,14 +242,79 @@ impl SolidCapParams {
         }
     }
 
-    /// zeta of the bilayer's layer interface (mm).
-    pub fn layer_zeta(&self) -> Option<f64> {
-        match self.stimulus {
-            Stimulus::Bilayer { outer_fraction, .. } => {
-                Some(0.5 * self.h - outer_fraction * self.h)
-            }
-            Stimulus::Gradient => None,
+    /// The built-in mesher's specification of this cap.
+    pub fn mesh_spec(&self) -> CapMeshSpec {
+        CapMeshSpec {
+            radius: self.radius,
+            h: self.h,
+            theta: self.theta,
+            interface_psi: self.interface_psi(),
+            layer_zetas: self.layer_zetas(),
+            n_thick: self.n_thick,
+            n_merid: self.n_merid,
+            grading: self.grading,
         }
+    }
+
+    /// The layer interfaces (mm, zeta strictly inside the section, ascending): those of
+    /// the active and the passive laminate.
+    pub fn layer_zetas(&self) -> Vec<f64> {
+        let Stimulus::Layers { active, passive } = &self.stimulus else {
+            return Vec::new();
+        };
+        let mut z: Vec<f64> = std::iter::once(active)
+            .chain(passive.iter())
+            .flat_map(|l| {
+                let b = layer_bounds(l, self.h);
+                b[..b.len() - 1]
+                    .iter()
+                    .map(|&(_, z1)| z1)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        z.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        z.dedup_by(|a, b| (*a - *b).abs() < 1e-12 * self.h);
+        z
+    }
+
+    /// The layers of the active (true) or passive region, if it is a laminate.
+    pub fn layers(&self, active: bool) -> Option<&[Layer]> {
+        match &self.stimulus {
+            Stimulus::Layers { active: a, .. } if active => Some(a),
+            Stimulus::Layers {
+                passive: Some(p), ..
+            } if !active => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Checks that the built-in mesh resolves every layer: its longest meridian element is
+    /// at most [`LAYER_ASPECT_MAX`] times a layer's thickness.
+    pub fn check_layers(&self) -> Result<(), SolidError> {
+        let longest = self
+            .mesh_spec()
+            .meridian_element_lengths()
+            .into_iter()
+            .fold(0.0, f64::max);
+        for (region, active) in [("active", true), ("passive", false)] {
+            let Some(layers) = self.layers(active) else {
+                continue;
+            };
+            for (k, (z0, z1)) in layer_bounds(layers, self.h).into_iter().enumerate() {
+                let t = z1 - z0;
+                if longest > LAYER_ASPECT_MAX * t {
+                    return Err(SolidError::ThinLayer {
+                        region,
+                        layer: k + 1,
+                        thickness: t,
+                        element: longest,
+                        n_merid: (self.n_merid as f64 * longest / (LAYER_ASPECT_MAX * t)).ceil()
+                            as usize,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Natural curvature per unit path parameter: 1 for the gradient (the parameter is
@@ -167,19 +323,11 @@ impl SolidCapParams {
     /// +eps) and h2 (outer, -eps), mismatch 2 eps,
     /// kappa = 6 (2 eps) (1 + m)^2 / (h (3 (1 + m)^2 + (1 + m n)(m^2 + 1/(m n)))),
     /// m = h1/h2, n = E1/E2 (equal layers: kappa = 3 eps / h).
+    /// For a general laminate, [`free_curvature`].
     pub fn kappa_per_parameter(&self) -> f64 {
-        match self.stimulus {
+        match &self.stimulus {
             Stimulus::Gradient => 1.0,
-            Stimulus::Bilayer {
-                outer_fraction,
-                e_outer,
-                e_inner,
-            } => {
-                let m = (1.0 - outer_fraction) / outer_fraction;
-                let n = e_inner / e_outer; // biaxial factors 1/(1 - nu) cancel for one nu
-                6.0 * 2.0 * (1.0 + m).powi(2)
-                    / (self.h * (3.0 * (1.0 + m).powi(2) + (1.0 + m * n) * (m * m + 1.0 / (m * n))))
-            }
+            Stimulus::Layers { active, .. } => free_curvature(active, self.h),
         }
     }
 }
@@ -256,27 +404,34 @@ pub const CAP_GEO: &str = include_str!("../../meshes/cap.geo");
 
 impl SolidCapParams {
     /// The `-setnumber` parameters of meshes/cap.geo for this cap.
-    pub fn gmsh_numbers(&self, elements: GmshElements) -> Vec<(&'static str, f64)> {
+    pub fn gmsh_numbers(&self, elements: GmshElements) -> Vec<(String, f64)> {
         let config = match self.config {
             ActiveRegion::Full => 0.0,
             ActiveRegion::Edge => 1.0,
             ActiveRegion::Bulk => 2.0,
         };
-        vec![
+        let interfaces = |active: bool| -> Vec<f64> {
+            self.layers(active)
+                .map(|l| {
+                    let b = layer_bounds(l, self.h);
+                    b[..b.len() - 1].iter().map(|&(_, z1)| z1).collect()
+                })
+                .unwrap_or_default()
+        };
+        let mut numbers: Vec<(String, f64)> = Vec::new();
+        for (prefix, active) in [("za", true), ("zp", false)] {
+            let z = interfaces(active);
+            numbers.push((format!("n_{prefix}"), z.len() as f64));
+            for (k, v) in z.iter().enumerate() {
+                numbers.push((format!("{prefix}_{}", k + 1), *v));
+            }
+        }
+        let fixed = [
             ("R", self.radius),
             ("h", self.h),
             ("theta", self.theta),
             ("config", config),
             ("theta_a", self.theta_a),
-            ("zeta_s", self.layer_zeta().unwrap_or(0.0)),
-            (
-                "bilayer",
-                if self.layer_zeta().is_some() {
-                    1.0
-                } else {
-                    0.0
-                },
-            ),
             ("n_thick", self.n_thick as f64),
             ("n_merid", self.n_merid as f64),
             (
@@ -295,11 +450,29 @@ impl SolidCapParams {
                     0.0
                 },
             ),
-        ]
+        ];
+        numbers.splice(0..0, fixed.into_iter().map(|(k, v)| (k.to_string(), v)));
+        numbers
+    }
+
+    /// The largest modulus of the cap's materials (MPa): the solid's stress scale.
+    pub fn largest_modulus(&self) -> f64 {
+        let mut e = self.e_active.max(self.e_passive);
+        for active in [true, false] {
+            for l in self.layers(active).unwrap_or(&[]) {
+                e = e.max(l.e);
+            }
+        }
+        e
     }
 
     /// Meshes the cap with gmsh (the embedded template), in a temporary directory.
     pub fn gmsh_mesh(&self, elements: GmshElements) -> Result<Mesh, crate::gmsh::MeshError> {
+        self.check_layers()
+            .map_err(|e| crate::gmsh::MeshError::Content {
+                path: "meshes/cap.geo".into(),
+                message: e.to_string(),
+            })?;
         let dir = std::env::temp_dir().join(format!(
             "snapcap-gmsh-{}-{:?}",
             std::process::id(),
@@ -343,23 +516,21 @@ impl SolidCap {
     ) -> Result<Self, SolidError> {
         let mesh = match mesh {
             Some(m) => m,
-            None => Self::builtin_mesh(&params),
+            None => Self::builtin_mesh(&params)?,
         };
         Self::build(params, loading, mesh)
     }
 
-    fn builtin_mesh(params: &SolidCapParams) -> Mesh {
-        let spec = CapMeshSpec {
-            radius: params.radius,
-            h: params.h,
-            theta: params.theta,
-            interface_psi: params.interface_psi(),
-            layer_zeta: params.layer_zeta(),
-            n_thick: params.n_thick,
-            n_merid: params.n_merid,
-            grading: params.grading,
+    fn builtin_mesh(params: &SolidCapParams) -> Result<Mesh, SolidError> {
+        params.check_layers()?;
+        let spec = params.mesh_spec();
+        let layer_of = |active: bool, zeta: f64| {
+            params
+                .layers(active)
+                .map(|l| layer_at(l, params.h, zeta))
+                .unwrap_or(0)
         };
-        spec.build(&|psi| params.is_active(psi))
+        Ok(spec.build_layered(&|psi| params.is_active(psi), &layer_of))
     }
 
     fn build(params: SolidCapParams, loading: CapLoading, mesh: Mesh) -> Result<Self, SolidError> {
@@ -384,44 +555,27 @@ impl SolidCap {
         });
         let (nu, radius) = (params.nu, params.radius);
         let p2 = params.clone();
-        let material = move |r: Region| {
-            let e = match (p2.stimulus, r.active) {
-                (
-                    Stimulus::Bilayer {
-                        e_outer, e_inner, ..
-                    },
-                    true,
-                ) => {
-                    if r.outer {
-                        e_outer
-                    } else {
-                        e_inner
-                    }
-                }
-                (_, true) => p2.e_active,
-                (_, false) => p2.e_passive,
-            };
-            NeoHookean::from_young(e, nu)
+        let material = move |r: Region| match p2.layers(r.active) {
+            Some(layers) => {
+                let l = layers[r.layer.min(layers.len() - 1)];
+                NeoHookean::from_young(l.e, l.nu)
+            }
+            None if r.active => NeoHookean::from_young(p2.e_active, nu),
+            None => NeoHookean::from_young(p2.e_passive, nu),
         };
-        let stim = params.stimulus;
+        let p3 = params.clone();
         let shape = loading.clone();
         let growth = move |r: Region, x: [f64; 2]| {
             if !r.active {
                 return 0.0;
             }
             shape.profile_factor(x[0].atan2(x[1]))
-                * match stim {
-                    Stimulus::Gradient => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
-                    Stimulus::Bilayer { .. } => {
-                        if r.outer {
-                            -1.0
-                        } else {
-                            1.0
-                        }
-                    }
+                * match p3.layers(true) {
+                    None => -((x[0] * x[0] + x[1] * x[1]).sqrt() - radius),
+                    Some(layers) => layers[r.layer.min(layers.len() - 1)].eigenstrain,
                 }
         };
-        let emax = params.e_active.max(params.e_passive);
+        let emax = params.largest_modulus();
         let body = BodySpec {
             material: &material,
             growth: &growth,

@@ -77,8 +77,9 @@ fn parser_context(debug: &str) -> String {
 
 /// Reads an MSH 4.1 file of the cap section with the naming convention of
 /// [`crate::mesh`] (x -> R, y -> Z): every surface in exactly one of the physical groups
-/// `active`, `passive` (and `outer` for a bilayer's outer layer), a curve `axis` and a
-/// point `apex`.
+/// `active`, `passive` (and, for a laminate, in one of `layer_1`, `layer_2`, ... counted
+/// from the inner face, or `passive_layer_k` in the passive region; `inner`/`outer` are
+/// `layer_1`/`layer_2`), a curve `axis` and a point `apex`.
 pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
     let mut mesh = read_msh_groups(path)?;
     let content = |m: String| MeshError::Content {
@@ -91,7 +92,36 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
             .map(|v| v.iter().copied().collect())
             .unwrap_or_default()
     };
-    let (active, passive, outer) = (member("active"), member("passive"), member("outer"));
+    let (active, passive) = (member("active"), member("passive"));
+    // The layer of each cell: layer_k / passive_layer_k (k from 1), or outer as layer_2.
+    let mut layer_of = std::collections::BTreeMap::<usize, (usize, String)>::new();
+    for (name, cells) in &mesh.cell_sets {
+        let k = if let Some(k) = name.strip_prefix("passive_layer_") {
+            k.parse::<usize>().ok()
+        } else if let Some(k) = name.strip_prefix("layer_") {
+            k.parse::<usize>().ok()
+        } else if name == "outer" {
+            Some(2)
+        } else if name == "inner" {
+            Some(1)
+        } else {
+            None
+        };
+        let Some(k) = k else { continue };
+        if k == 0 {
+            return Err(content(format!(
+                "physical surface `{name}`: layers are counted from 1 (layer_1 is the innermost)"
+            )));
+        }
+        for &ci in cells {
+            if let Some((_, other)) = layer_of.insert(ci, (k - 1, name.clone())) {
+                return Err(content(format!(
+                    "surface element {} is in two layers, `{other}` and `{name}`",
+                    ci + 1
+                )));
+            }
+        }
+    }
     for (ci, cell) in mesh.cells.iter_mut().enumerate() {
         let (a, p) = (active.contains(&ci), passive.contains(&ci));
         if a == p {
@@ -108,7 +138,7 @@ pub fn read_msh(path: &Path) -> Result<Mesh, MeshError> {
         }
         cell.region = Region {
             active: a,
-            outer: outer.contains(&ci),
+            layer: layer_of.get(&ci).map_or(0, |l| l.0),
             group: 0,
         };
     }
@@ -394,11 +424,15 @@ pub fn read_msh_groups(path: &Path) -> Result<Mesh, MeshError> {
 }
 
 /// Runs `gmsh -2 -format msh41` on `geo` with `-setnumber` parameters, writing `out`.
-pub fn run_gmsh(geo: &Path, numbers: &[(&str, f64)], out: &Path) -> Result<(), MeshError> {
+pub fn run_gmsh<S: AsRef<str>>(
+    geo: &Path,
+    numbers: &[(S, f64)],
+    out: &Path,
+) -> Result<(), MeshError> {
     let mut cmd = std::process::Command::new("gmsh");
     cmd.arg("-2").arg("-format").arg("msh41").arg("-v").arg("2");
     for (k, v) in numbers {
-        cmd.arg("-setnumber").arg(k).arg(format!("{v}"));
+        cmd.arg("-setnumber").arg(k.as_ref()).arg(format!("{v}"));
     }
     cmd.arg(geo).arg("-o").arg(out);
     let output = cmd.output().map_err(|e| MeshError::NoGmsh {

@@ -2,7 +2,9 @@
 //! built-in structured mesher of the cap section.
 //!
 //! Naming convention (shared with the gmsh reader, `meshes/cap.geo`): cells are `active`
-//! or `passive` (physical surfaces), and `outer` or `inner` for a bilayer's layers; node
+//! or `passive` (physical surfaces), and `layer_1`, `layer_2`, ... (from the inner face
+//! outwards) for the active laminate's layers, `passive_layer_1`, ... for the passive
+//! one's (`inner`/`outer` are read as `layer_1`/`layer_2` of a bilayer); node
 //! sets `axis` (a physical curve: nodes on R = 0) and `apex` (a physical point: the point
 //! whose z is held); edge sets (physical curves; 3-node edges: two ends, then the middle,
 //! stored with the body on their left) `inner_surface`, `outer_surface` and `edge` carry
@@ -14,8 +16,8 @@ use std::collections::BTreeMap;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Region {
     pub active: bool,
-    /// In the outer layer of a bilayer (zeta above the layer interface).
-    pub outer: bool,
+    /// The layer of a laminate region (0 = the innermost; 0 for a homogeneous region).
+    pub layer: usize,
     /// A general body's region: the index of its binding (0 for the cap convention).
     pub group: usize,
 }
@@ -111,8 +113,8 @@ pub struct CapMeshSpec {
     pub theta: f64,
     /// Colatitude of the active/passive interface (rad), put on an element boundary.
     pub interface_psi: Option<f64>,
-    /// zeta of the layer interface (mm), put on an element boundary (bilayer).
-    pub layer_zeta: Option<f64>,
+    /// zeta of the layer interfaces (mm, ascending), put on element boundaries.
+    pub layer_zetas: Vec<f64>,
     /// Elements through the thickness.
     pub n_thick: usize,
     /// Elements along the meridian.
@@ -178,24 +180,20 @@ fn meridian_breaks(spec: &CapMeshSpec) -> Vec<f64> {
 }
 
 /// Element boundaries in zeta: uniform, with the midsurface (zeta = 0) and the layer
-/// interface (if any) on boundaries, each section at least one element.
+/// interfaces on boundaries, each section at least one element.
 fn thickness_breaks(spec: &CapMeshSpec) -> Vec<f64> {
     let (lo, hi) = (-0.5 * spec.h, 0.5 * spec.h);
     let mut cuts = vec![lo, hi];
-    // A bilayer needs the midsurface and its layer interface on element boundaries
-    // whatever n_thick says: one element across both layers would give them one material
+    // A laminate needs the midsurface and its layer interfaces on element boundaries
+    // whatever n_thick says: one element across two layers would give them one material
     // and one growth, another problem than the case's.
-    if spec.n_thick >= 2 || spec.layer_zeta.is_some() {
+    if spec.n_thick >= 2 || !spec.layer_zetas.is_empty() {
         cuts.push(0.0);
     }
-    if let Some(s) = spec.layer_zeta
-        && s > lo
-        && s < hi
-    {
-        cuts.push(s);
-    }
+    cuts.extend(spec.layer_zetas.iter().filter(|&&s| s > lo && s < hi));
     cuts.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    cuts.dedup();
+    // Interfaces within round-off of each other or of the midsurface are one cut.
+    cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * spec.h);
     let sections = cuts.len() - 1;
     let n = spec.n_thick.max(sections);
     // Share the elements in proportion to the section thicknesses, at least one each.
@@ -231,9 +229,27 @@ fn thickness_breaks(spec: &CapMeshSpec) -> Vec<f64> {
 }
 
 impl CapMeshSpec {
-    /// Builds the Qua9 mesh; `is_active(psi)` and the layer interface set the regions.
-    /// Every node, midside and centre nodes included, lies on the exact arcs and rays.
+    /// The meridian lengths R dpsi of the elements (mm, on the midsurface).
+    pub fn meridian_element_lengths(&self) -> Vec<f64> {
+        meridian_breaks(self)
+            .windows(2)
+            .map(|w| self.radius * (w[1] - w[0]))
+            .collect()
+    }
+
+    /// Builds the Qua9 mesh of a homogeneous section; `is_active(psi)` sets the regions.
     pub fn build(&self, is_active: &dyn Fn(f64) -> bool) -> Mesh {
+        self.build_layered(is_active, &|_, _| 0)
+    }
+
+    /// Builds the Qua9 mesh; `is_active(psi)` sets the regions and `layer_of(active,
+    /// zeta)` the layer of a cell from its centre's zeta. Every node, midside and centre
+    /// nodes included, lies on the exact arcs and rays.
+    pub fn build_layered(
+        &self,
+        is_active: &dyn Fn(f64) -> bool,
+        layer_of: &dyn Fn(bool, f64) -> usize,
+    ) -> Mesh {
         let psis = meridian_breaks(self);
         let zetas = thickness_breaks(self);
         let (ne_t, ne_m) = (zetas.len() - 1, psis.len() - 1);
@@ -265,7 +281,6 @@ impl CapMeshSpec {
                     .push([if psi == 0.0 { 0.0 } else { rho * s }, rho * c]);
             }
         }
-        let split = self.layer_zeta.unwrap_or(0.0);
         for em in 0..ne_m {
             for et in 0..ne_t {
                 let (c0, r0) = (2 * em, 2 * et);
@@ -283,12 +298,13 @@ impl CapMeshSpec {
                 ];
                 let psi_mid = cols[c0 + 1];
                 let zeta_mid = rows[r0 + 1];
+                let active = is_active(psi_mid);
                 mesh.cells.push(Cell {
                     kind: CellKind::Quad9,
                     nodes: nodes.to_vec(),
                     region: Region {
-                        active: is_active(psi_mid),
-                        outer: zeta_mid > split,
+                        active,
+                        layer: layer_of(active, zeta_mid),
                         group: 0,
                     },
                 });

@@ -35,6 +35,17 @@ pub enum SolidError {
     MissingEdges(String),
     #[error("the edge set `{0}` has no edges: it cannot carry a load")]
     EmptyEdges(String),
+    #[error(
+        "{region} layer {layer} is {thickness:.3e} mm thick, thinner than the mesh resolves: the longest meridian element ({element:.3e} mm) would be more than {} times its thickness; use solid.n_merid >= {n_merid} or a thicker layer",
+        crate::cap::LAYER_ASPECT_MAX
+    )]
+    ThinLayer {
+        region: &'static str,
+        layer: usize,
+        thickness: f64,
+        element: f64,
+        n_merid: usize,
+    },
 }
 
 /// What one chunk of cells contributes: energy, residual, d residual / d lambda.

@@ -32,7 +32,7 @@ fn mesh_on(distort: bool, triangles: bool) -> solid2d::mesh::Mesh {
         h: 1.5,
         theta: 0.7,
         interface_psi: Some(0.35),
-        layer_zeta: None,
+        layer_zetas: Vec::new(),
         n_thick: 2,
         n_merid: 3,
         grading: 0.0,

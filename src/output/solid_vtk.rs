@@ -70,7 +70,7 @@ pub fn write_vtu(
         .mesh
         .cells
         .iter()
-        .map(|c| (c.region.active as u8 as f64) + if c.region.outer { 2.0 } else { 0.0 })
+        .map(|c| (c.region.active as u8 as f64) + 2.0 * c.region.layer as f64)
         .collect();
     let piece = UnstructuredGridPiece {
         points: IOBuffer::F64(points),

@@ -42,6 +42,26 @@ const PRESSURE: &[(&str, &str)] = &[
     ("edge.support", "\"clamped\""),
 ];
 const GMSH: &[(&str, &str)] = &[("solid.mesher", "\"gmsh\"")];
+const LAYERS: &[(&str, &str)] = &[
+    ("stimulus.kind", "\"layers\""),
+    (
+        "stimulus.layers",
+        "[{ fraction = 0.4, E = 1.0, eigenstrain = 1.0 }, { fraction = 0.3, E = 0.5, eigenstrain = 0.0 }, { fraction = 0.3, E = 0.3, nu = 0.45, eigenstrain = -1.0 }]",
+    ),
+];
+const LAYERS_CHANGED: &[(&str, &str)] = &[
+    ("stimulus.kind", "\"layers\""),
+    (
+        "stimulus.layers",
+        "[{ fraction = 0.4, E = 1.0, eigenstrain = 1.0 }, { fraction = 0.3, E = 0.5, eigenstrain = 0.0 }, { fraction = 0.3, E = 0.6, nu = 0.45, eigenstrain = -1.0 }]",
+    ),
+];
+const EDGE_BILAYER: &[(&str, &str)] = &[
+    ("active.config", "\"edge\""),
+    ("active.fraction", "0.5"),
+    ("stimulus.kind", "\"bilayer\""),
+    ("solid.n_thick", "2"),
+];
 
 const ROWS: &[Row] = &[
     ("cap.R", &[], &[("cap.R", "30.0")], Changes, Changes),
@@ -100,6 +120,17 @@ const ROWS: &[Row] = &[
         &[(
             "stimulus.calibration",
             "{ quantity = \"B\", unit = \"T\", slope = 0.097, intercept = 0.01 }",
+        )],
+        Changes,
+        Changes,
+    ),
+    ("stimulus.layers", LAYERS, LAYERS_CHANGED, Changes, Changes),
+    (
+        "stimulus.passive_layers",
+        EDGE_BILAYER,
+        &[(
+            "stimulus.passive_layers",
+            "[{ fraction = 0.5, E = 0.5 }, { fraction = 0.5, E = 2.0 }]",
         )],
         Changes,
         Changes,
@@ -257,6 +288,7 @@ fn case_keys() -> BTreeSet<String> {
     let all = "[active]\nconfig = \"edge\"\ntheta_a = 0.4\nprofile = { psi = [0.0, 0.8], factor = [1.0, 1.0] }\n\
                [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
                calibration = { quantity = \"B\", unit = \"T\", slope = 0.1 }\n\
+               passive_layers = [{ fraction = 1.0, E = 1.0 }]\n\
                [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\n";
     let mut t = Case::from_toml(all, "all keys").unwrap().to_table();
     // fraction is the other way of giving theta_a.
@@ -264,6 +296,11 @@ fn case_keys() -> BTreeSet<String> {
         .as_table_mut()
         .unwrap()
         .insert("fraction".into(), toml::Value::Float(0.5));
+    // layers is kind = "layers"'s (the bilayer above has its own keys).
+    t["stimulus"]
+        .as_table_mut()
+        .unwrap()
+        .insert("layers".into(), toml::Value::Array(Vec::new()));
     let mut keys = BTreeSet::new();
     for (section, v) in &t {
         for k in v.as_table().unwrap().keys() {

@@ -414,7 +414,7 @@ fn bad_bindings_are_refused_naming_what_is_wrong() {
         let g = dir.join(format!("left{order}.geo"));
         std::fs::write(&g, text).unwrap();
         let out = dir.join(format!("left{order}.msh"));
-        solid2d::gmsh::run_gmsh(&g, &[], &out).unwrap();
+        solid2d::gmsh::run_gmsh(&g, &[] as &[(&str, f64)], &out).unwrap();
         let (code, _, err) = run(&[
             "solid",
             s(&f),

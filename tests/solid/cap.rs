@@ -206,11 +206,7 @@ fn free_bilayer_curves_as_timoshenko_says() {
     for (outer_fraction, e_outer, e_inner) in [(0.5, 1.0, 1.0), (0.3, 0.23, 0.96), (0.5, 4.0, 1.0)]
     {
         let p = SolidCapParams {
-            stimulus: Stimulus::Bilayer {
-                outer_fraction,
-                e_outer,
-                e_inner,
-            },
+            stimulus: Stimulus::bilayer(outer_fraction, e_outer, e_inner, 0.5),
             ..base.clone()
         };
         let eps = 1e-6;
@@ -239,11 +235,7 @@ fn edge_and_bilayer_converge_like_the_full_cap() {
         ..SolidCapParams::reference_cap()
     };
     let bilayer = SolidCapParams {
-        stimulus: Stimulus::Bilayer {
-            outer_fraction: 0.5,
-            e_outer: 0.23,
-            e_inner: 0.96,
-        },
+        stimulus: Stimulus::bilayer(0.5, 0.23, 0.96, 0.5),
         ..SolidCapParams::reference_cap()
     };
     let cases = [
@@ -288,24 +280,20 @@ fn edge_and_bilayer_converge_like_the_full_cap() {
 #[test]
 fn a_bilayer_gets_one_element_per_layer_at_least() {
     use solid2d::cap::{SolidCap, SolidCapParams, Stimulus};
-    let bilayer = Stimulus::Bilayer {
-        outer_fraction: 0.5,
-        e_outer: 0.23,
-        e_inner: 0.96,
-    };
+    let bilayer = Stimulus::bilayer(0.5, 0.23, 0.96, 0.5);
     let p = |n_thick| SolidCapParams {
-        stimulus: bilayer,
+        stimulus: bilayer.clone(),
         n_thick,
         n_merid: 12,
         ..SolidCapParams::reference_cap()
     };
     let one = SolidCap::new(p(1)).unwrap();
-    let layers: std::collections::BTreeSet<bool> = one
+    let layers: std::collections::BTreeSet<usize> = one
         .model
         .mesh
         .cells
         .iter()
-        .map(|c| c.region.outer)
+        .map(|c| c.region.layer)
         .collect();
     assert_eq!(layers.len(), 2, "cells in both layers");
     assert_eq!(one.model.n_cells(), 2 * 12);

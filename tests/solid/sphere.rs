@@ -26,7 +26,7 @@ fn sphere(nu: f64, e: f64, n_thick: usize, n_merid: usize) -> (SolidModel, usize
         h: B - A,
         theta: std::f64::consts::PI,
         interface_psi: None,
-        layer_zeta: None,
+        layer_zetas: Vec::new(),
         n_thick,
         n_merid,
         grading: 0.0,

@@ -100,7 +100,7 @@ fn projected_hoop_stress_matches_lame() {
         h: 1.0,
         theta: std::f64::consts::PI,
         interface_psi: None,
-        layer_zeta: None,
+        layer_zetas: Vec::new(),
         n_thick: 8,
         n_merid: 32,
         grading: 0.0,

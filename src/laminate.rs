@@ -1,0 +1,161 @@
+//! A case's laminate (a bilayer or `[[stimulus.layers]]`, MODEL.md section 9) in each
+//! model's terms, and the laminate quantities the harness reports: the free plate's
+//! natural curvature per unit stimulus and the one-modulus bending equivalent.
+
+use crate::case::Ply;
+
+/// The plies' (zeta0, zeta1) through the thickness h (mm), from the inner face -h/2
+/// outwards, the last ending exactly at +h/2.
+pub fn bounds(plies: &[Ply], h: f64) -> Vec<(f64, f64)> {
+    let mut z0 = -0.5 * h;
+    let n = plies.len();
+    plies
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let z1 = if k + 1 == n {
+                0.5 * h
+            } else {
+                z0 + p.fraction * h
+            };
+            let b = (z0, z1);
+            z0 = z1;
+            b
+        })
+        .collect()
+}
+
+/// The shell's layered section of the plies (eigenstrain uniform in each layer).
+pub fn shell_layers(plies: &[Ply], h: f64) -> Vec<shell1d::strains::Layer> {
+    plies
+        .iter()
+        .zip(bounds(plies, h))
+        .map(|(p, (z0, z1))| shell1d::strains::Layer {
+            z0,
+            z1,
+            e: p.e,
+            nu: p.nu,
+            phi0: p.eigenstrain,
+            phi1: 0.0,
+        })
+        .collect()
+}
+
+/// The solid's layers of the plies (growth g = 1 + eigenstrain s in each).
+pub fn solid_layers(plies: &[Ply]) -> Vec<solid2d::cap::Layer> {
+    plies
+        .iter()
+        .map(|p| solid2d::cap::Layer {
+            fraction: p.fraction,
+            e: p.e,
+            nu: p.nu,
+            eigenstrain: p.eigenstrain,
+        })
+        .collect()
+}
+
+/// The free laminate plate's natural curvature per unit stimulus (1/mm): the curvature
+/// of the layered shell section's stress-free state (N = 0, M = 0), Timoshenko's bimetal
+/// formula for two layers of one nu.
+pub fn free_curvature(plies: &[Ply], h: f64) -> f64 {
+    if plies.is_empty() {
+        return 0.0;
+    }
+    shell1d::strains::Section::layered(&shell_layers(plies, h)).free_curvature()
+}
+
+/// The bending-equivalent modulus of a laminate (MPa): E_eq = (12/h^3) Int E (zeta -
+/// zeta_n)^2 dzeta with the neutral axis zeta_n = Int E zeta / Int E: the one modulus
+/// whose homogeneous section has the laminate's bending stiffness about its neutral axis.
+pub fn equivalent_modulus(plies: &[Ply], h: f64) -> f64 {
+    let b = bounds(plies, h);
+    let m0: f64 = plies
+        .iter()
+        .zip(&b)
+        .map(|(p, (z0, z1))| p.e * (z1 - z0))
+        .sum();
+    let m1: f64 = plies
+        .iter()
+        .zip(&b)
+        .map(|(p, (z0, z1))| 0.5 * p.e * (z1 * z1 - z0 * z0))
+        .sum();
+    let zn = m1 / m0;
+    let cube = |x: f64| (x - zn).powi(3) / 3.0;
+    12.0 / h.powi(3)
+        * plies
+            .iter()
+            .zip(&b)
+            .map(|(p, (z0, z1))| p.e * (cube(*z1) - cube(*z0)))
+            .sum::<f64>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ply(fraction: f64, e: f64, eigenstrain: f64) -> Ply {
+        Ply {
+            fraction,
+            e,
+            nu: 0.5,
+            eigenstrain,
+        }
+    }
+
+    #[test]
+    fn equivalent_modulus_of_one_material_is_its_modulus() {
+        let p = [ply(0.3, 2.0, 1.0), ply(0.7, 2.0, -1.0)];
+        assert!((equivalent_modulus(&p, 1.3) - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn equivalent_modulus_of_the_pink_green_pair_by_hand() {
+        // Halves E1 (inner), E2 (outer), h = 1: zeta_n = (E2 - E1)/(4 (E1 + E2)),
+        // E_eq = 12 [E1 ((0 - zn)^3 - (-1/2 - zn)^3) + E2 ((1/2 - zn)^3 - (0 - zn)^3)] / 3.
+        let (e1, e2) = (0.96f64, 0.23f64);
+        let zn = (e2 - e1) / (4.0 * (e1 + e2));
+        let hand = 4.0
+            * (e1 * ((-zn).powi(3) - (-0.5 - zn).powi(3))
+                + e2 * ((0.5 - zn).powi(3) - (-zn).powi(3)));
+        let p = [ply(0.5, e1, 1.0), ply(0.5, e2, -1.0)];
+        assert!((equivalent_modulus(&p, 1.0) - hand).abs() < 1e-14);
+        let swapped = [ply(0.5, e2, 1.0), ply(0.5, e1, -1.0)];
+        assert!((equivalent_modulus(&swapped, 1.0) - hand).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_two_models_free_curvatures_agree() {
+        // Independent implementations: the shell section's free state and the solid's
+        // 2x2 plate solve, on a three-layer laminate with unequal nu.
+        let p = [
+            Ply {
+                fraction: 0.2,
+                e: 3.0,
+                nu: 0.3,
+                eigenstrain: 0.5,
+            },
+            Ply {
+                fraction: 0.5,
+                e: 1.0,
+                nu: 0.45,
+                eigenstrain: -0.2,
+            },
+            Ply {
+                fraction: 0.3,
+                e: 0.4,
+                nu: 0.5,
+                eigenstrain: -1.0,
+            },
+        ];
+        let shell = free_curvature(&p, 0.8);
+        let solid = solid2d::cap::free_curvature(&solid_layers(&p), 0.8);
+        assert!(
+            (shell - solid).abs() < 1e-13 * shell.abs(),
+            "{shell} {solid}"
+        );
+        assert!(
+            shell > 0.0,
+            "an eigenstrain falling outwards is a positive natural curvature (as g = 1 - kappa zeta): {shell}"
+        );
+    }
+}
