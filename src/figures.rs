@@ -1007,5 +1007,31 @@ mod tests {
             .collect();
         let (limit, order) = super::thin_limit(&pts).unwrap();
         assert!((limit - 1.02).abs() < 1e-10 && (order - 1.5).abs() < 1e-10);
+        // Exact points: no uncertainty.
+        let (du, dp) = super::thin_limit_uncertainty(&pts).unwrap();
+        assert!(du < 1e-10 && dp < 1e-9, "{du} {dp}");
+    }
+
+    /// The thin limit's uncertainty covers the limits of points moved within their
+    /// uncertainties, and grows with them.
+    #[test]
+    fn thin_limit_uncertainty_covers_perturbed_points() {
+        let exact = |u: f64| -> Vec<(f64, f64, f64)> {
+            [0.005, 0.015, 0.04]
+                .iter()
+                .map(|&x: &f64| (x, 1.02 + 3.0 * x.powf(1.5), u))
+                .collect()
+        };
+        let (du, _) = super::thin_limit_uncertainty(&exact(1e-4)).unwrap();
+        let (du2, _) = super::thin_limit_uncertainty(&exact(2e-4)).unwrap();
+        assert!(du > 1e-4 && du2 > 1.5 * du, "{du} {du2}");
+        for corner in [[0.5, -0.5, 0.3], [-0.9, 0.9, -0.9], [0.2, 0.7, -0.4]] {
+            let mut pts = exact(1e-4);
+            for (p, c) in pts.iter_mut().zip(corner) {
+                p.1 += c * 1e-4;
+            }
+            let (l, _) = super::thin_limit(&pts).unwrap();
+            assert!((l - 1.02).abs() <= du, "{l} {du}");
+        }
     }
 }

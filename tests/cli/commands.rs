@@ -461,4 +461,37 @@ fn calibrated_stimulus_round_trips_to_kappa_c() {
         err.contains("stimulus.calibration.eps") && err.contains("not a bilayer"),
         "{err}"
     );
+    // A sweep's report tables carry B_c beside kappa_c: each row's value maps back to
+    // its kappa_c.
+    let dir = crate::common::tmp("calibrated-report");
+    let (code, err, results) = crate::common::run_sweep(
+        &dir,
+        "calibrated",
+        &format!(
+            "[stimulus]\ncalibration = {table}\n[sweep]\n\"cap.theta\" = [0.7, 0.8]\nmodels = [\"shell\"]\n"
+        ),
+    );
+    assert_eq!(code, 0, "{err}");
+    let rep = dir.join("report");
+    let (code, _, err) = crate::common::run(&[
+        "report",
+        crate::common::s(&results),
+        "--out",
+        crate::common::s(&rep),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut rows = csv::Reader::from_path(rep.join("cases.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let mut n = 0;
+    for row in rows.records() {
+        let row = row.unwrap();
+        assert_eq!(&row[col("stimulus_quantity")], "B (T)");
+        let b: f64 = row[col("stimulus_c_shell")].parse().unwrap();
+        let k: f64 = row[col("kappa_c_shell")].parse().unwrap();
+        // Both printed to 6 and 8 decimals.
+        assert!((cal.stimulus(b) - k).abs() < 1e-7, "{b} {k}");
+        n += 1;
+    }
+    assert_eq!(n, 2);
 }

@@ -205,6 +205,7 @@ fn report_findings_thin_shell_map_and_optimize() {
         "d_dbeta_out_at_fold",
         "e_thin_shell_map",
         "f_paths",
+        "g_dbeta_eq_at_fold",
     ] {
         let png = std::fs::read(rep.join(format!("{f}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{f}.png");
@@ -245,6 +246,30 @@ fn report_findings_thin_shell_map_and_optimize() {
                 "the active bulk raises kappa_c"
             );
         }
+    }
+    // The source paper's energy argument: at the snap of an active edge, dbeta_eq ~ theta
+    // (a constant of order one across fractions and depths). Measured here: 1.25 to
+    // 1.69, spread 7 %, the same mean at depths 4 and 5.7 within 5 %. For an active bulk
+    // it does not hold (dbeta_eq changes sign across the fractions): reported, not
+    // asserted, as the paper postulates it for the edge.
+    let eq = &sum["dbeta_eq_over_theta"];
+    println!("dbeta_eq / theta: {eq}");
+    let edge = &eq["shell, edge"];
+    let (lo, hi) = (edge["min"].as_f64().unwrap(), edge["max"].as_f64().unwrap());
+    assert!(lo > 1.0 && hi < 2.0, "{edge}");
+    assert!(edge["relative_spread"].as_f64().unwrap() < 0.15, "{edge}");
+    let per = &edge["mean_per_depth"];
+    let (m4, m57) = (per["4.0"].as_f64().unwrap(), per["5.7"].as_f64().unwrap());
+    assert!((m4 - m57).abs() < 0.1 * m4, "{per}");
+    assert!(eq["shell, bulk"]["cases"].as_u64().unwrap() > 0);
+    let header = csv.lines().next().unwrap();
+    for col in [
+        "dbeta_eq_shell",
+        "eps_c_solid",
+        "stimulus_quantity",
+        "stimulus_c_shell",
+    ] {
+        assert!(header.contains(col), "{header}");
     }
     // The thin-shell map at depth 4: the ratio tends to 1 as h/R decreases.
     let rows = sum["thin_shell_map"].as_array().unwrap();
