@@ -210,7 +210,7 @@ struct SolidFlags {
     /// [solid] n_merid: elements along the meridian.
     #[arg(long = "n_merid")]
     n_merid: Option<usize>,
-    /// [stimulus] kind: gradient | bilayer.
+    /// [stimulus] kind: gradient | bilayer | layers (a layer list needs a case file).
     #[arg(long)]
     stimulus: Option<String>,
     /// [solid] mesher: builtin | gmsh.

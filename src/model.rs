@@ -65,6 +65,14 @@ pub trait CapModel: Equilibrium + Sized {
     /// follows a mechanical load (then there is no kappa_c).
     fn kappa_per_parameter(&self) -> Option<f64>;
 
+    /// Whether a path without a fold goes on past the cap's eversion to the end of its
+    /// range ([`crate::continuation::Settings::past_eversion`]), so that the symmetry
+    /// check sees the everted cap too. The shell does on a stimulus path (milliseconds);
+    /// the solid stops at the eversion (it has no symmetry check yet).
+    fn follows_past_eversion(&self) -> bool {
+        false
+    }
+
     /// The path parameter's symbol and unit when it is a load ("p", "MPa").
     fn parameter_label(&self) -> (&'static str, &'static str);
 

@@ -31,13 +31,13 @@ pub fn end_of_path<M: CapModel>(model: &M, u: &[f64], radius: f64, theta: f64) -
     let o = model.observe(u);
     let h0 = radius * (1.0 - theta.cos());
     if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
-        return Verdict::Finished(format!(
+        return Verdict::Everted(format!(
             "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
             o.apex_deflection, h0
         ));
     }
     if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
-        return Verdict::Finished(format!(
+        return Verdict::Everted(format!(
             "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
             o.dbeta_out,
             2.0 * theta
@@ -187,6 +187,7 @@ pub fn settings<M: CapModel>(model: &M, case: &Case, stop_at_first_fold: bool) -
         lambda_min: -lmax,
         max_steps: case.path.max_steps,
         stop_at_first_fold,
+        past_eversion: model.follows_past_eversion(),
         ..Settings::default()
     }
 }
@@ -291,6 +292,23 @@ impl<M: CapModel> CapRun<M> {
         let value_c = self.snap.as_ref().map(|s| s.kappa_c.unwrap_or(s.value));
         match (value_c, &self.path.termination) {
             (Some(k), _) => format!("snap-through at {name}_c = {k:.6e} {unit}"),
+            (None, end) if self.path.everted.is_some() => {
+                let (i, why) = self.path.everted.as_ref().unwrap();
+                let kpp = self.model.kappa_per_parameter().unwrap_or(1.0);
+                let at = self.path.points[*i].lambda * kpp;
+                let last = self.path.points.last().map_or(f64::NAN, |p| p.lambda * kpp);
+                let then = match end {
+                    Termination::LambdaRange => format!("to the largest {name} followed"),
+                    Termination::Inadmissible(w) => format!("until {w}"),
+                    Termination::MaxSteps => "to the step limit".into(),
+                    Termination::Failed(w) => format!("until the solve failed: {w}"),
+                    Termination::Finished(w) => format!("until {w} at {name} = {last:.6e} {unit}"),
+                    Termination::StoppedAtFold => "to a fold".into(),
+                };
+                format!(
+                    "no fold: the cap everts smoothly ({why} at {name} = {at:.6e} {unit}), followed on past the eversion {then}"
+                )
+            }
             (None, Termination::Finished(why)) => {
                 format!("no fold: the cap everts smoothly ({why})")
             }

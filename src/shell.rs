@@ -217,6 +217,10 @@ impl CapModel for ShellProblem {
             .then(|| self.model.params.kappa_per_stimulus())
     }
 
+    fn follows_past_eversion(&self) -> bool {
+        self.model.params.parameter == LoadParameter::Kappa
+    }
+
     fn parameter_label(&self) -> (&'static str, &'static str) {
         match self.model.params.parameter {
             LoadParameter::Kappa if self.model.params.active_layers.is_some() => ("eps", "-"),

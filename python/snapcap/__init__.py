@@ -163,8 +163,8 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
     C = kappa_c R (1 + nu) sqrt(h/R) / theta, ``depth`` theta/sqrt(h/R), ``dbeta_out``,
     ``dbeta_in`` (rad), ``apex_deflection`` (mm), ``kappa_c_full``, ``kappa_c_error``,
     ``bifurcation`` ({value, n, before_fold} or None), ``load_parameter`` and
-    ``load_c`` (the path parameter at the fold), ``dbeta_eq``, ``eps_c`` (a bilayer: the
-    layered section's mismatch at the fold), ``stimulus_c`` (with a calibration), ...
+    ``load_c`` (the path parameter at the fold), ``dbeta_eq``, ``eps_c`` (a laminate, a bilayer
+    or ``stimulus.layers``: the layered section's stimulus at the fold), ``stimulus_c`` (with a calibration), ...
 
     path: also return the followed path as numpy arrays under ``"path"``: ``s``
         (arclength), ``parameter`` (the path parameter), ``kappa`` (1/mm; nan on a load
@@ -185,7 +185,7 @@ def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = 
           **keys: Any) -> Dict[str, Any]:
     """The 2D axisymmetric finite-strain solid's snap-through: ``snapcap solid --json``.
 
-    As :func:`shell`, plus ``stimulus``, ``eps_c`` (a bilayer's mismatch at the fold),
+    As :func:`shell`, plus ``stimulus``, ``eps_c`` (a laminate's stimulus at the fold),
     ``pressure_dofs`` and, for a general body (``solid.regions``), ``observed``;
     ``path=True`` gives the common path columns (no energies or harmonics).
     """
@@ -194,8 +194,8 @@ def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = 
 
 def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
     """Both models on one cap: ``snapcap compare --json`` (``shell``, ``solid``, the
-    ratio kappa_c(solid)/kappa_c(shell) with its uncertainty; for a bilayer also
-    ``shell_laminate``, ``shell_bilayer_equivalent``, ``solid_bilayer`` and both bilayer
+    ratio kappa_c(solid)/kappa_c(shell) with its uncertainty; for a laminate (a bilayer or
+    ``stimulus.layers``) also ``shell_laminate``, ``shell_bilayer_equivalent``, ``solid_bilayer`` and both bilayer
     ratios)."""
     record, failed = _snapcap.compare(**_case_args(case, keys))
     result: Dict[str, Any] = json.loads(record)

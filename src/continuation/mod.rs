@@ -72,8 +72,11 @@ pub trait Equilibrium {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
     Continue,
-    /// The path has reached its end (for the cap: everted past the mirrored shape).
+    /// The path has reached its end.
     Finished(String),
+    /// The cap has everted past its mirrored shape: the end of the path, unless
+    /// [`Settings::past_eversion`] and no fold so far.
+    Everted(String),
     /// The state is unphysical (for the cap: self-contact); nothing from here is reported.
     Inadmissible(String),
 }
@@ -100,6 +103,10 @@ pub struct Settings {
     pub lambda_max: f64,
     /// Stop at the first fold once it is located (skips the inverted branch).
     pub stop_at_first_fold: bool,
+    /// A path without a fold goes on past its eversion ([`Verdict::Everted`]) to the end
+    /// of its range: the everted cap may still lose axisymmetry further along. With a fold
+    /// behind it, an eversion ends the path (the inverted branch has been seen).
+    pub past_eversion: bool,
 }
 
 impl Default for Settings {
@@ -116,6 +123,7 @@ impl Default for Settings {
             lambda_min: f64::NEG_INFINITY,
             lambda_max: f64::INFINITY,
             stop_at_first_fold: false,
+            past_eversion: false,
         }
     }
 }
@@ -187,6 +195,9 @@ pub struct Path {
     pub factorisations: usize,
     /// Steps rejected (no convergence, drift or turn too large, unconfirmed fold).
     pub rejected_steps: usize,
+    /// A path followed past its eversion: the index of the first point past it, and the
+    /// model's statement of it.
+    pub everted: Option<(usize, String)>,
 }
 
 /// Largest turn of the unit tangent accepted in one step (rad).
@@ -377,6 +388,7 @@ pub fn follow<P: Equilibrium>(
         timings: Timings::default(),
         factorisations: 0,
         rejected_steps: 0,
+        everted: None,
     };
     let mut ws = match Workspace::new(p) {
         Ok(ws) => ws,
@@ -516,12 +528,33 @@ pub fn follow<P: Equilibrium>(
                 );
                 return finish(path, ws, Termination::Finished(why));
             }
+            Verdict::Everted(why) if !(settings.past_eversion && path.folds.is_empty()) => {
+                push_point(
+                    &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
+                );
+                return finish(path, ws, Termination::Finished(why));
+            }
+            Verdict::Everted(why) => {
+                if path.everted.is_none() {
+                    path.everted = Some((path.points.len(), why));
+                }
+            }
             Verdict::Inadmissible(why) => return finish(path, ws, Termination::Inadmissible(why)),
         }
         push_point(
             &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
         );
         let idx = path.points.len() - 1;
+        if fold_here && path.everted.is_some() {
+            // A limit point of the everted cap, past its smooth eversion: not a snap
+            // through of the cap (MODEL.md: a cap that everts smoothly has no kappa_c); the
+            // path has shown what it was followed on for, and ends here.
+            return finish(
+                path,
+                ws,
+                Termination::Finished("a limit point of the everted cap".into()),
+            );
+        }
         if fold_here {
             let t0 = std::time::Instant::now();
             let f = fold::locate(
@@ -559,6 +592,7 @@ pub fn follow<P: Equilibrium>(
         }
         if !fold_here
             && !anticipation_failed
+            && path.everted.is_none()
             && prev.dlambda_ds * tl > 0.0
             && tl.abs() < prev.dlambda_ds.abs()
         {

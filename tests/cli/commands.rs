@@ -495,3 +495,33 @@ fn calibrated_stimulus_round_trips_to_kappa_c() {
     }
     assert_eq!(n, 2);
 }
+
+/// Every example file is a valid case, sweep or body case, each of its sweep's cases too
+/// (a documented example that fails to load would mislead the user who copies it).
+#[test]
+fn every_example_file_loads() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut n = 0;
+    for dir in ["cases", "bodies", "sweeps"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+                continue;
+            }
+            if dir == "sweeps" {
+                let spec = snapcap::sweep::SweepSpec::from_file(&path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                let cases = spec
+                    .cases()
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                assert!(!cases.is_empty(), "{}", path.display());
+            } else {
+                let text = std::fs::read_to_string(&path).unwrap();
+                snapcap::case::Case::from_toml(&text, &path.display().to_string())
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 12, "{n} example files");
+}

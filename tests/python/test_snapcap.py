@@ -66,6 +66,24 @@ def test_kappa_c_alone_is_the_cli_s():
         assert quick["kappa_c"] == fn(error_estimates=False)["kappa_c"]
 
 
+def test_a_laminate_from_python_is_the_bilayer():
+    # [[stimulus.layers]] as a list of dicts: two layers equal to the bilayer's pair (inner
+    # E 0.96 with +1, outer E 0.23 with -1) give the bilayer's eps_c exactly; a layer list
+    # whose fractions do not sum to 1 is refused naming the key.
+    layers = [
+        {"fraction": 0.5, "E": 0.96, "eigenstrain": 1.0},
+        {"fraction": 0.5, "E": 0.23, "eigenstrain": -1.0},
+    ]
+    a = snapcap.shell(stimulus={"kind": "layers", "layers": layers}, modes=0,
+                      error_estimates=False)
+    b = snapcap.shell(stimulus={"kind": "bilayer"}, modes=0, error_estimates=False)
+    assert a["eps_c"] == b["eps_c"] and a["kappa_c"] == b["kappa_c"]
+    layers[1]["fraction"] = 0.4
+    with pytest.raises(snapcap.CaseError) as e:
+        snapcap.shell(stimulus={"kind": "layers", "layers": layers})
+    assert "stimulus.layers" in str(e.value) and "sum to" in str(e.value)
+
+
 def test_keyword_overrides_are_the_cli_flags():
     r = snapcap.shell(h=0.5, active={"config": "edge", "fraction": 0.5}, modes=0)
     same_record(
