@@ -231,3 +231,63 @@ fn partially_active_caps_bifurcate_with_fourth_order_convergence() {
     );
     assert!(orders.iter().all(|&o| o > 3.5), "{orders:?}");
 }
+
+/// A shallow cap without a fold (R = 25, h = 1, theta = 0.3, depth 1.5) everts smoothly;
+/// its path goes on past the eversion and the symmetry check covers all of it: the
+/// everted cap ovalises (n = 2), the loss of axisymmetry the Pezzulla et al. 2018 PRL
+/// describes for shallow caps under natural curvature. Located after the eversion,
+/// converged under mesh refinement, no kappa_c reported.
+#[test]
+fn a_shallow_cap_without_a_fold_ovalises_after_its_eversion() {
+    let case = |elements: usize| {
+        let mut c = snapcap::case::Case::default();
+        c.cap.theta = 0.3;
+        c.shell.elements = Some(elements);
+        c
+    };
+    let options = snapcap::run::RunOptions {
+        error_estimates: false,
+        keep_path: true,
+        after_fold: false,
+        modes: 8,
+    };
+    let mut values = Vec::new();
+    for elements in [24, 48, 96, 192] {
+        let r =
+            snapcap::harness::outcome_of(snapcap::record::Model::Shell, &case(elements), &options);
+        let r = r.result().expect("solved");
+        assert!(!r.fold && r.kappa_c.is_none(), "no fold, no kappa_c");
+        let outcome = r.outcome.as_str();
+        assert!(
+            outcome.starts_with("no fold: the cap everts smoothly")
+                && outcome.contains("past the eversion"),
+            "{outcome}"
+        );
+        let s = r.shell().unwrap();
+        let b = s
+            .bifurcation
+            .as_ref()
+            .expect("the everted cap loses axisymmetry");
+        assert_eq!(b.n, 2, "ovalisation");
+        // Past the eversion: the edge has turned past the mirrored orientation 2 theta.
+        let path = r.path.as_ref().unwrap();
+        let everted_at = path
+            .kappa
+            .iter()
+            .zip(&path.dbeta_out)
+            .find(|(_, d)| **d > 2.0 * 0.3)
+            .map(|(k, _)| *k)
+            .expect("the path passes the eversion");
+        assert!(b.value > everted_at, "{} {everted_at}", b.value);
+        println!(
+            "{elements} elements: n = 2 at kappa R = {:.10} (edge past 2 theta by kappa R = {:.4})",
+            b.value * 25.0,
+            everted_at * 25.0
+        );
+        values.push(b.value);
+    }
+    let last = *values.last().unwrap();
+    for v in &values {
+        assert!((v - last).abs() < 1e-6 * last, "{values:?}");
+    }
+}
