@@ -29,6 +29,7 @@ pub mod cap;
 pub mod element;
 pub mod fields;
 pub mod gmsh;
+pub mod harmonic;
 pub mod loads;
 pub mod material;
 pub mod mesh;

@@ -155,6 +155,104 @@ pub fn mixed_density(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> Option<Mix
     Some(out)
 }
 
+/// The 3D density (1) or (2) at a full deformation gradient and its second derivatives,
+/// for the non-axisymmetric second variation ([`crate::harmonic`]). F is stored row-major
+/// in a cylindrical frame, k = 3 i + A with i the current (r, theta, z) and A the
+/// reference (R, Theta, Z) component; the density only depends on |F|^2 and det F, so
+/// the frame does not matter.
+#[derive(Clone, Copy, Debug)]
+pub struct Density3d {
+    pub w: f64,
+    /// d^2 w / dF_k dF_l.
+    pub w_ff: [[f64; 9]; 9],
+    /// d^2 w / dF_k dp.
+    pub w_fp: [f64; 9],
+    pub w_pp: f64,
+}
+
+/// The inverse of a 3 x 3 matrix (row-major) and its determinant.
+fn inverse3(f: &[f64; 9]) -> ([f64; 9], f64) {
+    let m = |i: usize, j: usize| f[3 * i + j];
+    let det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
+        - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
+        + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+    let mut inv = [0.0; 9];
+    for i in 0..3 {
+        for j in 0..3 {
+            // inv[i][j] = cofactor[j][i] / det
+            let (a0, a1) = ((j + 1) % 3, (j + 2) % 3);
+            let (b0, b1) = ((i + 1) % 3, (i + 2) % 3);
+            inv[3 * i + j] = (m(a0, b0) * m(a1, b1) - m(a0, b1) * m(a1, b0)) / det;
+        }
+    }
+    (inv, det)
+}
+
+/// Evaluates (1) (or (2) where lambda_L <= 0) at the 3D deformation gradient `f`,
+/// pressure p and growth g, with its Hessian in (F, p):
+///
+/// ```text
+/// w    = mu/2 g |F|^2 - 3/2 mu g^3 + g^3 (p - mu) L - g^3 p^2 / (2 lambda_L),  L = ln det F - 3 ln g
+/// w_FF = mu g d_ij d_AB - g^3 (p - mu) F^-1_Aj F^-1_Bi,   w_Fp = g^3 F^-T,   w_pp = -g^3 / lambda_L
+/// ```
+///
+/// and for (2), with c = lambda_L L - mu: w_FF = mu g d d - g^3 c F^-1_Aj F^-1_Bi
+/// + g^3 lambda_L F^-1_Ai F^-1_Bj, w_Fp = 0, w_pp = g^3 / mu. None where det F <= 0.
+pub fn density_3d(m: &NeoHookean, f: &[f64; 9], p: f64, g: f64) -> Option<Density3d> {
+    let (inv, det) = inverse3(f);
+    if det <= 0.0 || !det.is_finite() {
+        return None;
+    }
+    let (mu, g3) = (m.mu, g * g * g);
+    let l = det.ln() - 3.0 * g.ln();
+    let s: f64 = f.iter().map(|v| v * v).sum();
+    // F^-1_Aj for k = 3 i + A, l = 3 j + B.
+    let fi = |a: usize, i: usize| inv[3 * a + i];
+    let (w, c, lam_term, w_pp, w_fp_factor) = if m.is_mixed() {
+        (
+            0.5 * mu * g * s - 1.5 * mu * g3 + g3 * (p - mu) * l - 0.5 * g3 * p * p * m.inv_lambda,
+            p - mu,
+            0.0,
+            -g3 * m.inv_lambda,
+            g3,
+        )
+    } else {
+        let lam = m.lambda;
+        (
+            0.5 * mu * g * s - 1.5 * mu * g3
+                + g3 * (-mu * l + 0.5 * lam * l * l)
+                + 0.5 * g3 * p * p / mu,
+            lam * l - mu,
+            lam,
+            g3 / mu,
+            0.0,
+        )
+    };
+    let mut out = Density3d {
+        w,
+        w_ff: [[0.0; 9]; 9],
+        w_fp: [0.0; 9],
+        w_pp,
+    };
+    for i in 0..3 {
+        for a in 0..3 {
+            let k = 3 * i + a;
+            out.w_fp[k] = w_fp_factor * fi(a, i);
+            for j in 0..3 {
+                for b in 0..3 {
+                    let kl = 3 * j + b;
+                    let mut v = -g3 * c * fi(a, j) * fi(b, i) + g3 * lam_term * fi(a, i) * fi(b, j);
+                    if i == j && a == b {
+                        v += mu * g;
+                    }
+                    out.w_ff[k][kl] = v;
+                }
+            }
+        }
+    }
+    Some(out)
+}
+
 /// Cauchy stress (MPa) in (rr, zz, rz, tt) of the compressible or mixed state: with
 /// Fe = F/g, sigma = (mu (Fe Fe^T - I) + p I) / Je, the Kirchhoff stress over Je.
 pub fn cauchy_stress(m: &NeoHookean, q: &[f64; 5], p: f64, g: f64) -> [f64; 4] {
@@ -220,6 +318,56 @@ mod tests {
             for i in 0..5 {
                 assert!(((a.w_q[i] - b.w_q[i]) / (2.0 * e) - d.w_qg[i]).abs() < 1e-7);
             }
+        }
+    }
+
+    #[test]
+    fn the_3d_density_is_the_axisymmetric_one_and_its_hessian_matches_differences() {
+        for nu in [0.3, 0.5, 0.0, -0.3] {
+            let m = NeoHookean::from_young(1.7, nu);
+            let q = [1.1, 0.2, -0.15, 0.93, 1.05];
+            let (p, g) = (0.37, 1.08);
+            // The axisymmetric F in the cylindrical frame: rows (r, theta, z), columns
+            // (R, Theta, Z).
+            let f = [q[0], 0.0, q[1], 0.0, q[4], 0.0, q[2], 0.0, q[3]];
+            let d3 = density_3d(&m, &f, p, g).unwrap();
+            let d2 = mixed_density(&m, &q, p, g).unwrap();
+            assert!((d3.w - d2.w).abs() < 1e-13, "nu {nu}");
+            // The q-block of the 3D Hessian is the axisymmetric Hessian.
+            let idx = [0, 2, 6, 8, 4];
+            for i in 0..5 {
+                assert!((d3.w_fp[idx[i]] - d2.w_qp[i]).abs() < 1e-13);
+                for j in 0..5 {
+                    assert!((d3.w_ff[idx[i]][idx[j]] - d2.w_qq[i][j]).abs() < 1e-12);
+                }
+            }
+            // The full Hessian against second differences of w at a general F.
+            let f = [1.1, 0.07, 0.2, -0.05, 1.04, 0.03, -0.15, 0.02, 0.93];
+            let d = density_3d(&m, &f, p, g).unwrap();
+            let w = |f: &[f64; 9], p: f64| density_3d(&m, f, p, g).unwrap().w;
+            let e = 1e-4;
+            for k in 0..9 {
+                for l in 0..9 {
+                    let at = |sk: f64, sl: f64| {
+                        let mut x = f;
+                        x[k] += sk * e;
+                        x[l] += sl * e;
+                        w(&x, p)
+                    };
+                    let fd = (at(1.0, 1.0) - at(1.0, -1.0) - at(-1.0, 1.0) + at(-1.0, -1.0))
+                        / (4.0 * e * e);
+                    assert!((fd - d.w_ff[k][l]).abs() < 1e-6, "nu {nu} w_ff[{k}][{l}]");
+                }
+                let mut xp = f;
+                let mut xm = f;
+                xp[k] += e;
+                xm[k] -= e;
+                let fd =
+                    (w(&xp, p + e) - w(&xp, p - e) - w(&xm, p + e) + w(&xm, p - e)) / (4.0 * e * e);
+                assert!((fd - d.w_fp[k]).abs() < 1e-6, "nu {nu} w_fp[{k}]");
+            }
+            let fd = (w(&f, p + e) - 2.0 * w(&f, p) + w(&f, p - e)) / (e * e);
+            assert!((fd - d.w_pp).abs() < 1e-5, "nu {nu} w_pp");
         }
     }
 

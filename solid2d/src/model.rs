@@ -177,7 +177,7 @@ impl Boundary {
 
 /// A boundary load as assembled: its edges and tangent blocks in the stream (a follower
 /// pressure's per edge, a couple's for the whole curve; dead loads have none).
-enum AssembledLoad {
+pub(crate) enum AssembledLoad {
     Pressure {
         kind: PressureKind,
         edges: Vec<([usize; 3], usize)>,
@@ -205,7 +205,7 @@ pub struct SolidModel {
     pub mesh: Mesh,
     elements: Vec<MixedElement>,
     /// Global index of each node's (r, z), None where held.
-    node_dofs: Vec<[Option<usize>; 2]>,
+    pub(crate) node_dofs: Vec<[Option<usize>; 2]>,
     /// First pressure dof of each cell.
     pressure_dofs: Vec<usize>,
     ndof: usize,
@@ -213,7 +213,7 @@ pub struct SolidModel {
     cell_offsets: Vec<usize>,
     /// Where the cells' blocks end in the stream (the loads' blocks follow).
     cells_end: usize,
-    loads: Vec<AssembledLoad>,
+    pub(crate) loads: Vec<AssembledLoad>,
     scales: Vec<f64>,
     /// How growth, pressure and edge moment follow the path parameter.
     pub load_path: LoadPath,
@@ -268,20 +268,8 @@ impl SolidModel {
                 material: (body.material)(cell.region),
             });
         }
-        // Sweep order of the nodes.
         let nn = mesh.nodes.len();
-        let mut order: Vec<usize> = (0..nn).collect();
-        let key = |x: [f64; 2]| (x[0].atan2(x[1]), (x[0] * x[0] + x[1] * x[1]).sqrt());
-        order.sort_by(|&a, &b| key(mesh.nodes[a]).partial_cmp(&key(mesh.nodes[b])).unwrap());
-        let mut rank = vec![0; nn];
-        for (k, &n) in order.iter().enumerate() {
-            rank[n] = k;
-        }
-        let mut cells_after: Vec<Vec<usize>> = vec![Vec::new(); nn];
-        for (ci, cell) in mesh.cells.iter().enumerate() {
-            let last = cell.nodes.iter().copied().max_by_key(|&n| rank[n]).unwrap();
-            cells_after[rank[last]].push(ci);
-        }
+        let (order, cells_after) = sweep_order(&mesh);
         let mut held = vec![[false; 2]; nn];
         for &(n, which) in &boundary.held {
             for c in 0..2 {
@@ -704,6 +692,27 @@ impl SolidModel {
     pub fn element(&self, ci: usize) -> &MixedElement {
         &self.elements[ci]
     }
+}
+
+/// The nodes in sweep order (by colatitude about the origin, then distance: a cap's
+/// section along its meridian, which keeps the tangent's profile narrow) and, for each
+/// position in that order, the cells whose last node it is (their pressure unknowns
+/// follow that node's).
+pub(crate) fn sweep_order(mesh: &Mesh) -> (Vec<usize>, Vec<Vec<usize>>) {
+    let nn = mesh.nodes.len();
+    let mut order: Vec<usize> = (0..nn).collect();
+    let key = |x: [f64; 2]| (x[0].atan2(x[1]), (x[0] * x[0] + x[1] * x[1]).sqrt());
+    order.sort_by(|&a, &b| key(mesh.nodes[a]).partial_cmp(&key(mesh.nodes[b])).unwrap());
+    let mut rank = vec![0; nn];
+    for (k, &n) in order.iter().enumerate() {
+        rank[n] = k;
+    }
+    let mut cells_after: Vec<Vec<usize>> = vec![Vec::new(); nn];
+    for (ci, cell) in mesh.cells.iter().enumerate() {
+        let last = cell.nodes.iter().copied().max_by_key(|&n| rank[n]).unwrap();
+        cells_after[rank[last]].push(ci);
+    }
+    (order, cells_after)
 }
 
 /// Lower-triangle pairs of a block of global slots (held dofs skipped).

@@ -514,3 +514,281 @@ fn parallel_assembly_equals_sequential() {
     assert!((a.0 - b.0).abs() <= 1e-13 * a.0.abs());
     assert!(close(&a.1, &b.1) && close(&a.2, &b.2) && a.3 == b.3);
 }
+
+// ---- K_n: the non-axisymmetric second variation (solid2d::harmonic) ----
+
+use solid2d::harmonic::HarmonicModel;
+
+/// K_n as a dense symmetric matrix.
+fn dense_harmonic(h: &HarmonicModel, m: &SolidModel, u: &[f64], s: f64) -> Vec<Vec<f64>> {
+    let stream = h.assemble(m, u, s).unwrap();
+    let n = h.ndof();
+    let mut k = vec![vec![0.0; n]; n];
+    for (&(i, j), v) in h.pattern().iter().zip(&stream) {
+        k[i][j] += v;
+        if i != j {
+            k[j][i] += v;
+        }
+    }
+    k
+}
+
+#[test]
+fn harmonic_k0_is_the_axisymmetric_tangent() {
+    for nu in [0.3, 0.5, 0.0] {
+        for triangles in [false, true] {
+            let m = model_on(nu, true, false, triangles, false);
+            let u = perturbed(&m);
+            let s = 0.3;
+            let k = dense_tangent(&m, &u, s);
+            let h = HarmonicModel::new(&m, 0).unwrap();
+            assert_eq!(h.ndof(), m.ndof());
+            let k0 = dense_harmonic(&h, &m, &u, s);
+            // The map of the harmonic's unknowns onto the model's: (a, c) -> (r, z).
+            let probe = |node: usize, c: usize| {
+                let mut e = m.reference_state();
+                let x = m.position(&e, node);
+                let mut y = x;
+                y[c] += 1.0;
+                m.set_position(&mut e, node, y);
+                let base = m.reference_state();
+                e.iter().zip(&base).position(|(a, b)| a != b)
+            };
+            let mut map = vec![usize::MAX; h.ndof()];
+            for node in 0..m.mesh.nodes.len() {
+                for (comp, c) in [(0, 0), (2, 1)] {
+                    match (h.slot(node, comp), probe(node, c)) {
+                        (Some((i, f)), Some(j)) => {
+                            assert_eq!(f, 1.0);
+                            map[i] = j;
+                        }
+                        (None, None) => {}
+                        other => panic!("node {node} comp {comp}: {other:?}"),
+                    }
+                }
+            }
+            for ci in 0..m.n_cells() {
+                let mut e = m.reference_state();
+                m.set_cell_pressure(&mut e, ci, [1.0, 0.0, 0.0]);
+                let j = e
+                    .iter()
+                    .position(|&v| v == 1.0 && false || v == 1.0)
+                    .unwrap();
+                for l in 0..3 {
+                    map[h.pressure_dof(ci) + l] = j + l;
+                }
+            }
+            let kmax = k.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut worst = 0.0f64;
+            for i in 0..h.ndof() {
+                for j in 0..h.ndof() {
+                    worst = worst.max((k0[i][j] - k[map[i]][map[j]]).abs());
+                }
+            }
+            println!(
+                "nu {nu}, triangles {triangles}: |K_0 - K| / max|K| = {:.1e}",
+                worst / kmax
+            );
+            assert!(worst < 1e-13 * kmax);
+        }
+    }
+}
+
+/// The 3D energy of the body perturbed by the harmonic amplitudes `x` times `eps`,
+/// evaluated directly: at every quadrature point of the section and M equally spaced
+/// angles, the Cartesian position of the perturbed map, its R and Z derivatives from the
+/// element basis and its Theta derivative by the chain rule in Cartesian components (not
+/// the cylindrical dF of solid2d::harmonic), and the 3D density of
+/// F = [dx/dR, dx/(R dTheta), dx/dZ] (the trapezoid rule is exact for the second-order
+/// term's frequencies below M).
+fn energy_3d(h: &HarmonicModel, m: &SolidModel, u: &[f64], s: f64, x: &[f64], eps: f64) -> f64 {
+    let n = h.n as f64;
+    let big_m = 4 * h.n + 8;
+    let amp = |node: usize, comp: usize| h.slot(node, comp).map_or(0.0, |(i, f)| f * x[i]);
+    let mut e = 0.0;
+    for ci in 0..m.n_cells() {
+        let cell = &m.mesh.cells[ci];
+        let el = m.element(ci);
+        let p = m.cell_pressure(u, ci);
+        let q_hat: Vec<f64> = (0..3).map(|l| x[h.pressure_dof(ci) + l]).collect();
+        for pt in &el.points {
+            let b = &pt.axi.b;
+            let big_r = pt.axi.x_ref[0];
+            // Interpolated fields and their (R, Z) derivatives: (value, d/dR, d/dZ).
+            let field = |v: &dyn Fn(usize) -> f64| {
+                let mut out = [0.0; 3];
+                for (a, &node) in cell.nodes.iter().enumerate() {
+                    out[0] += pt.axi.n[a] * v(node);
+                    out[1] += b[(0, 2 * a)] * v(node);
+                    out[2] += b[(1, 2 * a)] * v(node);
+                }
+                out
+            };
+            let r = field(&|node| m.position(u, node)[0]);
+            let z = field(&|node| m.position(u, node)[1]);
+            let fa = field(&|node| amp(node, 0));
+            let fb = field(&|node| amp(node, 1));
+            let fc = field(&|node| amp(node, 2));
+            let pg: f64 = (0..3).map(|l| pt.p_basis[l] * p[l]).sum();
+            let qg: f64 = (0..3).map(|l| pt.p_basis[l] * q_hat[l]).sum();
+            let g = 1.0 + s * pt.dg;
+            // Cartesian position of the perturbed map from the section's fields at angle t.
+            let pos = |t: f64, k: usize| -> [f64; 3] {
+                let (cn, sn) = ((n * t).cos(), (n * t).sin());
+                let rr = r[k] + eps * fa[k] * cn;
+                let bb = eps * fb[k] * sn;
+                let zz = z[k] + eps * fc[k] * cn;
+                [rr * t.cos() - bb * t.sin(), rr * t.sin() + bb * t.cos(), zz]
+            };
+            for k in 0..big_m {
+                let t = std::f64::consts::TAU * k as f64 / big_m as f64;
+                let d_r = pos(t, 1);
+                let d_z = pos(t, 2);
+                // d/dTheta of the Cartesian map by the chain rule (rr and bb the radial
+                // and hoop parts, each turning with Theta).
+                let (cn, sn) = ((n * t).cos(), (n * t).sin());
+                let (rr, bb) = (r[0] + eps * fa[0] * cn, eps * fb[0] * sn);
+                let (drr, dbb, dzz) = (
+                    -eps * fa[0] * n * sn,
+                    eps * fb[0] * n * cn,
+                    -eps * fc[0] * n * sn,
+                );
+                let d_t = [
+                    (drr * t.cos() - rr * t.sin() - dbb * t.sin() - bb * t.cos()) / big_r,
+                    (drr * t.sin() + rr * t.cos() + dbb * t.cos() - bb * t.sin()) / big_r,
+                    dzz / big_r,
+                ];
+                let mut f = [0.0; 9];
+                for i in 0..3 {
+                    f[3 * i] = d_r[i];
+                    f[3 * i + 1] = d_t[i];
+                    f[3 * i + 2] = d_z[i];
+                }
+                let pp = pg + eps * qg * (n * t).cos();
+                let d = solid2d::material::density_3d(&el.material, &f, pp, g).unwrap();
+                e += pt.axi.weight / big_m as f64 * d.w;
+            }
+        }
+    }
+    e
+}
+
+#[test]
+fn harmonic_quadratic_forms_are_the_3d_energys_second_differences() {
+    for nu in [0.3, 0.5, 0.0] {
+        let m = model_on(nu, true, false, false, false);
+        let u = perturbed(&m);
+        let s = 0.3;
+        for n in [0, 1, 2, 3, 5] {
+            let h = HarmonicModel::new(&m, n).unwrap();
+            let k = dense_harmonic(&h, &m, &u, s);
+            let x: Vec<f64> = (0..h.ndof())
+                .map(|i| 0.05 * ((1.3 * i as f64).sin() + 0.5 * (0.7 * i as f64).cos()))
+                .collect();
+            let xkx: f64 = (0..h.ndof())
+                .map(|i| x[i] * (0..h.ndof()).map(|j| k[i][j] * x[j]).sum::<f64>())
+                .sum();
+            // Second differences at eps and 2 eps, Richardson-combined: the eps^2 term of
+            // the truncation cancels, and eps is large enough for round-off to stay below it.
+            let e0 = energy_3d(&h, &m, &u, s, &x, 0.0);
+            let second = |eps: f64| {
+                let ep = energy_3d(&h, &m, &u, s, &x, eps);
+                let em = energy_3d(&h, &m, &u, s, &x, -eps);
+                (ep + em - 2.0 * e0) / (eps * eps)
+            };
+            let eps = 4e-3;
+            let fd = (4.0 * second(eps) - second(2.0 * eps)) / 3.0;
+            println!(
+                "nu {nu}, n = {n}: x^T K_n x = {xkx:.10e}, 3D energy {fd:.10e}, rel. {:.1e}",
+                (fd - xkx).abs() / xkx.abs()
+            );
+            assert!((fd - xkx).abs() < 1e-8 * xkx.abs(), "nu {nu}, n = {n}");
+        }
+    }
+}
+
+#[test]
+fn rigid_lateral_translation_is_a_null_mode_of_k1() {
+    for nu in [0.3, 0.5] {
+        let m = model_on(nu, true, false, false, false);
+        let u = perturbed(&m);
+        let h = HarmonicModel::new(&m, 1).unwrap();
+        let k = dense_harmonic(&h, &m, &u, 0.3);
+        // a = 1, b = -1, c = 0 at every node (the axis tie is b = -a).
+        let mut x = vec![0.0; h.ndof()];
+        for node in 0..m.mesh.nodes.len() {
+            for (comp, v) in [(0, 1.0), (1, -1.0)] {
+                if let Some((i, f)) = h.slot(node, comp) {
+                    x[i] = v * f;
+                }
+            }
+        }
+        let kmax = k.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+        let worst = (0..h.ndof())
+            .map(|i| (0..h.ndof()).map(|j| k[i][j] * x[j]).sum::<f64>().abs())
+            .fold(0.0f64, f64::max);
+        println!("nu {nu}: |K_1 t| / max|K_1| = {:.1e}", worst / kmax);
+        assert!(worst < 1e-12 * kmax);
+    }
+}
+
+#[test]
+fn tilt_is_a_null_mode_of_k1_at_an_equilibrium() {
+    // A grown free cap brought to equilibrium by Newton (dense), then the rigid tilt about
+    // a horizontal axis, a = z, b = -z, c = -r at the nodes' current positions: a null
+    // mode of K_1 there (not away from equilibrium, where the rotation's second-order
+    // part does work against the residual).
+    for nu in [0.3, 0.5] {
+        let m = model_on(nu, true, false, false, false);
+        let s = 0.02;
+        let mut u = m.reference_state();
+        for _ in 0..30 {
+            let r = residual(&m, &u, s);
+            let k = dense_tangent(&m, &u, s);
+            let n = m.ndof();
+            let km = nalgebra::DMatrix::from_fn(n, n, |i, j| k[i][j]);
+            let du = km
+                .lu()
+                .solve(&nalgebra::DVector::from_vec(r.clone()))
+                .unwrap();
+            for i in 0..n {
+                u[i] -= du[i];
+            }
+            if du.amax() < 1e-13 {
+                break;
+            }
+        }
+        let r = residual(&m, &u, s);
+        let h = HarmonicModel::new(&m, 1).unwrap();
+        let k = dense_harmonic(&h, &m, &u, s);
+        let mut x = vec![0.0; h.ndof()];
+        for node in 0..m.mesh.nodes.len() {
+            let p = m.position(&u, node);
+            for (comp, v) in [(0, p[1]), (1, -p[1]), (2, -p[0])] {
+                if let Some((i, f)) = h.slot(node, comp) {
+                    x[i] = v * f;
+                }
+            }
+        }
+        let kx: Vec<f64> = (0..h.ndof())
+            .map(|i| (0..h.ndof()).map(|j| k[i][j] * x[j]).sum::<f64>())
+            .collect();
+        let scale = (0..h.ndof())
+            .map(|i| (0..h.ndof()).map(|j| (k[i][j] * x[j]).abs()).sum::<f64>())
+            .fold(0.0f64, f64::max);
+        let worst = kx.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let rmax = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        println!(
+            "nu {nu}: residual {rmax:.1e}, |K_1 tilt| / sum|K_1||tilt| = {:.1e}",
+            worst / scale
+        );
+        assert!(worst < 1e-9 * scale);
+        // Away from equilibrium the tilt is not a null mode (the check can fail).
+        let up = perturbed(&m);
+        let k = dense_harmonic(&h, &m, &up, s);
+        let worst_off = (0..h.ndof())
+            .map(|i| (0..h.ndof()).map(|j| k[i][j] * x[j]).sum::<f64>().abs())
+            .fold(0.0f64, f64::max);
+        assert!(worst_off > 1e-6 * scale, "{worst_off:e}");
+    }
+}
