@@ -308,6 +308,10 @@ pub struct StimulusSection {
     pub passive_layers: Option<Vec<LayerSpec>>,
 }
 
+fn is_zero(v: &usize) -> bool {
+    *v == 0
+}
+
 /// One layer of `[[stimulus.layers]]` / `[[stimulus.passive_layers]]`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -395,6 +399,11 @@ pub struct SolidSection {
     pub gmsh_elements: GmshElements,
     /// The tangent's factorisation: "auto" | "skyline" | "sparse" (same answers; speed).
     pub solver: SolverChoice,
+    /// The solid's symmetry check up to harmonic `modes` (K_n of solid2d::harmonic,
+    /// n = 2..=modes; 0: off, the default: each harmonic costs a factorisation per path
+    /// point). Stimulus paths without boundary loads.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub modes: usize,
     /// A general body (with `mesh`): each physical surface's material and growth. Empty:
     /// the mesh is the case's cap, by the naming convention of meshes/cap.geo.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -509,6 +518,7 @@ impl Default for SolidSection {
             grading: 4.0,
             gmsh_elements: GmshElements::Quad9,
             solver: SolverChoice::Auto,
+            modes: 0,
             regions: Vec::new(),
             boundaries: Vec::new(),
             observe: None,
@@ -1290,6 +1300,28 @@ impl Case {
             }
         }
         self.validate_layers()?;
+        if self.solid.modes > 64 {
+            return Err(invalid(
+                "solid.modes",
+                format!("{} is out of range: allowed 0..=64", self.solid.modes),
+            ));
+        }
+        if self.solid.modes >= 2 {
+            let loaded = self.load.pressure != 0.0
+                || self.load.edge_moment != 0.0
+                || self.load.parameter != LoadParameter::Kappa
+                || self
+                    .solid
+                    .boundaries
+                    .iter()
+                    .any(|b| b.value.is_some() || b.traction.is_some());
+            if loaded {
+                return Err(invalid(
+                    "solid.modes",
+                    "the solid's symmetry check covers stimulus paths without boundary loads (a pressure's or an edge moment's second variation is not in its K_n): remove [load] or set solid.modes = 0",
+                ));
+            }
+        }
         if self.stimulus.kind != StimulusKind::Bilayer {
             for (field, set) in [
                 (

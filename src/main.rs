@@ -222,6 +222,9 @@ struct SolidFlags {
     /// [solid] solver: auto | skyline | sparse (the tangent's factorisation).
     #[arg(long)]
     solver: Option<String>,
+    /// [solid] modes: the solid's symmetry check, harmonics n = 2..=MODES (0: off).
+    #[arg(long = "modes")]
+    modes: Option<usize>,
 }
 
 #[derive(Args)]
@@ -359,6 +362,9 @@ impl SolidFlags {
         }
         if let Some(v) = self.n_merid {
             o.push(("solid.n_merid".into(), integer(v)));
+        }
+        if let Some(v) = self.modes {
+            o.push(("solid.modes".into(), integer(v)));
         }
         for (key, v) in [
             ("stimulus.kind", &self.stimulus),

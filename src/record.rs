@@ -144,6 +144,12 @@ pub struct ShellExtras {
 /// The solid's own fields.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SolidExtras {
+    /// The first non-axisymmetric bifurcation of the solid (harmonics 2..=modes_checked,
+    /// `solid.modes`) up to the first fold (the whole path without one); null when none,
+    /// or when not checked.
+    pub bifurcation: Option<Bifurcation>,
+    /// The highest harmonic checked (0: not checked).
+    pub modes_checked: usize,
     /// "gradient" | "bilayer".
     pub stimulus: StimulusKind,
     /// Bilayer only: the layer mismatch strain at the fold.

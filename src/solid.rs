@@ -35,6 +35,8 @@ pub struct SolidProblem {
     pub body_kappa: bool,
     /// The largest |lambda| of a body's load factor (`path.load_factor_max`).
     pub load_factor_max: f64,
+    /// The symmetry check's highest harmonic (`solid.modes`; 0: off).
+    pub modes: usize,
 }
 
 impl SolidProblem {
@@ -49,6 +51,7 @@ impl SolidProblem {
             body: None,
             body_kappa: false,
             load_factor_max: 0.0,
+            modes: 0,
         }
     }
 
@@ -68,6 +71,7 @@ impl SolidProblem {
             body: Some(built.observe),
             body_kappa: Self::body_stimulus_is_kappa(case),
             load_factor_max: case.path.load_factor_max,
+            modes: case.solid.modes,
         };
         if built.held.iter().any(|&v| v != 0.0) {
             let ramp = SolidPreload {
@@ -344,6 +348,7 @@ impl CapModel for SolidProblem {
             body: None,
             body_kappa: false,
             load_factor_max: 0.0,
+            modes: case.solid.modes,
         };
         let (p, m) = (pressure.at_zero, moment.at_zero);
         if p != 0.0 || m != 0.0 {
@@ -458,9 +463,19 @@ impl CapModel for SolidProblem {
         }
     }
 
-    fn extras(&self, case: &Case, path: &Path, _: &Settings, _modes: usize) -> ModelExtras {
+    fn extras(&self, case: &Case, path: &Path, settings: &Settings, _modes: usize) -> ModelExtras {
         let bilayer = case.is_laminate() && self.parameter == case::LoadParameter::Kappa;
+        // The solid's own symmetry check (solid.modes; the shell's --modes is the shell's).
+        let check = (self.modes >= 2 && !path.points.is_empty())
+            .then(|| {
+                crate::stability::SolidHarmonicCheck::of(self, (2..=self.modes).collect()).ok()
+            })
+            .flatten();
+        let modes_checked = if check.is_some() { self.modes } else { 0 };
+        let bifurcation = check.and_then(|c| crate::stability::scan_path(self, c, path, settings));
         ModelExtras::Solid(SolidExtras {
+            bifurcation,
+            modes_checked,
             stimulus: case.stimulus.kind,
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
             load_parameter: self.parameter,

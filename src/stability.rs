@@ -1,4 +1,5 @@
-//! Symmetry breaking along a shell path (natural curvature, follower or dead pressure, edge moment):
+//! Symmetry breaking along a path (the shell: natural curvature, follower or dead pressure,
+//! edge moment; the solid: a stimulus without boundary loads):
 //! the inertia of the harmonic operators K_n (n = 2..N) of shell1d::fourier at the path's
 //! states; the first harmonic to lose positive
 //! definiteness is a bifurcation. Between the last stable and the first unstable path
@@ -213,6 +214,40 @@ impl HarmonicCheck {
     }
 }
 
+/// What the path scan needs of a model's harmonic check: the harmonics unstable at a
+/// state, and a signed margin (the smallest lowest eigenvalue, negative when a harmonic is
+/// unstable) with the first unstable harmonic; restricted to some harmonics for the
+/// bracket. The shell's [`HarmonicCheck`] and the solid's [`SolidHarmonicCheck`].
+pub trait SymmetryCheck: Sized {
+    type Problem: crate::continuation::Equilibrium;
+    fn restricted(&self, problem: &Self::Problem, ns: Vec<usize>) -> Self;
+    fn unstable_at(&mut self, problem: &Self::Problem, u: &[f64], lambda: f64) -> Vec<usize>;
+    fn margin_at(
+        &mut self,
+        problem: &Self::Problem,
+        u: &[f64],
+        lambda: f64,
+    ) -> (f64, Option<usize>);
+}
+
+impl SymmetryCheck for HarmonicCheck {
+    type Problem = ShellProblem;
+    fn restricted(&self, problem: &ShellProblem, ns: Vec<usize>) -> Self {
+        HarmonicCheck::of(problem, ns)
+    }
+    fn unstable_at(&mut self, problem: &ShellProblem, u: &[f64], lambda: f64) -> Vec<usize> {
+        self.unstable_set(problem, u, lambda)
+    }
+    fn margin_at(
+        &mut self,
+        problem: &ShellProblem,
+        u: &[f64],
+        lambda: f64,
+    ) -> (f64, Option<usize>) {
+        self.margin(problem, u, lambda)
+    }
+}
+
 /// Scans the path up to (and including) its first fold for the first harmonic
 /// bifurcation, and locates it. None: no harmonic n = 2..=n_max loses stability there.
 pub fn first_bifurcation(
@@ -231,7 +266,19 @@ pub fn first_bifurcation_among(
     ns: Vec<usize>,
     settings: &Settings,
 ) -> Option<Bifurcation> {
-    let mut check = HarmonicCheck::of(problem, ns);
+    let check = HarmonicCheck::of(problem, ns);
+    scan_path(problem, check, path, settings)
+}
+
+/// The first loss of stability of `check`'s harmonics along `path` (up to its first fold,
+/// or the whole path without one), located between the last stable and the first
+/// unstable point.
+pub fn scan_path<C: SymmetryCheck>(
+    problem: &C::Problem,
+    mut check: C,
+    path: &Path,
+    settings: &Settings,
+) -> Option<Bifurcation> {
     let fold_at = path.first_fold().map(|f| f.after);
     let last = fold_at
         .unwrap_or(path.points.len() - 1)
@@ -240,7 +287,7 @@ pub fn first_bifurcation_among(
     for i in 0..=last {
         let q = &path.points[i];
         // Every unstable harmonic at once (the bracket below needs them all).
-        let ns = check.unstable_set(problem, &q.u, q.lambda);
+        let ns = check.unstable_at(problem, &q.u, q.lambda);
         let Some(&n) = ns.first() else {
             prev = i;
             continue;
@@ -256,13 +303,13 @@ pub fn first_bifurcation_among(
         // Bisection on the inertia between the last stable point and this one, over the
         // harmonics unstable at this point (one that is stable at both ends but not in
         // between would take two crossings within one step).
-        let mut check = HarmonicCheck::of(problem, ns);
+        let mut check = check.restricted(problem, ns);
         let (a, b) = (&path.points[prev], &path.points[i]);
         // Illinois regula falsi on the smallest signed lowest eigenvalue g(t) along the
         // corrector's path between a (t = 0, stable) and b (t = 1, unstable); the bracket
         // is kept by the inertia, so the signs are exact and only the rate uses g's value.
-        let (g_a, _) = check.margin(problem, &a.u, a.lambda);
-        let (g_b, _) = check.margin(problem, &b.u, b.lambda);
+        let (g_a, _) = check.margin_at(problem, &a.u, a.lambda);
+        let (g_b, _) = check.margin_at(problem, &b.u, b.lambda);
         let mut bracket = Illinois::new((0.0, g_a), (1.0, g_b));
         let mut n_found = n;
         let mut value = b.lambda;
@@ -272,7 +319,7 @@ pub fn first_bifurcation_among(
             let Some((u, l)) = point_between(problem, a, b, t, settings) else {
                 break;
             };
-            let (g, unstable) = check.margin(problem, &u, l);
+            let (g, unstable) = check.margin_at(problem, &u, l);
             bracket.update(t, g, unstable.is_none());
             if let Some(k) = unstable {
                 n_found = k;
@@ -292,6 +339,119 @@ pub fn first_bifurcation_among(
         });
     }
     None
+}
+
+/// The solid's harmonic check (solid2d::harmonic): K_n for each n of the check, its
+/// pattern's symbolic factorisation built once; a harmonic is unstable where K_n has
+/// more negative pivots than at the stress-free state (the mixed form's pressure block
+/// has its own, the same at every stable state).
+pub struct SolidHarmonicCheck {
+    harmonics: Vec<(Arc<solid2d::harmonic::HarmonicModel>, SkylineLdlt, usize)>,
+}
+
+impl SolidHarmonicCheck {
+    /// The check of harmonics `ns` on the solid `problem`; Err where K_n cannot be built
+    /// (boundary loads).
+    pub fn of(
+        problem: &crate::solid::SolidProblem,
+        ns: Vec<usize>,
+    ) -> Result<Self, solid2d::harmonic::HarmonicError> {
+        let m = &problem.cap.model;
+        let u0 = m.reference_state();
+        let harmonics = ns
+            .into_iter()
+            .map(|n| {
+                let h = solid2d::harmonic::HarmonicModel::new(m, n)?;
+                let mut f = SkylineLdlt::from_pattern(h.ndof(), h.pattern());
+                f.load(&h.assemble(m, &u0, 0.0)?);
+                let baseline = match f.factor() {
+                    Ok(()) => f.negative_pivots(),
+                    Err(_) => h.n_pressure(),
+                };
+                Ok((Arc::new(h), f, baseline))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(SolidHarmonicCheck { harmonics })
+    }
+
+    /// Per harmonic: (lowest eigenvalue nearest zero, NaN if unknown; unstable).
+    fn each(
+        &mut self,
+        problem: &crate::solid::SolidProblem,
+        u: &[f64],
+        lambda: f64,
+        with_eigenvalue: bool,
+    ) -> Vec<(usize, f64, bool)> {
+        use rayon::prelude::*;
+        let m = &problem.cap.model;
+        self.harmonics
+            .par_iter_mut()
+            .map(|(h, f, baseline)| {
+                let Ok(v) = h.assemble(m, u, lambda) else {
+                    return (h.n, f64::NAN, true);
+                };
+                f.load(&v);
+                if f.factor().is_err() {
+                    return (h.n, f64::NAN, true);
+                }
+                let unstable = f.negative_pivots() > *baseline;
+                if !with_eigenvalue {
+                    return (h.n, f64::NAN, unstable);
+                }
+                let mu = inverse_iteration(f, h.ndof(), LOWEST_TOLERANCE, MAX_INVERSE_ITERATIONS)
+                    .map(|ii| {
+                        let mut kx = vec![0.0; h.ndof()];
+                        crate::linalg::stream_matvec(h.pattern(), &v, &ii.vector, &mut kx);
+                        ii.vector.iter().zip(&kx).map(|(a, b)| a * b).sum::<f64>()
+                    })
+                    .unwrap_or(f64::NAN);
+                (h.n, mu, unstable)
+            })
+            .collect()
+    }
+
+    /// The harmonics checked.
+    pub fn harmonics(&self) -> Vec<usize> {
+        self.harmonics.iter().map(|h| h.0.n).collect()
+    }
+}
+
+impl SymmetryCheck for SolidHarmonicCheck {
+    type Problem = crate::solid::SolidProblem;
+    fn restricted(&self, _problem: &Self::Problem, ns: Vec<usize>) -> Self {
+        SolidHarmonicCheck {
+            harmonics: self
+                .harmonics
+                .iter()
+                .filter(|h| ns.contains(&h.0.n))
+                .map(|(h, f, b)| (Arc::clone(h), f.clone(), *b))
+                .collect(),
+        }
+    }
+    fn unstable_at(&mut self, problem: &Self::Problem, u: &[f64], lambda: f64) -> Vec<usize> {
+        self.each(problem, u, lambda, false)
+            .into_iter()
+            .filter(|x| x.2)
+            .map(|x| x.0)
+            .collect()
+    }
+    fn margin_at(
+        &mut self,
+        problem: &Self::Problem,
+        u: &[f64],
+        lambda: f64,
+    ) -> (f64, Option<usize>) {
+        let all = self.each(problem, u, lambda, true);
+        let first = all.iter().find(|x| x.2).map(|x| x.0);
+        let g = all
+            .iter()
+            .map(|&(_, mu, unstable)| {
+                let mu = if mu.is_nan() { 0.0 } else { mu.abs() };
+                if unstable { -mu } else { mu }
+            })
+            .fold(f64::INFINITY, f64::min);
+        (g, first)
+    }
 }
 
 /// The bifurcation mode: the eigenvector of K_n's smallest eigenvalue at the bifurcation

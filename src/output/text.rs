@@ -171,22 +171,26 @@ pub fn single(case: &Case, r: &CapResult) -> String {
             ));
         }
     }
-    if let Some(s) = r.shell() {
-        if s.modes_checked >= 2 && !r.fold {
+    let symmetry = match (r.shell(), r.solid()) {
+        (Some(s), _) => Some((s.modes_checked, s.bifurcation.as_ref())),
+        (_, Some(s)) => Some((s.modes_checked, s.bifurcation.as_ref())),
+        _ => None,
+    };
+    if let Some((modes_checked, bifurcation)) = symmetry {
+        if modes_checked >= 2 && !r.fold {
             // No fold: no kappa_c to compare with; the check covered the whole path.
-            out.push(match &s.bifurcation {
+            out.push(match bifurcation {
                 Some(b) => format!(
                     "  no fold; first loss of axisymmetry along the path: harmonic n = {} at {}",
                     b.n,
                     value(b.value)
                 ),
                 None => format!(
-                    "  no fold, and no harmonic n = 2..{} goes unstable along the whole path followed",
-                    s.modes_checked
+                    "  no fold, and no harmonic n = 2..{modes_checked} goes unstable along the whole path followed"
                 ),
             });
-        } else if s.modes_checked >= 2 {
-            out.push(match &s.bifurcation {
+        } else if modes_checked >= 2 {
+            out.push(match bifurcation {
                 Some(b) if b.before_fold => format!(
                     "  symmetry breaking BEFORE the fold: harmonic n = {} at {}; the axisymmetric {name}_c is not the snap",
                     b.n,
@@ -198,11 +202,12 @@ pub fn single(case: &Case, r: &CapResult) -> String {
                     value(b.value)
                 ),
                 None => format!(
-                    "  no harmonic n = 2..{} goes unstable before the fold: the cap stays axisymmetric up to {name}_c",
-                    s.modes_checked
+                    "  no harmonic n = 2..{modes_checked} goes unstable before the fold: the cap stays axisymmetric up to {name}_c"
                 ),
             });
         }
+    }
+    if let Some(s) = r.shell() {
         if s.folds.len() > 1 {
             let list: Vec<String> = s
                 .folds
