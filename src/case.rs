@@ -1067,7 +1067,7 @@ impl Case {
         if st.kind == StimulusKind::Layers {
             let plies = self.plies().unwrap_or_default();
             let k = crate::laminate::free_curvature(&plies, self.cap.h);
-            if !(k.abs() * self.cap.radius > 1e-12) {
+            if k.is_nan() || k.abs() * self.cap.radius <= 1e-12 {
                 return Err(invalid(
                     "stimulus.layers",
                     "the layers' eigenstrains do not bend the free laminate (its natural curvature per unit stimulus is 0): a uniform or symmetric eigenstrain only swells the cap; give the layers different eigenstrains, asymmetric about the midsurface's stiffness centre",

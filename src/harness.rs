@@ -252,6 +252,23 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
             ratio_bilayer_uncertainty: r.uncertainty,
         }
     });
+    let symmetry = match (shell.result(), solid.result()) {
+        (Some(a), Some(b)) if b.solid().is_some_and(|x| x.modes_checked >= 2) => {
+            let (ba, bb) = (
+                a.shell().and_then(|x| x.bifurcation.as_ref()),
+                b.solid().and_then(|x| x.bifurcation.as_ref()),
+            );
+            Some(crate::record::SymmetryComparison {
+                n_shell: ba.map(|x| x.n),
+                n_solid: bb.map(|x| x.n),
+                ratio_bifurcation: match (ba, bb) {
+                    (Some(x), Some(y)) if x.n == y.n => Some(y.value / x.value),
+                    _ => None,
+                },
+            })
+        }
+        _ => None,
+    };
     CompareRecord {
         case_id: case_id(case, &[Model::Shell, Model::Solid]),
         case: case.clone(),
@@ -259,6 +276,7 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
         solid,
         ratio,
         bilayer,
+        symmetry,
     }
 }
 

@@ -416,6 +416,20 @@ pub struct CompareRecord {
     pub ratio: SolidShellRatio,
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub bilayer: Option<BilayerComparison>,
+    /// Both models' symmetry verdicts, where the solid's was checked (`solid.modes`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub symmetry: Option<SymmetryComparison>,
+}
+
+/// The two models' first non-axisymmetric bifurcations on one cap.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SymmetryComparison {
+    /// The harmonic of each model's first bifurcation (null: none found).
+    pub n_shell: Option<usize>,
+    pub n_solid: Option<usize>,
+    /// kappa_b(solid) / kappa_b(shell) (the path parameter's values), when both found one
+    /// with the same n.
+    pub ratio_bifurcation: Option<f64>,
 }
 
 #[cfg(test)]

@@ -18,5 +18,7 @@ mod laminate;
 mod solvers;
 #[path = "solid/sphere.rs"]
 mod sphere;
+#[path = "solid/symmetry.rs"]
+mod symmetry;
 #[path = "solid/vtk.rs"]
 mod vtk;

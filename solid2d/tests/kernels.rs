@@ -568,12 +568,10 @@ fn harmonic_k0_is_the_axisymmetric_tangent() {
                 }
             }
             for ci in 0..m.n_cells() {
-                let mut e = m.reference_state();
+                let base = m.reference_state();
+                let mut e = base.clone();
                 m.set_cell_pressure(&mut e, ci, [1.0, 0.0, 0.0]);
-                let j = e
-                    .iter()
-                    .position(|&v| v == 1.0 && false || v == 1.0)
-                    .unwrap();
+                let j = e.iter().zip(&base).position(|(a, b)| a != b).unwrap();
                 for l in 0..3 {
                     map[h.pressure_dof(ci) + l] = j + l;
                 }

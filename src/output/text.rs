@@ -207,18 +207,18 @@ pub fn single(case: &Case, r: &CapResult) -> String {
             });
         }
     }
-    if let Some(s) = r.shell() {
-        if s.folds.len() > 1 {
-            let list: Vec<String> = s
-                .folds
-                .iter()
-                .map(|k| format!("{:.5}", k * radius))
-                .collect();
-            out.push(format!(
-                "  folds along the path (kappa R): {}",
-                list.join(", ")
-            ));
-        }
+    if let Some(s) = r.shell()
+        && s.folds.len() > 1
+    {
+        let list: Vec<String> = s
+            .folds
+            .iter()
+            .map(|k| format!("{:.5}", k * radius))
+            .collect();
+        out.push(format!(
+            "  folds along the path (kappa R): {}",
+            list.join(", ")
+        ));
     }
     out.join("\n")
 }
@@ -285,6 +285,17 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
             fmt(v.dbeta_out, 4),
             v.dofs,
             format!("{:.3}", v.seconds)
+        ));
+    }
+    if let Some(sym) = &r.symmetry {
+        let n = |v: Option<usize>| v.map_or("none".into(), |n| format!("n = {n}"));
+        out.push(format!(
+            "first loss of axisymmetry: shell {}, solid {}{}",
+            n(sym.n_shell),
+            n(sym.n_solid),
+            sym.ratio_bifurcation
+                .map(|x| format!("; kappa_b(solid) / kappa_b(shell) = {x:.5}"))
+                .unwrap_or_default()
         ));
     }
     let show = |x: Option<f64>, e: Option<f64>| match (x, e) {

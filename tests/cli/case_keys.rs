@@ -210,6 +210,14 @@ const ROWS: &[Row] = &[
         Unchanged,
         Changes,
     ),
+    // The solid's symmetry check adds its verdict (bifurcation, modes_checked).
+    (
+        "solid.modes",
+        &[],
+        &[("solid.modes", "4")],
+        Unchanged,
+        Changes,
+    ),
     (
         "solid.grading",
         &[],
@@ -289,7 +297,7 @@ fn case_keys() -> BTreeSet<String> {
                [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
                calibration = { quantity = \"B\", unit = \"T\", slope = 0.1 }\n\
                passive_layers = [{ fraction = 1.0, E = 1.0 }]\n\
-               [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\n";
+               [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\nmodes = 4\n";
     let mut t = Case::from_toml(all, "all keys").unwrap().to_table();
     // fraction is the other way of giving theta_a.
     t["active"]

@@ -1,0 +1,115 @@
+//! GOAL: the solid's symmetry check (solid2d::harmonic's K_n along the path, `solid.modes`)
+//! gives the shell's verdict where the shell is the thin limit: the deep caps the shell
+//! sees breaking symmetry before their fold break it in the solid with the same harmonic,
+//! at a kappa_b within the two models' kappa_c difference; the reference cap stays
+//! axisymmetric to its fold in both; the solid's kappa_b converges with the mesh.
+//! REFERENCES: the shell (shell1d::fourier, checked against Huang's clamped caps and its
+//! own 2D energy, tests/shell/symmetry.rs).
+
+use snapcap::case::Case;
+use snapcap::harness::outcome_of;
+use snapcap::record::Model;
+use snapcap::run::RunOptions;
+
+fn options(modes: usize) -> RunOptions {
+    RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+        modes,
+    }
+}
+
+/// (kappa_b R, n, kappa_c R) of a model on the cap (R, h, theta, nu) checked to n = 6.
+fn verdict(
+    model: Model,
+    r: f64,
+    h: f64,
+    theta: f64,
+    nu: f64,
+    n_merid: Option<usize>,
+) -> (Option<(f64, usize)>, f64) {
+    let mut c = Case::default();
+    c.cap.radius = r;
+    c.cap.h = h;
+    c.cap.theta = theta;
+    c.material.nu = nu;
+    c.solid.modes = 6;
+    c.solid.n_merid = n_merid;
+    let o = outcome_of(model, &c, &options(6));
+    let res = o.result().expect("solved");
+    let b = match model {
+        Model::Shell => res.shell().unwrap().bifurcation.clone(),
+        Model::Solid => {
+            assert_eq!(res.solid().unwrap().modes_checked, 6);
+            res.solid().unwrap().bifurcation.clone()
+        }
+    };
+    (
+        b.map(|b| {
+            assert!(b.before_fold);
+            (b.value * r, b.n)
+        }),
+        res.kappa_c.unwrap() * r,
+    )
+}
+
+#[test]
+fn deep_caps_break_symmetry_in_the_solid_as_in_the_shell() {
+    for (r, h, theta, nu) in [
+        (20.0, 0.5, 1.0, 0.3),
+        (25.0, 1.0, 1.6, 0.5),
+        (25.0, 0.5, 1.13137, 0.5),
+    ] {
+        let (shell, shell_c) = verdict(Model::Shell, r, h, theta, nu, None);
+        let (solid, solid_c) = verdict(Model::Solid, r, h, theta, nu, None);
+        let ((kb_sh, n_sh), (kb_so, n_so)) = (shell.unwrap(), solid.unwrap());
+        println!(
+            "R {r}, h {h}, theta {theta}, nu {nu}: shell n = {n_sh} at kappa R {kb_sh:.6}, solid n = {n_so} at {kb_so:.6}; ratio {:.5} (kappa_c ratio {:.5})",
+            kb_so / kb_sh,
+            solid_c / shell_c
+        );
+        assert_eq!(n_so, n_sh);
+        // Before their folds (asserted above), at kappa_b within the thick-shell
+        // reduction's difference of kappa_c at these h/R (up to 1.3 %, the 0.04 cap's).
+        // Measured 0.15 % to 0.25 % (docs/VALIDATION.md): not falling as h/R falls at a
+        // fixed depth, unexplained so far.
+        let rb = kb_so / kb_sh;
+        assert!((rb - 1.0).abs() < 1e-2, "{rb}");
+    }
+}
+
+#[test]
+fn the_reference_cap_stays_axisymmetric_to_its_fold_in_the_solid() {
+    let (b, _) = verdict(Model::Solid, 25.0, 1.0, 0.8, 0.5, None);
+    assert!(b.is_none(), "{b:?}");
+}
+
+#[test]
+fn the_solids_kappa_b_converges_with_the_mesh() {
+    let values: Vec<f64> = [32, 64, 128]
+        .iter()
+        .map(|&nm| {
+            verdict(Model::Solid, 20.0, 0.5, 1.0, 0.3, Some(nm))
+                .0
+                .unwrap()
+                .0
+        })
+        .collect();
+    println!("kappa_b R on 2 x 32, 64, 128: {values:?}");
+    let (d1, d2) = ((values[1] - values[0]).abs(), (values[2] - values[1]).abs());
+    assert!(d2 < 1e-5 * values[2], "{values:?}");
+    assert!(d1 < 1e-4 * values[2], "{values:?}");
+}
+
+#[test]
+fn the_solids_check_is_refused_with_boundary_loads() {
+    let mut c = Case::default();
+    c.solid.modes = 4;
+    c.load.pressure = 1e-5;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("solid.modes") && e.contains("boundary loads"),
+        "{e}"
+    );
+}
