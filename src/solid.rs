@@ -400,6 +400,12 @@ impl CapModel for SolidProblem {
         Some(self.cap.params.kappa_per_parameter())
     }
 
+    /// With its symmetry check on (`solid.modes`), a cap's stimulus path without a fold
+    /// goes on past the eversion, as the shell's, so that the check sees the everted cap.
+    fn follows_past_eversion(&self) -> bool {
+        self.modes >= 2 && self.body.is_none() && self.parameter == case::LoadParameter::Kappa
+    }
+
     fn parameter_label(&self) -> (&'static str, &'static str) {
         if self.body.is_some() {
             return match (self.parameter, self.body_kappa) {

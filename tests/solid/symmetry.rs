@@ -113,3 +113,51 @@ fn the_solids_check_is_refused_with_boundary_loads() {
         "{e}"
     );
 }
+
+/// The shallow cap without a fold (R = 25, theta/sqrt(h/R) = 1.5): with its check on, the
+/// solid's path goes on past the eversion, as the shell's, and finds the ovalisation
+/// (n = 2) the shell finds, mesh converged; the ratio of the two approaches 1 as h/R falls
+/// at that depth (about as sqrt(h/R)).
+#[test]
+fn the_shallow_cap_ovalises_after_its_eversion_in_the_solid_too() {
+    let run = |model: Model, h: f64, theta: f64, n_merid: Option<usize>| {
+        let mut c = Case::default();
+        c.cap.h = h;
+        c.cap.theta = theta;
+        c.solid.modes = 4;
+        c.solid.n_merid = n_merid;
+        let o = outcome_of(model, &c, &options(4));
+        let r = o.result().expect("solved");
+        assert!(!r.fold && r.kappa_c.is_none(), "{model:?} h {h}: no fold");
+        assert!(r.outcome.contains("past the eversion"), "{}", r.outcome);
+        let b = match model {
+            Model::Shell => r.shell().unwrap().bifurcation.clone(),
+            Model::Solid => r.solid().unwrap().bifurcation.clone(),
+        }
+        .expect("the everted cap ovalises");
+        assert_eq!(b.n, 2, "{model:?} h {h}");
+        b.value * 25.0
+    };
+    let fine = run(Model::Solid, 1.0, 0.3, Some(96));
+    let default = run(Model::Solid, 1.0, 0.3, None);
+    println!("solid kappa_b R: default mesh {default:.7}, 2 x 96 {fine:.7}");
+    // Measured 1.1e-5 (2 x 24 against 2 x 96; 2 x 48 is within 2e-6 of 2 x 96).
+    assert!((default - fine).abs() < 2e-5 * fine);
+    let mut dev = Vec::new();
+    for (h, theta) in [(1.0, 0.3), (0.25, 0.15), (0.0625, 0.075)] {
+        let (sh, so) = (
+            run(Model::Shell, h, theta, None),
+            run(Model::Solid, h, theta, None),
+        );
+        println!(
+            "h/R {}: shell {sh:.7}, solid {so:.7}, ratio {:.5}",
+            h / 25.0,
+            so / sh
+        );
+        dev.push((so / sh - 1.0).abs());
+    }
+    assert!(
+        dev[0] > dev[1] && dev[1] > dev[2] && dev[2] < 5e-3,
+        "{dev:?}"
+    );
+}
