@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the solid model: kappa_c of the reference cap on the default
 //! mesh (target: within 1e-4 of the converged value in under 1 s), and one Newton
 //! iteration (assembly, factorisation with each solver, solve) on a thick cap at about
-//! 20 000 to 300 000 unknowns, structured and unstructured.
+//! 20 000 to 300 000 unknowns, structured and unstructured; the solid's symmetry check
+//! against the plain run.
 //!
 //!     cargo bench --bench solid
 
@@ -135,5 +136,49 @@ fn bench_newton_iteration(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_kappa_c, bench_newton_iteration);
+/// The solid's symmetry check (solid.modes = 8, harmonics 2..8) against the plain run, on
+/// the deep cap R = 20, h = 0.5, theta = 1, nu = 0.3 (n = 3 before its fold), to the fold,
+/// no error estimates: the check's cost per path point is one factorisation of K_n per
+/// harmonic (in parallel), about 1.5 times the axisymmetric unknowns each.
+fn bench_symmetry_check(c: &mut Criterion) {
+    use snapcap::harness::outcome_of;
+    use snapcap::record::Model;
+    let case = |modes: usize| {
+        let mut c = snapcap::case::Case::default();
+        c.cap.radius = 20.0;
+        c.cap.h = 0.5;
+        c.cap.theta = 1.0;
+        c.material.nu = 0.3;
+        c.solid.modes = modes;
+        c
+    };
+    let options = snapcap::run::RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+        modes: 0,
+    };
+    let mut group = c.benchmark_group("solid_symmetry");
+    group.sample_size(10);
+    for modes in [0, 8] {
+        let cs = case(modes);
+        group.bench_function(format!("deep_cap_modes_{modes}"), |b| {
+            b.iter(|| {
+                black_box(
+                    outcome_of(Model::Solid, &cs, &options)
+                        .result()
+                        .map(|r| r.kappa_c),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_kappa_c,
+    bench_newton_iteration,
+    bench_symmetry_check
+);
 criterion_main!(benches);
