@@ -5,24 +5,9 @@
 use crate::case::Ply;
 
 /// The plies' (zeta0, zeta1) through the thickness h (mm), from the inner face -h/2
-/// outwards, the last ending exactly at +h/2.
+/// outwards, the last ending exactly at +h/2 (the solid's layers' bounds: one definition).
 pub fn bounds(plies: &[Ply], h: f64) -> Vec<(f64, f64)> {
-    let mut z0 = -0.5 * h;
-    let n = plies.len();
-    plies
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let z1 = if k + 1 == n {
-                0.5 * h
-            } else {
-                z0 + p.fraction * h
-            };
-            let b = (z0, z1);
-            z0 = z1;
-            b
-        })
-        .collect()
+    solid2d::cap::layer_bounds(&solid_layers(plies), h)
 }
 
 /// The shell's layered section of the plies (eigenstrain uniform in each layer).

@@ -163,7 +163,7 @@ fn thin_limit_approaches_the_shell() {
 
 /// Natural curvature of a thin, very shallow free cap under a small stimulus, from the
 /// circle through three midsurface points (apex, middle, edge).
-fn measured_curvature_change(p: SolidCapParams, parameter: f64) -> f64 {
+pub(crate) fn measured_curvature_change(p: SolidCapParams, parameter: f64) -> f64 {
     let cap = SolidCap::new(p.clone()).unwrap();
     let m = &cap.model;
     let u = crate::common::linear_response(m, parameter);

@@ -89,24 +89,7 @@ fn a_free_laminate_curls_as_plate_theory_says() {
         .collect();
     assert_eq!(layers_meshed.len(), 3);
     let s = 1e-6;
-    let u = crate::common::linear_response(&cap.model, s);
-    let mid = &cap.midsurface;
-    let m_ = &cap.model;
-    let curvature = |x: &[f64]| {
-        let pt = |k: usize| m_.position(x, mid[k]);
-        let (a, b, c) = (pt(0), pt(mid.len() / 2), pt(mid.len() - 1));
-        let d = 2.0 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]));
-        let ux = ((a[0] * a[0] + a[1] * a[1]) * (b[1] - c[1])
-            + (b[0] * b[0] + b[1] * b[1]) * (c[1] - a[1])
-            + (c[0] * c[0] + c[1] * c[1]) * (a[1] - b[1]))
-            / d;
-        let uy = ((a[0] * a[0] + a[1] * a[1]) * (c[0] - b[0])
-            + (b[0] * b[0] + b[1] * b[1]) * (a[0] - c[0])
-            + (c[0] * c[0] + c[1] * c[1]) * (b[0] - a[0]))
-            / d;
-        1.0 / ((a[0] - ux).powi(2) + (a[1] - uy).powi(2)).sqrt()
-    };
-    let measured = curvature(&m_.reference_state()) - curvature(&u);
+    let measured = crate::cap::measured_curvature_change(cap.params.clone(), s);
     let expected = expected_per_unit * s;
     println!(
         "three layers: measured {measured:.6e}, plate theory {expected:.6e}, rel. diff {:.2e}",
