@@ -717,6 +717,61 @@ pub fn report(
         write_figure(dir, &fig_e)?;
         written.push(fig_e.file.into());
     }
+    // (h) the symmetry check's thin-shell map: kappa_b(solid) / kappa_b(shell) against h/R
+    // per depth, for records whose solid was checked (solid.modes) and where both models
+    // lose axisymmetry with the same n; summary.json lists every such record with both n.
+    let mut bmap: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    let mut brows = Vec::new();
+    for r in records {
+        let (radius, h, theta, _, config) = geometry(r);
+        let (Some(sh), Some(so)) = (r.result(Model::Shell), r.result(Model::Solid)) else {
+            continue;
+        };
+        let Some(x) = so.solid().filter(|x| x.modes_checked >= 2) else {
+            continue;
+        };
+        let bs = sh.shell().and_then(|x| x.bifurcation.as_ref());
+        let bo = x.bifurcation.as_ref();
+        let depth = depth_key(radius, h, theta);
+        brows.push(json!({
+            "depth": depth, "config": config.to_string(), "h_over_R": h / radius,
+            "n_shell": bs.map(|b| b.n), "n_solid": bo.map(|b| b.n),
+            "ratio": match (bs, bo) {
+                (Some(a), Some(b)) if a.n == b.n => Some(b.value / a.value),
+                _ => None,
+            },
+        }));
+        if let (Some(a), Some(b)) = (bs, bo)
+            && a.n == b.n
+        {
+            bmap.entry(format!("{config}, depth {depth}"))
+                .or_default()
+                .push((h / radius, b.value / a.value));
+        }
+    }
+    summary["bifurcation_map"] = json!(brows);
+    let fig_h = Figure {
+        file: "h_bifurcation_map",
+        title: "(h) symmetry breaking: solid / shell at the first loss of axisymmetry".into(),
+        x_label: "h / R".into(),
+        y_label: "kappa_b(solid) / kappa_b(shell)".into(),
+        series: bmap
+            .into_iter()
+            .map(|(name, mut pts)| {
+                pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+                Series::line(name, pts)
+            })
+            .collect(),
+        markers: 3,
+    };
+    if fig_h.series.is_empty() {
+        skipped.push(
+            "h_bifurcation_map: no records with both models' bifurcations (solid.modes)".into(),
+        );
+    } else {
+        write_figure(dir, &fig_h)?;
+        written.push(fig_h.file.into());
+    }
     // (f) paths of records that kept them: one panel per cap, both models, unstable
     // branches dashed, the first fold and the first bifurcation marked with their values.
     let mut panels = Vec::new();

@@ -509,3 +509,31 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
         "{err}"
     );
 }
+
+/// A sweep whose solid runs its symmetry check (solid.modes): each record carries both
+/// models' first loss of axisymmetry, and the report's figure (h) and summary.json's
+/// `bifurcation_map` give kappa_b(solid) / kappa_b(shell) with both n (the deep cap
+/// R = 20, h = 0.5, theta = 1, nu = 0.3: n = 3 in both, tests/solid/symmetry.rs).
+#[test]
+fn report_maps_the_symmetry_check_of_both_models() {
+    let d = dir("bifurcation-map");
+    let (code, err, results) = crate::common::run_sweep(
+        &d,
+        "bif",
+        "[cap]\nR = 20.0\nh = 0.5\n[material]\nnu = 0.3\n[solid]\nmodes = 4\n[sweep]\n\"cap.theta\" = [1.0]\nmodels = [\"shell\", \"solid\"]\nmodes = 4\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    let rep = d.join("report");
+    let (code, _, err) = run(&["report", s(&results), "--out", s(&rep)]);
+    assert_eq!(code, 0, "{err}");
+    let png = std::fs::read(rep.join("h_bifurcation_map.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rep.join("summary.json")).unwrap()).unwrap();
+    let row = &sum["bifurcation_map"][0];
+    println!("{row}");
+    assert_eq!(row["n_shell"], 3);
+    assert_eq!(row["n_solid"], 3);
+    let ratio = row["ratio"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() < 1e-2, "{ratio}");
+}
