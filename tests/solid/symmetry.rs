@@ -161,3 +161,43 @@ fn the_shallow_cap_ovalises_after_its_eversion_in_the_solid_too() {
         "{dev:?}"
     );
 }
+
+/// A deep bilayer cap (the pink/green halves, R = 20, depth 6.32, nu = 0.5): the solid
+/// bilayer and the layered shell lose axisymmetry with the same n, the ratio of their
+/// mismatch strains there approaching 1 at first order in h/R, as eps_c's does.
+#[test]
+fn a_deep_bilayer_breaks_symmetry_as_its_layered_shell() {
+    let run = |model: Model, h: f64, theta: f64| {
+        let mut c = Case::default();
+        c.cap.radius = 20.0;
+        c.cap.h = h;
+        c.cap.theta = theta;
+        c.stimulus.kind = snapcap::case::StimulusKind::Bilayer;
+        c.solid.modes = 6;
+        let o = outcome_of(model, &c, &options(6));
+        let r = o.result().expect("solved");
+        let b = match model {
+            Model::Shell => r.shell().unwrap().bifurcation.clone(),
+            Model::Solid => r.solid().unwrap().bifurcation.clone(),
+        }
+        .expect("a loss of axisymmetry");
+        assert!(b.before_fold);
+        (b.value, b.n)
+    };
+    let mut dev = Vec::new();
+    for (h, theta) in [(0.125, 0.5), (0.0625, 0.35355)] {
+        let ((es, ns), (eo, no)) = (run(Model::Shell, h, theta), run(Model::Solid, h, theta));
+        println!(
+            "h/R {}: shell n = {ns} at eps {es:.6e}, solid n = {no} at {eo:.6e}, ratio {:.5}",
+            h / 20.0,
+            eo / es
+        );
+        assert_eq!(ns, no);
+        dev.push(eo / es - 1.0);
+    }
+    // Measured 7.7e-3 and 3.5e-3: first order, as the bilayer's eps_c (2.2e-2, 1.0e-2).
+    assert!(
+        dev[0] > 0.0 && dev[1] > 0.0 && dev[1] < 0.6 * dev[0],
+        "{dev:?}"
+    );
+}
