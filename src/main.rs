@@ -228,6 +228,14 @@ struct SolidFlags {
 }
 
 #[derive(Args)]
+struct SolidOutputs {
+    /// Write the solid's first bifurcation mode on the revolved body (VTU: hexahedra and
+    /// wedges, point data `mode`), if its check (--modes) found one.
+    #[arg(long)]
+    mode: Option<PathBuf>,
+}
+
+#[derive(Args)]
 struct ShellArgs {
     #[command(flatten)]
     case: CaseArgs,
@@ -259,6 +267,8 @@ struct SolidArgs {
     case: CaseArgs,
     #[command(flatten)]
     solid: SolidFlags,
+    #[command(flatten)]
+    outputs: SolidOutputs,
     #[command(flatten)]
     run: RunFlags,
     /// Write VTU files of the reference state, the fold and every path point, with .pvd
@@ -474,6 +484,22 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
         solve_with_progress::<SolidProblem>(&case, &args.run.options(RunOptions::single()))?;
     if let Some(dir) = &args.vtk {
         output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
+    }
+    if let Some(file) = &args.outputs.mode
+        && let Some(b) = solved.result.solid().and_then(|s| s.bifurcation.as_ref())
+    {
+        let model = &solved.run.model;
+        let abc = snapcap::stability::solid_bifurcation_mode(model, b)
+            .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
+        let radius = case.cap.radius;
+        let kpp = model.cap.params.kappa_per_parameter();
+        let tag = output::vtk::StateTag {
+            kappa: b.value * kpp,
+            parameter: b.value,
+            arclength: f64::NAN,
+        };
+        output::solid_vtk::write_mode(file, &model.cap.model, &b.state, radius, tag, b.n, &abc)
+            .map_err(|e| Failure::write(file, e))?;
     }
     finish(&case, &solved, args.json)
 }

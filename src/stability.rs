@@ -416,6 +416,28 @@ impl SolidHarmonicCheck {
     }
 }
 
+/// The solid's bifurcation mode: the eigenvector of K_n's eigenvalue nearest zero at the
+/// bifurcation state (inverse iteration converged to 1e-10 in direction; None when it
+/// does not converge), as the amplitudes (a, b, c) at every mesh node (0 where held).
+pub fn solid_bifurcation_mode(
+    problem: &crate::solid::SolidProblem,
+    b: &Bifurcation,
+) -> Option<Vec<[f64; 3]>> {
+    let m = &problem.cap.model;
+    let h = solid2d::harmonic::HarmonicModel::new(m, b.n).ok()?;
+    let mut f = SkylineLdlt::from_pattern(h.ndof(), h.pattern());
+    f.load(&h.assemble(m, &b.state, b.value).ok()?);
+    f.factor().ok()?;
+    let ii = inverse_iteration(&f, h.ndof(), MODE_TOLERANCE, 10 * MAX_INVERSE_ITERATIONS)?;
+    ii.converged.then(|| {
+        (0..m.mesh.nodes.len())
+            .map(|node| {
+                std::array::from_fn(|c| h.slot(node, c).map_or(0.0, |(i, f)| f * ii.vector[i]))
+            })
+            .collect()
+    })
+}
+
 impl SymmetryCheck for SolidHarmonicCheck {
     type Problem = crate::solid::SolidProblem;
     fn restricted(&self, _problem: &Self::Problem, ns: Vec<usize>) -> Self {

@@ -150,3 +150,109 @@ pub fn write_vtk(run: &SolidRun, dir: &Path) -> Result<(), String> {
     }
     write_path_series(dir, "path", &series).map_err(|e| e.to_string())
 }
+
+/// Copies of the section around the axis in the solid's mode file.
+const AZIMUTH: usize = 48;
+
+/// The solid's bifurcation mode of harmonic `n` on the revolved body of the state `u`:
+/// the section's cells split into linear sub-cells through all their nodes (a Qua9 into 4
+/// quadrilaterals, a Tri7 into 4 triangles through its corner and midside nodes), each
+/// revolved over [`AZIMUTH`] segments into hexahedra or wedges (those at the axis are
+/// degenerate); point data `mode` (a cos(nt) e_r + b sin(nt) e_t + c cos(nt) e_z from the
+/// nodal amplitudes `abc`, scaled to a largest magnitude of 1) and `displacement` (the
+/// axisymmetric state's), with the tag as field data.
+pub fn write_mode(
+    path: &Path,
+    m: &SolidModel,
+    u: &[f64],
+    radius: f64,
+    tag: StateTag,
+    n: usize,
+    abc: &[[f64; 3]],
+) -> Result<(), String> {
+    let nn = m.mesh.nodes.len();
+    let mut points = Vec::with_capacity(3 * nn * AZIMUTH);
+    let mut mode = Vec::with_capacity(3 * nn * AZIMUTH);
+    let mut displacement = Vec::with_capacity(3 * nn * AZIMUTH);
+    for j in 0..AZIMUTH {
+        let t = std::f64::consts::TAU * j as f64 / AZIMUTH as f64;
+        let (cn, sn) = ((n as f64 * t).cos(), (n as f64 * t).sin());
+        for (k, v) in abc.iter().enumerate() {
+            let x = m.position(u, k);
+            let x0 = m.mesh.nodes[k];
+            points.extend([x[0] * t.cos(), x[0] * t.sin(), x[1]]);
+            let (dr, dt, dz) = (v[0] * cn, v[1] * sn, v[2] * cn);
+            mode.extend([dr * t.cos() - dt * t.sin(), dr * t.sin() + dt * t.cos(), dz]);
+            let ur = x[0] - x0[0];
+            displacement.extend([ur * t.cos(), ur * t.sin(), x[1] - x0[1]]);
+        }
+    }
+    let peak = mode
+        .chunks(3)
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    mode.iter_mut().for_each(|v| *v /= peak);
+    let id = |node: usize, j: usize| ((j % AZIMUTH) * nn + node) as u64;
+    let (mut connectivity, mut offsets, mut types) = (Vec::new(), Vec::new(), Vec::new());
+    for cell in &m.mesh.cells {
+        let c = &cell.nodes;
+        let subs: Vec<Vec<usize>> = match cell.kind {
+            CellKind::Quad9 => vec![
+                vec![c[0], c[4], c[8], c[7]],
+                vec![c[4], c[1], c[5], c[8]],
+                vec![c[8], c[5], c[2], c[6]],
+                vec![c[7], c[8], c[6], c[3]],
+            ],
+            CellKind::Tri7 => vec![
+                vec![c[0], c[3], c[5]],
+                vec![c[3], c[1], c[4]],
+                vec![c[5], c[4], c[2]],
+                vec![c[3], c[4], c[5]],
+            ],
+        };
+        for sub in subs {
+            for j in 0..AZIMUTH {
+                connectivity.extend(sub.iter().map(|&k| id(k, j)));
+                connectivity.extend(sub.iter().map(|&k| id(k, j + 1)));
+                offsets.push(connectivity.len() as u64);
+                types.push(if sub.len() == 4 {
+                    CellType::Hexahedron
+                } else {
+                    CellType::Wedge
+                });
+            }
+        }
+    }
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(points),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity,
+                offsets,
+            },
+            types,
+        },
+        data: Attributes {
+            point: vec![
+                Attribute::DataArray(DataArray {
+                    name: "mode".into(),
+                    elem: ElementType::Vectors,
+                    data: IOBuffer::F64(mode),
+                }),
+                Attribute::DataArray(DataArray {
+                    name: "displacement".into(),
+                    elem: ElementType::Vectors,
+                    data: IOBuffer::F64(displacement),
+                }),
+            ],
+            cell: vec![],
+        },
+    };
+    write_piece(
+        path,
+        piece,
+        &format!("snapcap solid bifurcation mode n = {n}"),
+        &tag.field(radius),
+    )
+}

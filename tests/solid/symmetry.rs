@@ -201,3 +201,83 @@ fn a_deep_bilayer_breaks_symmetry_as_its_layered_shell() {
         "{dev:?}"
     );
 }
+
+/// `snapcap solid --modes N --mode FILE.vtu` writes the bifurcation mode on the revolved
+/// body: 48 copies of the section's nodes, 4 sub-cells per cell and azimuth segment, point
+/// data `mode` scaled to 1 whose azimuthal dependence is that of the harmonic found
+/// (u_z ~ cos(3 t) for the deep cap's n = 3: equal a third of a turn apart, opposite a
+/// sixth).
+#[test]
+fn the_solids_mode_file_is_the_harmonic_on_the_revolved_body() {
+    use vtkio::model::{Attribute, DataSet, IOBuffer};
+    let dir = crate::common::tmp("solid-mode");
+    let file = dir.join("mode.vtu");
+    let (code, _, err) = crate::common::run(&[
+        "solid",
+        "--R",
+        "20",
+        "--h",
+        "0.5",
+        "--theta",
+        "1.0",
+        "--nu",
+        "0.3",
+        "--modes",
+        "4",
+        "--n_merid",
+        "24",
+        "--stop-at-fold",
+        "--no-error-estimate",
+        "--mode",
+        crate::common::s(&file),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let vtk = vtkio::Vtk::import(&file).unwrap();
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid")
+    };
+    let piece = pieces[0].load_piece_data(None).unwrap();
+    // 2 x 24 Qua9 cells: 5 x 49 nodes.
+    let nn = 5 * 49;
+    assert_eq!(piece.num_points(), 48 * nn);
+    assert_eq!(piece.cells.types.len(), 48 * 4 * 48);
+    let mode = piece
+        .data
+        .point
+        .iter()
+        .find_map(|a| match a {
+            Attribute::DataArray(d) if d.name == "mode" => match &d.data {
+                IOBuffer::F64(v) => Some(v.clone()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .expect("point data mode");
+    let mag =
+        |i: usize| (mode[3 * i].powi(2) + mode[3 * i + 1].powi(2) + mode[3 * i + 2].powi(2)).sqrt();
+    let peak = (0..48 * nn).map(mag).fold(0.0f64, f64::max);
+    assert!((peak - 1.0).abs() < 1e-12);
+    // The node of largest |u_z| at t = 0; u_z there a third of a turn on and a sixth on.
+    let k = (0..nn)
+        .max_by(|&a, &b| {
+            mode[3 * a + 2]
+                .abs()
+                .partial_cmp(&mode[3 * b + 2].abs())
+                .unwrap()
+        })
+        .unwrap();
+    let uz = |j: usize| mode[3 * (j * nn + k) + 2];
+    assert!(uz(0).abs() > 0.1);
+    assert!(
+        (uz(16) - uz(0)).abs() < 1e-9 * uz(0).abs(),
+        "{} {}",
+        uz(0),
+        uz(16)
+    );
+    assert!(
+        (uz(8) + uz(0)).abs() < 1e-9 * uz(0).abs(),
+        "{} {}",
+        uz(0),
+        uz(8)
+    );
+}
