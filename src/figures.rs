@@ -595,21 +595,16 @@ pub fn report(
         title: "(g) dbeta_eq / theta at the fold (the paper: dbeta_eq ~ theta at snap)".into(),
         x_label: "theta_a / sqrt(h/R)".into(),
         y_label: "dbeta_eq / theta at the fold".into(),
-        series: eq
-            .into_iter()
-            .map(|(name, mut pts)| {
-                pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
-                Series::line(name, pts)
-            })
-            .collect(),
+        series: sorted_lines(eq),
         markers: 3,
     };
-    if fig_g.series.is_empty() {
-        skipped.push("g_dbeta_eq_at_fold: no partially active records with a fold".into());
-    } else {
-        write_figure(dir, &fig_g)?;
-        written.push(fig_g.file.into());
-    }
+    write_or_skip(
+        dir,
+        &fig_g,
+        "no partially active records with a fold",
+        &mut written,
+        &mut skipped,
+    )?;
     // (e) the thin-shell map.
     // (h/R, ratio, its uncertainty) per stimulus and depth.
     // A bilayer gives two reductions: the layered shell (the record's shell) and the
@@ -711,12 +706,13 @@ pub fn report(
         series,
         markers: 3,
     };
-    if fig_e.series.is_empty() {
-        skipped.push("e_thin_shell_map: no fully active records with both models".into());
-    } else {
-        write_figure(dir, &fig_e)?;
-        written.push(fig_e.file.into());
-    }
+    write_or_skip(
+        dir,
+        &fig_e,
+        "no fully active records with both models",
+        &mut written,
+        &mut skipped,
+    )?;
     // (h) the symmetry check's thin-shell map: kappa_b(solid) / kappa_b(shell) against h/R
     // per depth, for records whose solid was checked (solid.modes) and where both models
     // lose axisymmetry with the same n; summary.json lists every such record with both n.
@@ -755,23 +751,16 @@ pub fn report(
         title: "(h) symmetry breaking: solid / shell at the first loss of axisymmetry".into(),
         x_label: "h / R".into(),
         y_label: "kappa_b(solid) / kappa_b(shell)".into(),
-        series: bmap
-            .into_iter()
-            .map(|(name, mut pts)| {
-                pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
-                Series::line(name, pts)
-            })
-            .collect(),
+        series: sorted_lines(bmap),
         markers: 3,
     };
-    if fig_h.series.is_empty() {
-        skipped.push(
-            "h_bifurcation_map: no records with both models' bifurcations (solid.modes)".into(),
-        );
-    } else {
-        write_figure(dir, &fig_h)?;
-        written.push(fig_h.file.into());
-    }
+    write_or_skip(
+        dir,
+        &fig_h,
+        "no records with both models' bifurcations (solid.modes)",
+        &mut written,
+        &mut skipped,
+    )?;
     // (f) paths of records that kept them: one panel per cap, both models, unstable
     // branches dashed, the first fold and the first bifurcation marked with their values.
     let mut panels = Vec::new();
@@ -821,6 +810,33 @@ pub fn report(
     )
     .map_err(|e| e.to_string())?;
     Ok((written, skipped, summary))
+}
+
+/// One line series per map entry, its points sorted by x.
+fn sorted_lines(map: BTreeMap<String, Vec<(f64, f64)>>) -> Vec<Series> {
+    map.into_iter()
+        .map(|(name, mut pts)| {
+            pts.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+            Series::line(name, pts)
+        })
+        .collect()
+}
+
+/// Writes `fig` (listed in `written`) or, with no series, records why not in `skipped`.
+fn write_or_skip(
+    dir: &Path,
+    fig: &Figure,
+    why: &str,
+    written: &mut Vec<String>,
+    skipped: &mut Vec<String>,
+) -> Result<(), String> {
+    if fig.series.is_empty() {
+        skipped.push(format!("{}: {why}", fig.file));
+    } else {
+        write_figure(dir, fig)?;
+        written.push(fig.file.to_string());
+    }
+    Ok(())
 }
 
 /// The thin-limit behaviour of a ratio r(x), x = h/R, from its three thinnest points

@@ -77,7 +77,6 @@ impl HarmonicModel {
             ndof += 1;
             ndof - 1
         };
-        let mut new_pressures = Vec::new();
         for (k, &node) in order.iter().enumerate() {
             let held = model.node_dofs[node].map(|d| d.is_none());
             let on_axis = mesh.nodes[node][0] == 0.0;
@@ -104,7 +103,6 @@ impl HarmonicModel {
                     next();
                 }
                 pressure_dofs[ci] = p0;
-                new_pressures.push(ci);
             }
         }
         let mut h = HarmonicModel {

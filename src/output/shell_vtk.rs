@@ -222,12 +222,7 @@ pub fn write_mode(
             mode.extend([dr * t.cos() - dt * t.sin(), dr * t.sin() + dt * t.cos(), dz]);
         }
     }
-    let peak = mode
-        .chunks(3)
-        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
-        .fold(0.0, f64::max)
-        .max(1e-300);
-    mode.iter_mut().for_each(|v| *v /= peak);
+    super::vtk::scale_to_unit_peak(&mut mode);
     let mut data = point_data(&f, &reference, m.params.h, AZIMUTH);
     data.push(Attribute::DataArray(DataArray {
         name: "mode".into(),

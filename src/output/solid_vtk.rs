@@ -187,12 +187,7 @@ pub fn write_mode(
             displacement.extend([ur * t.cos(), ur * t.sin(), x[1] - x0[1]]);
         }
     }
-    let peak = mode
-        .chunks(3)
-        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
-        .fold(0.0, f64::max)
-        .max(1e-300);
-    mode.iter_mut().for_each(|v| *v /= peak);
+    super::vtk::scale_to_unit_peak(&mut mode);
     let id = |node: usize, j: usize| ((j % AZIMUTH) * nn + node) as u64;
     let (mut connectivity, mut offsets, mut types) = (Vec::new(), Vec::new(), Vec::new());
     for cell in &m.mesh.cells {

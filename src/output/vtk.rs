@@ -51,6 +51,17 @@ impl StateTag {
     }
 }
 
+/// Scales a field of 3-vectors (x, y, z, x, y, z, ...) to a largest magnitude of 1 (a
+/// mode's amplitude is arbitrary; left as is when it is zero).
+pub fn scale_to_unit_peak(vectors: &mut [f64]) {
+    let peak = vectors
+        .chunks(3)
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    vectors.iter_mut().for_each(|v| *v /= peak);
+}
+
 /// Writes one unstructured-grid piece as a zlib-compressed VTU file, with `field` as the
 /// grid's field data (one value per name: the state's kappa, path parameter, arclength;
 /// values that are not finite are left out).
