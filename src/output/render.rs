@@ -43,55 +43,100 @@ fn on_path(program: &str) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
+/// How many times a drawing is tried when its X server could not be reached (an Xvfb
+/// that lost the race for its display number, or died starting).
+const ATTEMPTS: usize = 3;
+
 /// Draws the pictures of `vtk_dir` (what `--vtk` or the demo wrote) into `out`
 /// (`render_solid.png`, `render_shell.png`, for the models whose files are there).
+///
+/// pvbatch runs under `xvfb-run` whenever that is installed, display or not: the pictures
+/// are drawn off screen, and a `DISPLAY` that names no reachable server (as on some CI
+/// runners) would otherwise abort ParaView. Without xvfb-run, a set `DISPLAY` is used.
 pub fn render(vtk_dir: &Path, out: &Path) -> Result<RenderReport, RenderError> {
     let pvbatch = on_path("pvbatch").ok_or(RenderError::NotInstalled("pvbatch"))?;
+    let xvfb = on_path("xvfb-run");
     let has_display = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
-    let mut cmd = if has_display {
-        Command::new(&pvbatch)
-    } else {
-        let xvfb = on_path("xvfb-run").ok_or(RenderError::NotInstalled("xvfb-run"))?;
-        let mut c = Command::new(xvfb);
-        // A 24-bit screen: Xvfb's default depth has no GLX visual for ParaView.
-        c.args(["-a", "-s", "-screen 0 1920x1080x24"]).arg(&pvbatch);
-        c
-    };
+    if xvfb.is_none() && !has_display {
+        return Err(RenderError::NotInstalled("xvfb-run"));
+    }
     std::fs::create_dir_all(out)
         .map_err(|e| RenderError::Failed(format!("{}: {e}", out.display())))?;
-    let script = out.join(format!(".snapcap_render_{}.py", std::process::id()));
+    let file = |ext: &str| out.join(format!(".snapcap_render_{}.{ext}", std::process::id()));
+    let script = file("py");
     std::fs::write(&script, SCRIPT)
         .map_err(|e| RenderError::Failed(format!("{}: {e}", script.display())))?;
     // The script's output goes to files: a pipe left unread would fill and stall it.
-    let log = |ext: &str| out.join(format!(".snapcap_render_{}.{ext}", std::process::id()));
-    let (out_log, err_log) = (log("out"), log("err"));
-    let files =
-        std::fs::File::create(&out_log).and_then(|o| Ok((o, std::fs::File::create(&err_log)?)));
-    let result = match files {
-        Ok((o, e)) => match cmd
-            .arg(&script)
-            .arg(vtk_dir)
-            .arg(out)
-            .stdin(Stdio::null())
-            .stdout(o)
-            .stderr(e)
-            .spawn()
-        {
-            Ok(c) => wait(c, &out_log, &err_log),
-            Err(e) => Err(RenderError::Failed(format!("pvbatch did not start: {e}"))),
-        },
-        Err(e) => Err(RenderError::Failed(format!("{}: {e}", out.display()))),
-    };
-    for f in [&script, &out_log, &err_log] {
+    let (out_log, err_log, x_log) = (file("out"), file("err"), file("xvfb"));
+    let mut result = Err(RenderError::Failed("pvbatch was not run".into()));
+    for _ in 0..ATTEMPTS {
+        let mut cmd = match &xvfb {
+            Some(xvfb) => {
+                let mut c = Command::new(xvfb);
+                // A 24-bit screen: Xvfb's default depth has no GLX visual for ParaView.
+                c.args(["-a", "-s", "-screen 0 1920x1080x24", "-e"])
+                    .arg(&x_log)
+                    .arg(&pvbatch);
+                c
+            }
+            None => Command::new(&pvbatch),
+        };
+        cmd.arg(&script).arg(vtk_dir).arg(out).stdin(Stdio::null());
+        result = run_once(cmd, &out_log, &err_log, &x_log);
+        match &result {
+            Err(RenderError::Failed(why)) if why.contains(NO_SERVER) => continue,
+            _ => break,
+        }
+    }
+    for f in [&script, &out_log, &err_log, &x_log] {
         let _ = std::fs::remove_file(f);
     }
     result
+}
+
+/// What VTK says when its window finds no X server (it then aborts).
+const NO_SERVER: &str = "bad X server connection";
+
+fn run_once(
+    mut cmd: Command,
+    out_log: &Path,
+    err_log: &Path,
+    x_log: &Path,
+) -> Result<RenderReport, RenderError> {
+    let files =
+        std::fs::File::create(out_log).and_then(|o| Ok((o, std::fs::File::create(err_log)?)));
+    match files {
+        Ok((o, e)) => match cmd.stdout(o).stderr(e).spawn() {
+            Ok(c) => wait(c, out_log, err_log, x_log),
+            Err(e) => Err(RenderError::Failed(format!("pvbatch did not start: {e}"))),
+        },
+        Err(e) => Err(RenderError::Failed(format!("{}: {e}", out_log.display()))),
+    }
+}
+
+/// `text` without its terminal colour codes (ParaView's log colours its lines).
+fn plain(text: &str) -> String {
+    let mut s = String::with_capacity(text.len());
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            s.push(c);
+        }
+    }
+    s
 }
 
 fn wait(
     mut child: std::process::Child,
     out_log: &Path,
     err_log: &Path,
+    x_log: &Path,
 ) -> Result<RenderReport, RenderError> {
     let start = Instant::now();
     let status = loop {
@@ -116,16 +161,38 @@ fn wait(
     match (status.success(), report) {
         (true, Some(r)) => Ok(r),
         (_, r) => {
-            let stderr = std::fs::read_to_string(err_log).unwrap_or_default();
-            let tail: Vec<&str> = stderr.lines().rev().take(8).collect();
+            let stderr = plain(&std::fs::read_to_string(err_log).unwrap_or_default());
+            // VTK's errors first (they say why), then the last lines (where it stopped).
+            let errors = stderr.lines().filter(|l| l.contains("ERR|")).take(4);
+            let tail: Vec<&str> = stderr.lines().rev().take(6).collect();
+            let why: Vec<&str> = errors.chain(tail.into_iter().rev()).collect();
+            let xvfb = std::fs::read_to_string(x_log).unwrap_or_default();
+            let xvfb: Vec<&str> = xvfb.lines().filter(|l| !l.trim().is_empty()).collect();
             Err(RenderError::Failed(format!(
-                "pvbatch ended with {} ({}): {}",
+                "pvbatch ended with {} ({}): {}{}",
                 status,
                 r.map_or("no report".to_string(), |r| {
                     serde_json::to_string(&r).unwrap_or_default()
                 }),
-                tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
+                why.join(" | "),
+                if xvfb.is_empty() {
+                    String::new()
+                } else {
+                    format!("; Xvfb said: {}", xvfb.join(" | "))
+                }
             )))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn plain_drops_terminal_colours() {
+        let coloured = "\u{1b}[0m\u{1b}[31m(   3.0s) [pvbatch ] ERR| bad X server\u{1b}[0m";
+        assert_eq!(
+            super::plain(coloured),
+            "(   3.0s) [pvbatch ] ERR| bad X server"
+        );
     }
 }

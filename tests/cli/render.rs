@@ -62,7 +62,18 @@ fn render_draws_both_models_and_paraview_reads_the_series_in_path_order() {
     ]);
     assert_eq!(code, 0, "{err}");
     let out = d.join("pictures");
-    let (code, report, err) = run(&["render", s(&vtk), "--out", s(&out), "--json"]);
+    // A DISPLAY that names no X server (as a CI runner may set): the drawing must not
+    // depend on it (pvbatch aborted with "bad X server connection" on one).
+    let rendered = crate::common::bin()
+        .env("DISPLAY", ":97")
+        .args(["render", s(&vtk), "--out", s(&out), "--json"])
+        .output()
+        .expect("the snapcap binary runs");
+    let (code, report, err) = (
+        rendered.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&rendered.stdout).into_owned(),
+        String::from_utf8_lossy(&rendered.stderr).into_owned(),
+    );
     assert_eq!(code, 0, "{err}");
     let r: serde_json::Value = serde_json::from_str(&report).expect("one JSON report");
     let pictures = r["pictures"].as_array().unwrap();
