@@ -160,7 +160,7 @@ fn bench_symmetry_check(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("solid_symmetry");
     group.sample_size(10);
-    for modes in [0, 8] {
+    for modes in [0, 8, 16] {
         let cs = case(modes);
         group.bench_function(format!("deep_cap_modes_{modes}"), |b| {
             b.iter(|| {

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use shell1d::fourier::Harmonic;
 
 use crate::continuation::illinois::Illinois;
-use crate::continuation::{Path, Settings, point_between};
+use crate::continuation::{Chord, Path, Settings};
 use crate::linalg::{SkylineLdlt, inverse_iteration};
 use crate::shell::ShellProblem;
 
@@ -21,6 +21,11 @@ pub const DEFAULT_MODES: usize = 16;
 
 /// Iterations allowed to locate a crossing between two path points.
 const MAX_LOCATION_ITERATIONS: usize = 60;
+
+/// The location ends when successive estimates of the bifurcation differ by less than
+/// this fraction of the bracketing step (kappa_b is then within about 1e-8 of the step's
+/// kappa increment, far below the discretisation's error).
+const LOCATION_TOLERANCE: f64 = 1e-7;
 
 /// Inverse iteration: the largest number of iterations for a lowest eigenvalue, and the
 /// direction tolerances for an eigenvalue (its Rayleigh quotient is then accurate to about
@@ -314,21 +319,29 @@ pub fn scan_path<C: SymmetryCheck>(
         let mut n_found = n;
         let mut value = b.lambda;
         let mut state = b.u.clone();
+        let mut chord = Chord::new(problem, a, b);
+        let mut t_prev = f64::NAN;
         for _ in 0..MAX_LOCATION_ITERATIONS {
             let t = bracket.next();
-            let Some((u, l)) = point_between(problem, a, b, t, settings) else {
+            let Some((u, l)) = chord.as_mut().and_then(|c| c.point(problem, t, settings)) else {
                 break;
             };
             let (g, unstable) = check.margin_at(problem, &u, l);
             bracket.update(t, g, unstable.is_none());
+            // Regula falsi converges superlinearly: a step below the tolerance leaves an
+            // error far below it, on either side of the crossing.
+            let converged = (t - t_prev).abs() < LOCATION_TOLERANCE;
             if let Some(k) = unstable {
                 n_found = k;
+            }
+            if unstable.is_some() || converged {
                 value = l;
                 state = u;
             }
-            if bracket.width() < 1e-10 {
+            if converged || bracket.width() < 1e-10 {
                 break;
             }
+            t_prev = t;
         }
         let fold = path.first_fold().map(|f| f.lambda);
         return Some(Bifurcation {
@@ -344,9 +357,14 @@ pub fn scan_path<C: SymmetryCheck>(
 /// The solid's harmonic check (solid2d::harmonic): K_n for each n of the check, its
 /// pattern's symbolic factorisation built once; a harmonic is unstable where K_n has
 /// more negative pivots than at the stress-free state (the mixed form's pressure block
-/// has its own, the same at every stable state).
+/// has its own, the same at every stable state). At each state K_n's three polynomial
+/// coefficients are assembled once per set of axis conditions (one set for n >= 2) and
+/// each harmonic only adds them and factors, the harmonics in parallel.
 pub struct SolidHarmonicCheck {
-    harmonics: Vec<(Arc<solid2d::harmonic::HarmonicModel>, SkylineLdlt, usize)>,
+    /// The operators, one per set of axis conditions among the harmonics.
+    models: Vec<Arc<solid2d::harmonic::HarmonicModel>>,
+    /// Per harmonic: n, the index of its operator, its factorisation, its baseline count.
+    harmonics: Vec<(usize, usize, SkylineLdlt, usize)>,
 }
 
 impl SolidHarmonicCheck {
@@ -357,24 +375,47 @@ impl SolidHarmonicCheck {
         ns: Vec<usize>,
     ) -> Result<Self, solid2d::harmonic::HarmonicError> {
         let m = &problem.cap.model;
+        let mut models: Vec<Arc<solid2d::harmonic::HarmonicModel>> = Vec::new();
+        let mut harmonics = Vec::with_capacity(ns.len());
+        for n in ns {
+            let k = match models.iter().position(|h| h.covers(n)) {
+                Some(k) => k,
+                None => {
+                    models.push(Arc::new(solid2d::harmonic::HarmonicModel::new(m, n)?));
+                    models.len() - 1
+                }
+            };
+            let h = &models[k];
+            harmonics.push((n, k, SkylineLdlt::from_pattern(h.ndof(), h.pattern()), 0));
+        }
+        let mut check = SolidHarmonicCheck { models, harmonics };
         let u0 = m.reference_state();
-        let harmonics = ns
-            .into_iter()
-            .map(|n| {
-                let h = solid2d::harmonic::HarmonicModel::new(m, n)?;
-                let mut f = SkylineLdlt::from_pattern(h.ndof(), h.pattern());
-                f.load(&h.assemble(m, &u0, 0.0)?);
-                let baseline = match f.factor() {
-                    Ok(()) => f.negative_pivots(),
-                    Err(_) => h.n_pressure(),
-                };
-                Ok((Arc::new(h), f, baseline))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(SolidHarmonicCheck { harmonics })
+        let coefficients = check.coefficients(problem, &u0, 0.0)?;
+        for (n, k, f, baseline) in &mut check.harmonics {
+            f.load(&coefficients[*k].at(*n));
+            *baseline = match f.factor() {
+                Ok(()) => f.negative_pivots(),
+                Err(_) => check.models[*k].n_pressure(),
+            };
+        }
+        Ok(check)
     }
 
-    /// Per harmonic: (lowest eigenvalue nearest zero, NaN if unknown; unstable).
+    /// K_n's coefficients of each operator at the state (u, lambda).
+    fn coefficients(
+        &self,
+        problem: &crate::solid::SolidProblem,
+        u: &[f64],
+        lambda: f64,
+    ) -> Result<Vec<solid2d::harmonic::KnCoefficients>, solid2d::harmonic::HarmonicError> {
+        let m = &problem.cap.model;
+        self.models
+            .iter()
+            .map(|h| h.coefficients(m, u, lambda))
+            .collect()
+    }
+
+    /// Per harmonic: (n, lowest eigenvalue nearest zero, NaN if unknown; unstable).
     fn each(
         &mut self,
         problem: &crate::solid::SolidProblem,
@@ -383,21 +424,27 @@ impl SolidHarmonicCheck {
         with_eigenvalue: bool,
     ) -> Vec<(usize, f64, bool)> {
         use rayon::prelude::*;
-        let m = &problem.cap.model;
+        let Ok(coefficients) = self.coefficients(problem, u, lambda) else {
+            return self
+                .harmonics
+                .iter()
+                .map(|h| (h.0, f64::NAN, true))
+                .collect();
+        };
+        let models = &self.models;
         self.harmonics
             .par_iter_mut()
-            .map(|(h, f, baseline)| {
-                let Ok(v) = h.assemble(m, u, lambda) else {
-                    return (h.n, f64::NAN, true);
-                };
+            .map(|(n, k, f, baseline)| {
+                let v = coefficients[*k].at(*n);
                 f.load(&v);
                 if f.factor().is_err() {
-                    return (h.n, f64::NAN, true);
+                    return (*n, f64::NAN, true);
                 }
                 let unstable = f.negative_pivots() > *baseline;
                 if !with_eigenvalue {
-                    return (h.n, f64::NAN, unstable);
+                    return (*n, f64::NAN, unstable);
                 }
+                let h = &models[*k];
                 let mu = inverse_iteration(f, h.ndof(), LOWEST_TOLERANCE, MAX_INVERSE_ITERATIONS)
                     .map(|ii| {
                         let mut kx = vec![0.0; h.ndof()];
@@ -405,14 +452,14 @@ impl SolidHarmonicCheck {
                         ii.vector.iter().zip(&kx).map(|(a, b)| a * b).sum::<f64>()
                     })
                     .unwrap_or(f64::NAN);
-                (h.n, mu, unstable)
+                (*n, mu, unstable)
             })
             .collect()
     }
 
     /// The harmonics checked.
     pub fn harmonics(&self) -> Vec<usize> {
-        self.harmonics.iter().map(|h| h.0.n).collect()
+        self.harmonics.iter().map(|h| h.0).collect()
     }
 }
 
@@ -442,11 +489,12 @@ impl SymmetryCheck for SolidHarmonicCheck {
     type Problem = crate::solid::SolidProblem;
     fn restricted(&self, _problem: &Self::Problem, ns: Vec<usize>) -> Self {
         SolidHarmonicCheck {
+            models: self.models.clone(),
             harmonics: self
                 .harmonics
                 .iter()
-                .filter(|h| ns.contains(&h.0.n))
-                .map(|(h, f, b)| (Arc::clone(h), f.clone(), *b))
+                .filter(|h| ns.contains(&h.0))
+                .cloned()
                 .collect(),
         }
     }

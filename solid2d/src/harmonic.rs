@@ -171,38 +171,75 @@ impl HarmonicModel {
         u: &[f64],
         lambda: f64,
     ) -> Result<Vec<f64>, HarmonicError> {
+        Ok(self.coefficients(model, u, lambda)?.at(self.n))
+    }
+
+    /// Whether K_m has this model's unknowns and pattern (the axis conditions are those
+    /// of n = 0, n = 1 and n >= 2): then [`KnCoefficients::at`] gives K_m too.
+    pub fn covers(&self, m: usize) -> bool {
+        self.n.min(2) == m.min(2)
+    }
+
+    /// The coefficients of K_n as a polynomial in n at the state (u, lambda): dF is
+    /// linear in n (dF = dF_0 + n dF_1, the hoop derivative), so
+    ///
+    /// ```text
+    /// K_n = C_0 + n C_1 + n^2 C_2,
+    /// C_0 = B_0^T W B_0,  C_1 = B_0^T W B_1 + B_1^T W B_0,  C_2 = B_1^T W B_1
+    /// ```
+    ///
+    /// (W the 3D Hessian with its pressure rows). Assembled once per state, they give
+    /// every harmonic the model [`covers`](HarmonicModel::covers) at the cost of adding
+    /// three streams; B_1 has one entry per unknown, so the three cost about one K_n.
+    pub fn coefficients(
+        &self,
+        model: &SolidModel,
+        u: &[f64],
+        lambda: f64,
+    ) -> Result<KnCoefficients, HarmonicError> {
         let s = model.load_path.growth.at(lambda);
-        let mut stream = Vec::with_capacity(self.pattern.len());
-        for ci in 0..model.mesh.cells.len() {
-            let k = self.cell_matrix(model, ci, u, s)?;
+        let mut c = KnCoefficients {
+            c: std::array::from_fn(|_| Vec::with_capacity(self.pattern.len())),
+        };
+        // The cells' matrices in parallel (each costs as much as a few axisymmetric
+        // cells), streamed in cell order.
+        use rayon::prelude::*;
+        let cells = (0..model.mesh.cells.len())
+            .into_par_iter()
+            .with_min_len(8)
+            .map(|ci| self.cell_coefficients(model, ci, u, s))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (ci, k) in cells.into_iter().enumerate() {
             let slots = self.cell_slots(model, ci);
             for (a, si) in slots.iter().enumerate() {
                 let Some((gi, fi)) = si else { continue };
                 for (b, sj) in slots.iter().enumerate() {
                     let Some((gj, fj)) = sj else { continue };
                     if gi >= gj {
-                        stream.push(fi * fj * k[a][b]);
+                        for (stream, k) in c.c.iter_mut().zip(&k) {
+                            stream.push(fi * fj * k[a][b]);
+                        }
                     }
                 }
             }
         }
-        Ok(stream)
+        Ok(c)
     }
 
-    /// The element matrix of K_n of cell `ci`, over (a, b, c) of each node, then the NP
-    /// pressure amplitudes.
-    pub fn cell_matrix(
+    /// The element matrices C_0, C_1, C_2 of cell `ci` (see
+    /// [`HarmonicModel::coefficients`]), over (a, b, c) of each node, then the NP pressure
+    /// amplitudes, with the azimuthal factor of this model's n.
+    fn cell_coefficients(
         &self,
         model: &SolidModel,
         ci: usize,
         u: &[f64],
         s: f64,
-    ) -> Result<Vec<Vec<f64>>, HarmonicError> {
+    ) -> Result<[Vec<Vec<f64>>; 3], HarmonicError> {
         let cell = &model.mesh.cells[ci];
         let el = model.element(ci);
         let nn = cell.nodes.len();
         let nu = 3 * nn;
-        let n = self.n as f64;
         let factor = if self.n == 0 { 1.0 } else { 0.5 };
         let x: Vec<f64> = cell
             .nodes
@@ -210,7 +247,11 @@ impl HarmonicModel {
             .flat_map(|&node| model.position(u, node))
             .collect();
         let p = model.cell_pressure(u, ci);
-        let mut k = vec![vec![0.0; nu + NP]; nu + NP];
+        let mut k: [Vec<Vec<f64>>; 3] = std::array::from_fn(|_| vec![vec![0.0; nu + NP]; nu + NP]);
+        // Per local unknown: B_0's entries (index into dF, value) and B_1's single entry.
+        let mut b0 = vec![[(0usize, 0.0); 3]; nu];
+        let mut b1 = vec![(0usize, 0.0); nu];
+        let mut wb0 = vec![[0.0; 9]; nu];
         for pt in &el.points {
             let b = &pt.axi.b;
             let q: Vec<f64> = (0..5)
@@ -220,51 +261,64 @@ impl HarmonicModel {
             let pg: f64 = (0..NP).map(|j| pt.p_basis[j] * p[j]).sum();
             let g = 1.0 + s * pt.dg;
             let d = density_3d(&el.material, &f, pg, g).ok_or(HarmonicError::Inverted(ci))?;
-            // dF amplitudes (9) per local unknown: rR 0, rT 1, rZ 2, tR 3, tT 4, tZ 5,
-            // zR 6, zT 7, zZ 8.
-            let mut bn = vec![[0.0; 9]; nu];
             for a in 0..nn {
                 let (dr, dz, nr) = (b[(0, 2 * a)], b[(1, 2 * a)], b[(4, 2 * a)]);
-                let ca = &mut bn[3 * a];
-                ca[0] = dr;
-                ca[2] = dz;
-                ca[4] = nr;
-                ca[1] = -n * nr;
-                let cb = &mut bn[3 * a + 1];
-                cb[3] = dr;
-                cb[5] = dz;
-                cb[1] = -nr;
-                cb[4] = n * nr;
-                let cc = &mut bn[3 * a + 2];
-                cc[6] = dr;
-                cc[8] = dz;
-                cc[7] = -n * nr;
+                b0[3 * a] = [(0, dr), (2, dz), (4, nr)];
+                b1[3 * a] = (1, -nr);
+                b0[3 * a + 1] = [(3, dr), (5, dz), (1, -nr)];
+                b1[3 * a + 1] = (4, nr);
+                b0[3 * a + 2] = [(6, dr), (8, dz), (7, 0.0)];
+                b1[3 * a + 2] = (7, -nr);
+            }
+            for (wb, col) in wb0.iter_mut().zip(&b0) {
+                for (r, w) in wb.iter_mut().enumerate() {
+                    *w = col.iter().map(|&(l, v)| d.w_ff[r][l] * v).sum();
+                }
             }
             let w = factor * pt.axi.weight;
-            // w_FF B (9 x nu), then B^T w_FF B.
-            let mut ab = vec![[0.0; 9]; nu];
-            for col in 0..nu {
-                for r in 0..9 {
-                    ab[col][r] = (0..9).map(|l| d.w_ff[r][l] * bn[col][l]).sum();
-                }
-            }
             for i in 0..nu {
+                let (ri, vi) = b1[i];
                 for j in 0..nu {
-                    let v: f64 = (0..9).map(|r| bn[i][r] * ab[j][r]).sum();
-                    k[i][j] += w * v;
+                    let (rj, vj) = b1[j];
+                    let c0: f64 = b0[i].iter().map(|&(r, v)| v * wb0[j][r]).sum();
+                    k[0][i][j] += w * c0;
+                    k[1][i][j] += w * (vi * wb0[j][ri] + vj * wb0[i][rj]);
+                    k[2][i][j] += w * vi * vj * d.w_ff[ri][rj];
                 }
-                let bp: f64 = (0..9).map(|r| bn[i][r] * d.w_fp[r]).sum();
+                let bp0: f64 = b0[i].iter().map(|&(r, v)| v * d.w_fp[r]).sum();
+                let bp1 = vi * d.w_fp[ri];
                 for l in 0..NP {
-                    k[i][nu + l] += w * bp * pt.p_basis[l];
-                    k[nu + l][i] += w * bp * pt.p_basis[l];
+                    for (kc, bp) in k.iter_mut().zip([bp0, bp1]) {
+                        kc[i][nu + l] += w * bp * pt.p_basis[l];
+                        kc[nu + l][i] += w * bp * pt.p_basis[l];
+                    }
                 }
             }
             for l in 0..NP {
                 for m in 0..NP {
-                    k[nu + l][nu + m] += w * d.w_pp * pt.p_basis[l] * pt.p_basis[m];
+                    k[0][nu + l][nu + m] += w * d.w_pp * pt.p_basis[l] * pt.p_basis[m];
                 }
             }
         }
         Ok(k)
+    }
+}
+
+/// K_n = C_0 + n C_1 + n^2 C_2 at one state, as streams in a [`HarmonicModel`]'s pattern.
+pub struct KnCoefficients {
+    c: [Vec<f64>; 3],
+}
+
+impl KnCoefficients {
+    /// The stream of K_n, for an n the model these came from
+    /// [`covers`](HarmonicModel::covers).
+    pub fn at(&self, n: usize) -> Vec<f64> {
+        let n = n as f64;
+        let [c0, c1, c2] = &self.c;
+        c0.iter()
+            .zip(c1)
+            .zip(c2)
+            .map(|((a, b), c)| a + n * (b + n * c))
+            .collect()
     }
 }

@@ -790,3 +790,29 @@ fn tilt_is_a_null_mode_of_k1_at_an_equilibrium() {
         assert!(worst_off > 1e-6 * scale, "{worst_off:e}");
     }
 }
+
+#[test]
+fn one_harmonics_coefficients_give_every_harmonic_with_its_axis_conditions() {
+    // K_n = C_0 + n C_1 + n^2 C_2: the coefficients of one n >= 2 model give K_m of every
+    // m >= 2 (the same unknowns), checked against the m's own model (whose K_m the 3D
+    // energy differences above check); n = 0 and 1 have other axis conditions.
+    let m = model_on(0.3, true, false, false, false);
+    let u = perturbed(&m);
+    let h2 = HarmonicModel::new(&m, 2).unwrap();
+    let c = h2.coefficients(&m, &u, 0.3).unwrap();
+    for n in [2, 3, 5, 11] {
+        let hn = HarmonicModel::new(&m, n).unwrap();
+        assert!(h2.covers(n));
+        assert_eq!(hn.pattern(), h2.pattern());
+        let own = hn.assemble(&m, &u, 0.3).unwrap();
+        let scale = own.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = c
+            .at(n)
+            .iter()
+            .zip(&own)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        assert!(err <= 1e-14 * scale, "n = {n}: {err:e} of {scale:e}");
+    }
+    assert!(!h2.covers(1) && !h2.covers(0));
+    assert_ne!(HarmonicModel::new(&m, 1).unwrap().ndof(), h2.ndof());
+}

@@ -770,28 +770,66 @@ pub fn solve_at<P: Equilibrium>(
     None
 }
 
-/// The equilibrium on the path between two nearby path points: the corrector (3) from
-/// `from` along the unit chord towards `to`, at the fraction `fraction` of the chord.
-pub fn point_between<P: Equilibrium>(
-    p: &P,
-    from: &PathPoint,
-    to: &PathPoint,
-    fraction: f64,
-    settings: &Settings,
-) -> Option<(Vec<f64>, f64)> {
-    let mut ws = Workspace::new(p).ok()?;
-    ws.linearise(p, &from.u, from.lambda).ok()?;
-    ws.set_force_scale(p);
-    if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
-        ws.force_scale = 1.0;
+/// The path between two nearby path points `from` (t = 0) and `to` (t = 1): the point at
+/// the fraction t of their chord is the corrector (3) on the hyperplane normal to the
+/// chord there. One workspace (its symbolic factorisation) and one force scale serve
+/// every point, and each corrector starts from the point already found nearest to t on
+/// the same hyperplane family, so that a converging search costs one or two Newton
+/// iterations per point.
+pub struct Chord {
+    ws: Workspace,
+    tu: Vec<f64>,
+    tl: f64,
+    len: f64,
+    /// The points found so far, with their t (from and to first).
+    known: Vec<(f64, PathPoint)>,
+}
+
+impl Chord {
+    /// The chord from `from` to `to`; None where the tangent cannot be built.
+    pub fn new<P: Equilibrium>(p: &P, from: &PathPoint, to: &PathPoint) -> Option<Self> {
+        let mut ws = Workspace::new(p).ok()?;
+        ws.linearise(p, &from.u, from.lambda).ok()?;
+        ws.set_force_scale(p);
+        if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
+            ws.force_scale = 1.0;
+        }
+        let du: Vec<f64> = to.u.iter().zip(&from.u).map(|(a, b)| a - b).collect();
+        let dl = to.lambda - from.lambda;
+        let len = ws.norm(&du, dl);
+        let tu: Vec<f64> = du.iter().map(|x| x / len).collect();
+        Some(Chord {
+            ws,
+            tu,
+            tl: dl / len,
+            len,
+            known: vec![(0.0, from.clone()), (1.0, to.clone())],
+        })
     }
-    let du: Vec<f64> = to.u.iter().zip(&from.u).map(|(a, b)| a - b).collect();
-    let dl = to.lambda - from.lambda;
-    let len = ws.norm(&du, dl);
-    if len.is_nan() || len <= 0.0 {
-        return Some((from.u.clone(), from.lambda));
+
+    /// The equilibrium (u, lambda) at the fraction `t` of the chord; None where the
+    /// corrector does not converge.
+    pub fn point<P: Equilibrium>(
+        &mut self,
+        p: &P,
+        t: f64,
+        settings: &Settings,
+    ) -> Option<(Vec<f64>, f64)> {
+        let (tk, start) = self
+            .known
+            .iter()
+            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))?;
+        if !(self.len > 0.0) || t == *tk {
+            return Some((start.u.clone(), start.lambda));
+        }
+        let ds = (t - tk) * self.len;
+        let c = correct(p, &mut self.ws, start, (&self.tu, self.tl), ds, settings)?;
+        let point = PathPoint {
+            u: c.u.clone(),
+            lambda: c.lambda,
+            ..start.clone()
+        };
+        self.known.push((t, point));
+        Some((c.u, c.lambda))
     }
-    let tu: Vec<f64> = du.iter().map(|x| x / len).collect();
-    let c = correct(p, &mut ws, from, (&tu, dl / len), fraction * len, settings)?;
-    Some((c.u, c.lambda))
 }

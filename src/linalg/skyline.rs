@@ -94,23 +94,25 @@ impl SkylineLdlt {
         self.negative = 0;
         for i in 0..self.n {
             let (fi, oi) = (self.first[i], self.offset[i]);
+            // Rows j < i are finished: row i is written while they are read.
+            let (done, row_i) = self.l.split_at_mut(oi);
             // g_ij = a_ij - sum_{k<j} g_ik l_jk, stored in place; then l_ij = g_ij / d_j.
             for j in fi..i {
                 let (fj, oj) = (self.first[j], self.offset[j]);
                 let k0 = fi.max(fj);
-                let mut s = 0.0;
-                for k in k0..j {
-                    s += self.l[oi + (k - fi)] * self.l[oj + (k - fj)];
-                }
-                self.l[oi + (j - fi)] -= s;
+                let s = dot(
+                    &row_i[k0 - fi..j - fi],
+                    &done[oj + (k0 - fj)..oj + (j - fj)],
+                );
+                row_i[j - fi] -= s;
             }
-            let mut d = self.l[oi + (i - fi)];
+            let mut d = row_i[i - fi];
             for j in fi..i {
-                let g = self.l[oi + (j - fi)];
-                let dj = self.l[self.offset[j] + (j - self.first[j])];
+                let g = row_i[j - fi];
+                let dj = done[self.offset[j] + (j - self.first[j])];
                 let lij = g / dj;
                 d -= g * lij;
-                self.l[oi + (j - fi)] = lij;
+                row_i[j - fi] = lij;
             }
             if d == 0.0 || !d.is_finite() {
                 return Err(LinalgError::ZeroPivot { index: i, value: d });
@@ -118,7 +120,7 @@ impl SkylineLdlt {
             if d < 0.0 {
                 self.negative += 1;
             }
-            self.l[oi + (i - fi)] = d;
+            row_i[i - fi] = d;
         }
         Ok(())
     }
@@ -170,4 +172,23 @@ impl SymmetricSolver for SkylineLdlt {
     fn solve_in_place(&self, b: &mut [f64]) {
         SkylineLdlt::solve_in_place(self, b)
     }
+}
+
+/// x . y in four interleaved sums (which the compiler vectorises; one running sum would
+/// serialise on the additions' latency).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xc
+        .remainder()
+        .iter()
+        .zip(yc.remainder())
+        .map(|(a, b)| a * b)
+        .sum();
+    for (a, b) in xc.zip(yc) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
