@@ -819,7 +819,7 @@ impl Chord {
             .known
             .iter()
             .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))?;
-        if !(self.len > 0.0) || t == *tk {
+        if self.len.is_nan() || self.len <= 0.0 || t == *tk {
             return Some((start.u.clone(), start.lambda));
         }
         let ds = (t - tk) * self.len;
