@@ -149,7 +149,7 @@ fn bench_symmetry_check(c: &mut Criterion) {
         c.cap.h = 0.5;
         c.cap.theta = 1.0;
         c.material.nu = 0.3;
-        c.solid.modes = modes;
+        c.solid.modes = Some(modes);
         c
     };
     let options = snapcap::run::RunOptions {

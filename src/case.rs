@@ -308,10 +308,6 @@ pub struct StimulusSection {
     pub passive_layers: Option<Vec<LayerSpec>>,
 }
 
-fn is_zero(v: &usize) -> bool {
-    *v == 0
-}
-
 /// One layer of `[[stimulus.layers]]` / `[[stimulus.passive_layers]]`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -400,10 +396,11 @@ pub struct SolidSection {
     /// The tangent's factorisation: "auto" | "skyline" | "sparse" (same answers; speed).
     pub solver: SolverChoice,
     /// The solid's symmetry check up to harmonic `modes` (K_n of solid2d::harmonic,
-    /// n = 2..=modes; 0: off, the default: each harmonic costs a factorisation per path
-    /// point). Stimulus paths without boundary loads.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub modes: usize,
+    /// n = 2..=modes; 0: off). Unset: the shell's default
+    /// ([`crate::stability::DEFAULT_MODES`]) where the check applies (no follower
+    /// pressure, no edge moment), off elsewhere; set: refused where it cannot apply.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<usize>,
     /// A general body (with `mesh`): each physical surface's material and growth. Empty:
     /// the mesh is the case's cap, by the naming convention of meshes/cap.geo.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -518,7 +515,7 @@ impl Default for SolidSection {
             grading: 4.0,
             gmsh_elements: GmshElements::Quad9,
             solver: SolverChoice::Auto,
-            modes: 0,
+            modes: None,
             regions: Vec::new(),
             boundaries: Vec::new(),
             observe: None,
@@ -776,6 +773,31 @@ pub fn parse_value(text: &str) -> toml::Value {
 }
 
 impl Case {
+    /// The solid's symmetry check's highest harmonic: `solid.modes` where set, else the
+    /// shell's default where the check applies and 0 where it does not.
+    pub fn solid_modes(&self) -> usize {
+        match self.solid.modes {
+            Some(m) => m,
+            None if self.has_stiff_loads() => 0,
+            None => crate::stability::DEFAULT_MODES,
+        }
+    }
+
+    /// Whether a load has a second variation of its own (a follower pressure, an edge
+    /// moment): the solid's harmonic check has none of it. Dead pressures and tractions
+    /// are linear in the displacement in 3D too.
+    pub fn has_stiff_loads(&self) -> bool {
+        let follower = self.load.pressure_kind == PressureKind::Follower;
+        (self.load.pressure != 0.0 && follower)
+            || (self.load.parameter == LoadParameter::Pressure && follower)
+            || self.load.edge_moment != 0.0
+            || self.load.parameter == LoadParameter::EdgeMoment
+            || self.solid.boundaries.iter().any(|b| {
+                b.kind == BoundaryKind::Pressure
+                    && b.pressure_kind.unwrap_or_default() == PressureKind::Follower
+            })
+    }
+
     /// Parses and validates TOML text; `path` names the source in errors.
     pub fn from_toml(text: &str, path: &str) -> Result<Self, CaseError> {
         let case = Self::parse(text, path)?;
@@ -1300,25 +1322,17 @@ impl Case {
             }
         }
         self.validate_layers()?;
-        if self.solid.modes > 64 {
-            return Err(invalid(
-                "solid.modes",
-                format!("{} is out of range: allowed 0..=64", self.solid.modes),
-            ));
-        }
-        if self.solid.modes >= 2 {
-            let loaded = self.load.pressure != 0.0
-                || self.load.edge_moment != 0.0
-                || self.load.parameter != LoadParameter::Kappa
-                || self
-                    .solid
-                    .boundaries
-                    .iter()
-                    .any(|b| b.value.is_some() || b.traction.is_some());
-            if loaded {
+        if let Some(modes) = self.solid.modes {
+            if modes > 64 {
                 return Err(invalid(
                     "solid.modes",
-                    "the solid's symmetry check covers stimulus paths without boundary loads (a pressure's or an edge moment's second variation is not in its K_n): remove [load] or set solid.modes = 0",
+                    format!("{modes} is out of range: allowed 0..=64"),
+                ));
+            }
+            if modes >= 2 && self.has_stiff_loads() {
+                return Err(invalid(
+                    "solid.modes",
+                    "the solid's symmetry check covers dead loads only (a follower pressure's load stiffness and an edge moment's second variation are not in its K_n): make the pressure dead, remove the edge moment, or set solid.modes = 0",
                 ));
             }
         }

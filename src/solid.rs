@@ -71,7 +71,7 @@ impl SolidProblem {
             body: Some(built.observe),
             body_kappa: Self::body_stimulus_is_kappa(case),
             load_factor_max: case.path.load_factor_max,
-            modes: case.solid.modes,
+            modes: case.solid_modes(),
         };
         if built.held.iter().any(|&v| v != 0.0) {
             let ramp = SolidPreload {
@@ -348,7 +348,7 @@ impl CapModel for SolidProblem {
             body: None,
             body_kappa: false,
             load_factor_max: 0.0,
-            modes: case.solid.modes,
+            modes: case.solid_modes(),
         };
         let (p, m) = (pressure.at_zero, moment.at_zero);
         if p != 0.0 || m != 0.0 {

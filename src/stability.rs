@@ -284,13 +284,20 @@ pub fn scan_path<C: SymmetryCheck>(
     path: &Path,
     settings: &Settings,
 ) -> Option<Bifurcation> {
-    let fold_at = path.first_fold().map(|f| f.after);
-    let last = fold_at
-        .unwrap_or(path.points.len() - 1)
-        .min(path.points.len() - 1);
+    // The points before the first fold and the fold itself (not the point past it, on the
+    // branch beyond the snap, whose harmonics say nothing of the loading path's).
+    let points = path.points_with_folds();
+    let last = match path.first_fold() {
+        None => points.len() - 1,
+        Some(f) => points
+            .iter()
+            .position(|q| q.is_fold)
+            .unwrap_or(f.after.saturating_sub(1)),
+    }
+    .min(points.len() - 1);
     let mut prev = 0;
     for i in 0..=last {
-        let q = &path.points[i];
+        let q = &points[i];
         // Every unstable harmonic at once (the bracket below needs them all).
         let ns = check.unstable_at(problem, &q.u, q.lambda);
         let Some(&n) = ns.first() else {
@@ -309,7 +316,7 @@ pub fn scan_path<C: SymmetryCheck>(
         // harmonics unstable at this point (one that is stable at both ends but not in
         // between would take two crossings within one step).
         let mut check = check.restricted(problem, ns);
-        let (a, b) = (&path.points[prev], &path.points[i]);
+        let (a, b) = (&points[prev], &points[i]);
         // Illinois regula falsi on the smallest signed lowest eigenvalue g(t) along the
         // corrector's path between a (t = 0, stable) and b (t = 1, unstable); the bracket
         // is kept by the inertia, so the signs are exact and only the rate uses g's value.

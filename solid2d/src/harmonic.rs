@@ -30,18 +30,21 @@
 //! The axis conditions follow from a single-valued displacement on R = 0, where e_r and
 //! e_theta turn with Theta: n = 0: a = 0 (b absent); n = 1: c = 0 and b = -a (a lateral
 //! translation a e_x, the amplitude one unknown); n >= 2: a = b = c = 0. Elsewhere a held
-//! r holds a and b (a ring held in its plane) and a held z holds c. Boundary loads (a
-//! pressure's load stiffness, an edge couple) are not in K_n: a model with them is refused.
+//! r holds a and b (a ring held in its plane) and a held z holds c. Dead loads (a dead
+//! pressure, a traction) have potentials linear in the displacement, in 3D too: nothing
+//! in K_n. A follower pressure's load stiffness and an edge couple's second variation are
+//! not in K_n: a model with them is refused.
 
 use crate::element::NP;
+use crate::loads::PressureKind;
 use crate::material::density_3d;
-use crate::model::{SolidModel, sweep_order};
+use crate::model::{AssembledLoad, SolidModel, sweep_order};
 
 /// Why a harmonic operator cannot be built or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum HarmonicError {
     #[error(
-        "the solid's harmonic check covers bodies without boundary loads (a pressure's or an edge couple's second variation is not in K_n): this model has {0}"
+        "the solid's harmonic check covers dead loads only (a follower pressure's load stiffness and an edge couple's second variation are not in K_n): this model has {0} such loads"
     )]
     Loads(usize),
     #[error("the axisymmetric state inverts cell {0}: no K_n there")]
@@ -65,8 +68,24 @@ pub struct HarmonicModel {
 impl HarmonicModel {
     /// The unknowns and pattern of K_n on `model` (its supports as the module says).
     pub fn new(model: &SolidModel, n: usize) -> Result<Self, HarmonicError> {
-        if !model.loads.is_empty() {
-            return Err(HarmonicError::Loads(model.loads.len()));
+        // Dead pressures and tractions have potentials linear in the displacement in 3D
+        // as in the section: no term in K_n. The others are refused.
+        let stiff = model
+            .loads
+            .iter()
+            .filter(|l| {
+                matches!(
+                    l,
+                    AssembledLoad::Couple { .. }
+                        | AssembledLoad::Pressure {
+                            kind: PressureKind::Follower,
+                            ..
+                        }
+                )
+            })
+            .count();
+        if stiff > 0 {
+            return Err(HarmonicError::Loads(stiff));
         }
         let mesh = &model.mesh;
         let (order, cells_after) = sweep_order(mesh);

@@ -123,7 +123,10 @@ pub fn single(case: &Case, r: &CapResult) -> String {
     common_lines(r, &mut out);
     let radius = case.cap.radius;
     let (parameter, load_c) = r.critical();
+    // A laminate's stimulus path follows its mismatch eps (kappa_c is converted from it).
+    let laminate = parameter == LoadParameter::Kappa && case.is_laminate();
     let (name, unit) = match parameter {
+        LoadParameter::Kappa if laminate => ("eps", "-"),
         LoadParameter::Kappa => ("kappa", "1/mm"),
         LoadParameter::Pressure if case.is_body() => ("load factor", "-"),
         LoadParameter::Pressure => ("p", "MPa"),
@@ -131,6 +134,7 @@ pub fn single(case: &Case, r: &CapResult) -> String {
     };
     // The parameter's value with its customary normalisation.
     let value = |v: f64| match parameter {
+        LoadParameter::Kappa if laminate => format!("{name} = {v:.6e}"),
         LoadParameter::Kappa => format!("{name} = {v:.6e} {unit}, kappa R = {:.5}", v * radius),
         LoadParameter::Pressure if case.is_body() => format!("{name} = {v:.6e}"),
         LoadParameter::Pressure => format!(

@@ -34,7 +34,7 @@ fn verdict(
     c.cap.h = h;
     c.cap.theta = theta;
     c.material.nu = nu;
-    c.solid.modes = 6;
+    c.solid.modes = Some(6);
     c.solid.n_merid = n_merid;
     let o = outcome_of(model, &c, &options(6));
     let res = o.result().expect("solved");
@@ -103,15 +103,27 @@ fn the_solids_kappa_b_converges_with_the_mesh() {
 }
 
 #[test]
-fn the_solids_check_is_refused_with_boundary_loads() {
+fn the_solids_check_is_refused_with_follower_pressures_and_edge_moments() {
     let mut c = Case::default();
-    c.solid.modes = 4;
+    c.solid.modes = Some(4);
     c.load.pressure = 1e-5;
     let e = c.validate().unwrap_err().to_string();
     assert!(
-        e.contains("solid.modes") && e.contains("boundary loads"),
+        e.contains("solid.modes") && e.contains("follower pressure"),
         "{e}"
     );
+    c.load.pressure = 0.0;
+    c.load.edge_moment = 1e-4;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("solid.modes") && e.contains("edge moment"),
+        "{e}"
+    );
+    // A dead pressure is taken (its potential is linear in the displacement).
+    c.load.edge_moment = 0.0;
+    c.load.pressure = 1e-5;
+    c.load.pressure_kind = snapcap::case::PressureKind::Dead;
+    assert!(c.validate().is_ok());
 }
 
 /// The shallow cap without a fold (R = 25, theta/sqrt(h/R) = 1.5): with its check on, the
@@ -124,7 +136,7 @@ fn the_shallow_cap_ovalises_after_its_eversion_in_the_solid_too() {
         let mut c = Case::default();
         c.cap.h = h;
         c.cap.theta = theta;
-        c.solid.modes = 4;
+        c.solid.modes = Some(4);
         c.solid.n_merid = n_merid;
         let o = outcome_of(model, &c, &options(4));
         let r = o.result().expect("solved");
@@ -173,7 +185,7 @@ fn a_deep_bilayer_breaks_symmetry_as_its_layered_shell() {
         c.cap.h = h;
         c.cap.theta = theta;
         c.stimulus.kind = snapcap::case::StimulusKind::Bilayer;
-        c.solid.modes = 6;
+        c.solid.modes = Some(6);
         let o = outcome_of(model, &c, &options(6));
         let r = o.result().expect("solved");
         let b = match model {
@@ -280,4 +292,77 @@ fn the_solids_mode_file_is_the_harmonic_on_the_revolved_body() {
         uz(0),
         uz(8)
     );
+}
+
+/// (kappa_b R, n) of a model on the deep cap R 20, h 0.5, theta 1, nu 0.3 under a held
+/// dead pressure `p` (MPa, on the outer face, towards the centre), checked to n = 6; None
+/// when it stays axisymmetric to its fold.
+fn under_dead_pressure(model: Model, p: f64) -> Option<(f64, usize)> {
+    let mut c = Case::default();
+    c.cap.radius = 20.0;
+    c.cap.h = 0.5;
+    c.cap.theta = 1.0;
+    c.material.nu = 0.3;
+    c.solid.modes = Some(6);
+    c.load.pressure = p;
+    c.load.pressure_kind = snapcap::case::PressureKind::Dead;
+    let o = outcome_of(model, &c, &options(6));
+    let res = o.result().expect("solved");
+    let b = match model {
+        Model::Shell => res.shell().unwrap().bifurcation.clone(),
+        Model::Solid => {
+            assert_eq!(res.solid().unwrap().modes_checked, 6);
+            res.solid().unwrap().bifurcation.clone()
+        }
+    };
+    b.map(|b| {
+        assert!(b.before_fold, "{model:?} at p = {p}");
+        (b.value * 20.0, b.n)
+    })
+}
+
+#[test]
+fn a_dead_pressure_moves_the_bifurcation_alike_in_both_models() {
+    // A dead pressure's potential is linear in the displacement in 3D, so K_n has no term
+    // of it; against the shell, whose check carries its pressures. p_cl = 2 E (h/R)^2 /
+    // sqrt(3 (1 - nu^2)) = 7.57e-4 MPa (the clamped cap's; this cap's edge is free).
+    let p_cl = 2.0 * (0.5f64 / 20.0).powi(2) / (3.0 * (1.0 - 0.09f64)).sqrt();
+    let both = |p: f64| {
+        (
+            under_dead_pressure(Model::Shell, p),
+            under_dead_pressure(Model::Solid, p),
+        )
+    };
+    let (Some((shell_0, 3)), Some((solid_0, 3))) = both(0.0) else {
+        panic!("unloaded: n = 3 in both")
+    };
+    // 0.05 p_cl pushing: both unstable into n = 2 already at the held load (kappa = 0);
+    // pulling: both axisymmetric to the fold. The verdict flips alike.
+    assert_eq!(both(0.05 * p_cl), (Some((0.0, 2)), Some((0.0, 2))));
+    assert_eq!(both(-0.05 * p_cl), (None, None));
+    // 0.02 p_cl: still n = 3; kappa_b moves the same way in both, by about the same
+    // fraction (0.3 to 0.7 %, twice to five times the models' 0.15 % difference), and
+    // the ratio of the two stays the unloaded one.
+    for p in [0.02 * p_cl, -0.02 * p_cl] {
+        let (Some((shell, 3)), Some((solid, 3))) = both(p) else {
+            panic!("n = 3 in both at p = {p}")
+        };
+        let (ds, dl) = (shell / shell_0 - 1.0, solid / solid_0 - 1.0);
+        println!(
+            "dead p = {p:.4e} MPa: shell kappa_b R {shell:.6} ({:+.4} %), solid {solid:.6} ({:+.4} %); ratio {:.6} (unloaded {:.6})",
+            100.0 * ds,
+            100.0 * dl,
+            solid / shell,
+            solid_0 / shell_0
+        );
+        assert!(ds.abs() > 2e-3 && ds * dl > 0.0, "{ds} {dl}");
+        assert!((dl - ds).abs() < 0.2 * ds.abs(), "{dl} vs {ds}");
+        assert!((solid / shell - solid_0 / shell_0).abs() < 1e-3);
+    }
+    // Unset, the solid's check is off under a follower pressure and on under a dead one.
+    let mut c = Case::default();
+    c.load.pressure = p_cl * 0.02;
+    assert_eq!(c.solid_modes(), 0);
+    c.load.pressure_kind = snapcap::case::PressureKind::Dead;
+    assert_eq!(c.solid_modes(), snapcap::stability::DEFAULT_MODES);
 }
