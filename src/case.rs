@@ -788,8 +788,7 @@ impl Case {
     /// are linear in the displacement in 3D too.
     pub fn has_stiff_loads(&self) -> bool {
         let follower = self.load.pressure_kind == PressureKind::Follower;
-        (self.load.pressure != 0.0 && follower)
-            || (self.load.parameter == LoadParameter::Pressure && follower)
+        (follower && (self.load.pressure != 0.0 || self.load.parameter == LoadParameter::Pressure))
             || self.load.edge_moment != 0.0
             || self.load.parameter == LoadParameter::EdgeMoment
             || self.solid.boundaries.iter().any(|b| {
