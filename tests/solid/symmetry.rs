@@ -20,6 +20,17 @@ fn options(modes: usize) -> RunOptions {
     }
 }
 
+/// The cap (R, h, theta, nu), both models' checks to n = 6.
+fn checked_cap(r: f64, h: f64, theta: f64, nu: f64) -> Case {
+    let mut c = Case::default();
+    c.cap.radius = r;
+    c.cap.h = h;
+    c.cap.theta = theta;
+    c.material.nu = nu;
+    c.solid.modes = Some(6);
+    c
+}
+
 /// (kappa_b R, n, kappa_c R) of a model on the cap (R, h, theta, nu) checked to n = 6.
 fn verdict(
     model: Model,
@@ -29,14 +40,16 @@ fn verdict(
     nu: f64,
     n_merid: Option<usize>,
 ) -> (Option<(f64, usize)>, f64) {
-    let mut c = Case::default();
-    c.cap.radius = r;
-    c.cap.h = h;
-    c.cap.theta = theta;
-    c.material.nu = nu;
-    c.solid.modes = Some(6);
+    let mut c = checked_cap(r, h, theta, nu);
     c.solid.n_merid = n_merid;
-    let o = outcome_of(model, &c, &options(6));
+    let (b, kappa_c) = verdict_of(model, &c);
+    (b.map(|(v, n)| (v * r, n)), kappa_c.unwrap() * r)
+}
+
+/// A model's (value, n) of its first loss of symmetry (before its fold), checked to
+/// n = 6, and its kappa_c.
+fn verdict_of(model: Model, c: &Case) -> (Option<(f64, usize)>, Option<f64>) {
+    let o = outcome_of(model, c, &options(6));
     let res = o.result().expect("solved");
     let b = match model {
         Model::Shell => res.shell().unwrap().bifurcation.clone(),
@@ -45,13 +58,11 @@ fn verdict(
             res.solid().unwrap().bifurcation.clone()
         }
     };
-    (
-        b.map(|b| {
-            assert!(b.before_fold);
-            (b.value * r, b.n)
-        }),
-        res.kappa_c.unwrap() * r,
-    )
+    let b = b.map(|b| {
+        assert!(b.before_fold, "{model:?}");
+        (b.value, b.n)
+    });
+    (b, res.kappa_c)
 }
 
 #[test]
@@ -298,27 +309,10 @@ fn the_solids_mode_file_is_the_harmonic_on_the_revolved_body() {
 /// dead pressure `p` (MPa, on the outer face, towards the centre), checked to n = 6; None
 /// when it stays axisymmetric to its fold.
 fn under_dead_pressure(model: Model, p: f64) -> Option<(f64, usize)> {
-    let mut c = Case::default();
-    c.cap.radius = 20.0;
-    c.cap.h = 0.5;
-    c.cap.theta = 1.0;
-    c.material.nu = 0.3;
-    c.solid.modes = Some(6);
+    let mut c = checked_cap(20.0, 0.5, 1.0, 0.3);
     c.load.pressure = p;
     c.load.pressure_kind = snapcap::case::PressureKind::Dead;
-    let o = outcome_of(model, &c, &options(6));
-    let res = o.result().expect("solved");
-    let b = match model {
-        Model::Shell => res.shell().unwrap().bifurcation.clone(),
-        Model::Solid => {
-            assert_eq!(res.solid().unwrap().modes_checked, 6);
-            res.solid().unwrap().bifurcation.clone()
-        }
-    };
-    b.map(|b| {
-        assert!(b.before_fold, "{model:?} at p = {p}");
-        (b.value * 20.0, b.n)
-    })
+    verdict_of(model, &c).0.map(|(v, n)| (v * 20.0, n))
 }
 
 #[test]
