@@ -233,6 +233,10 @@ struct SolidOutputs {
     /// wedges, point data `mode`), if its check (--modes) found one.
     #[arg(long)]
     mode: Option<PathBuf>,
+    /// Write the path as CSV (with the symmetry check: each harmonic's eigenvalue of K_n
+    /// nearest zero, lambda_n2..lambda_nN, up to the first fold).
+    #[arg(long)]
+    path: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -484,6 +488,10 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
         solve_with_progress::<SolidProblem>(&case, &args.run.options(RunOptions::single()))?;
     if let Some(dir) = &args.vtk {
         output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
+    }
+    if let Some(p) = &args.outputs.path {
+        output::csv::write_solid_path(&snapcap::solid::path_table(&solved.run), p)
+            .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(file) = &args.outputs.mode
         && let Some(b) = solved.result.solid().and_then(|s| s.bifurcation.as_ref())

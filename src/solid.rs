@@ -758,3 +758,56 @@ impl Equilibrium for BodyProblem {
         (self.stop)(&self.model, u, lambda)
     }
 }
+
+/// One point of a solid path (see [`path_table`]).
+#[derive(Clone, Debug)]
+pub struct SolidPathRow {
+    /// Arclength of the path (dimensionless).
+    pub s: f64,
+    /// The path parameter (kappa in 1/mm, a laminate's eps, a load).
+    pub lambda: f64,
+    /// The stimulus kappa (1/mm) of the point, where the parameter is one (else NaN).
+    pub kappa: f64,
+    pub observables: CapObservables,
+    /// Elastic energy of the section's revolution (N mm).
+    pub energy: f64,
+    pub negative_pivots: usize,
+    pub fold: bool,
+    /// Per harmonic n = 2..=modes the signed eigenvalue of K_n nearest zero (negative:
+    /// lost), at the points up to the first fold (the symmetry check's range); empty
+    /// beyond it or without the check.
+    pub lowest_eigenvalues: Vec<f64>,
+}
+
+/// The path of a solid run as rows (every located fold among them): observables, energy,
+/// the tangent's inertia and, where the run's symmetry check is on, each harmonic's
+/// eigenvalue nearest zero up to the first fold.
+pub fn path_table(run: &crate::run::CapRun<SolidProblem>) -> Vec<SolidPathRow> {
+    let p = &run.model;
+    let mut check = (p.modes >= 2)
+        .then(|| crate::stability::SolidHarmonicCheck::of(p, (2..=p.modes).collect()).ok())
+        .flatten();
+    let kappa_per = p.kappa_per_parameter();
+    let mut before_fold = true;
+    run.path
+        .points_with_folds()
+        .iter()
+        .map(|q| {
+            let lowest = match (&mut check, before_fold) {
+                (Some(c), true) => c.lowest_eigenvalues(p, &q.u, q.lambda),
+                _ => Vec::new(),
+            };
+            before_fold &= !q.is_fold;
+            SolidPathRow {
+                s: q.s,
+                lambda: q.lambda,
+                kappa: kappa_per.map_or(f64::NAN, |k| k * q.lambda),
+                observables: p.observe(&q.u),
+                energy: p.cap.model.energy(&q.u, q.lambda),
+                negative_pivots: q.negative_pivots,
+                fold: q.is_fold,
+                lowest_eigenvalues: lowest,
+            }
+        })
+        .collect()
+}

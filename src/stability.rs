@@ -464,6 +464,22 @@ impl SolidHarmonicCheck {
             .collect()
     }
 
+    /// Per harmonic n of the check, in order: the eigenvalue of K_n nearest zero at the
+    /// state (u, lambda) (inverse iteration's Rayleigh quotient, in the model's unknowns;
+    /// its sign is the inertia's once the pressure block's own negative pivots are
+    /// discounted, NaN where it did not converge).
+    pub fn lowest_eigenvalues(
+        &mut self,
+        problem: &crate::solid::SolidProblem,
+        u: &[f64],
+        lambda: f64,
+    ) -> Vec<f64> {
+        self.each(problem, u, lambda, true)
+            .into_iter()
+            .map(|(_, mu, unstable)| if unstable { -mu.abs() } else { mu.abs() })
+            .collect()
+    }
+
     /// The harmonics checked.
     pub fn harmonics(&self) -> Vec<usize> {
         self.harmonics.iter().map(|h| h.0).collect()

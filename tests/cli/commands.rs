@@ -525,3 +525,84 @@ fn every_example_file_loads() {
     }
     assert!(n >= 12, "{n} example files");
 }
+
+#[test]
+fn the_solids_path_csv_carries_each_harmonics_eigenvalue_up_to_the_fold() {
+    // The deep cap R 20, h 0.5, theta 1, nu 0.3 (n = 3 before its fold): the inertia
+    // located the bifurcation; the eigenvalue of K_3 nearest zero (inverse iteration,
+    // another computation) must change sign between the two rows that bracket it, every
+    // harmonic be positive before, and no eigenvalue be given past the fold.
+    let d = tmp("solid-path-csv");
+    let csv = d.join("path.csv");
+    let (code, out, err) = snapcap(&[
+        "solid",
+        "--R",
+        "20",
+        "--h",
+        "0.5",
+        "--theta",
+        "1.0",
+        "--nu",
+        "0.3",
+        "--modes",
+        "4",
+        "--no-error-estimate",
+        "--max_steps",
+        "40",
+        "--json",
+        "--path",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let b = &r["bifurcation"];
+    assert_eq!(b["n"], 3);
+    let kappa_b = b["value"].as_f64().unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..],
+        &[
+            "s",
+            "lambda",
+            "kappa",
+            "dbeta_out",
+            "dbeta_in",
+            "apex_deflection",
+            "energy",
+            "negative_pivots",
+            "fold",
+            "lambda_n2",
+            "lambda_n3",
+            "lambda_n4"
+        ]
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (lambda, fold, n3) = (col("lambda"), col("fold"), col("lambda_n3"));
+    let fold_row = rows
+        .iter()
+        .position(|r| r[fold] == "true")
+        .expect("a fold row");
+    let value = |r: &Vec<&str>, c: usize| r[c].parse::<f64>().unwrap();
+    let first_negative = (0..=fold_row)
+        .find(|&i| value(&rows[i], n3) < 0.0)
+        .expect("K_3 loses stability before the fold");
+    assert!(first_negative > 0);
+    let (a, b) = (&rows[first_negative - 1], &rows[first_negative]);
+    assert!(
+        value(a, lambda) < kappa_b && kappa_b < value(b, lambda),
+        "{} < {kappa_b} < {}",
+        value(a, lambda),
+        value(b, lambda)
+    );
+    for row in &rows[..first_negative] {
+        for n in ["lambda_n2", "lambda_n3", "lambda_n4"] {
+            assert!(value(row, col(n)) > 0.0, "{n} at {}", row[lambda]);
+        }
+    }
+    for row in &rows[fold_row + 1..] {
+        assert!(row[n3].is_empty(), "no check past the fold");
+    }
+}
