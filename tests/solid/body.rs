@@ -425,3 +425,58 @@ fn bad_bindings_are_refused_naming_what_is_wrong() {
         assert!(err.contains(needle), "{needle}: {err}");
     }
 }
+
+#[test]
+fn a_deep_cap_as_a_body_breaks_symmetry_as_the_built_in_cap() {
+    // The deep cap R 20, h 0.5, theta 1, nu 0.3 (n = 3 before its fold, in the shell and
+    // the built-in solid) meshed by meshes/tapered_cap.geo at taper 1 and bound as a
+    // general body: the symmetry check runs on bodies (by default, without stiff loads)
+    // and must give the built-in cap's verdict, kappa_b within the template's geometry
+    // error (its faces are splines; kappa_c agreed to 3e-5 on the reference cap).
+    let dir = tmp("body-deep");
+    let msh = mesh(
+        &dir,
+        "tapered_cap",
+        &[
+            ("R", 20.0),
+            ("h", 0.5),
+            ("theta", 1.0),
+            ("taper", 1.0),
+            ("n_merid", 64.0),
+            ("n_thick", 2.0),
+        ],
+        "deep",
+    );
+    let body = body_case(
+        "tapered_cap",
+        &msh,
+        &[("cap.R", "20.0"), ("solid.regions[0].nu", "0.3")],
+    );
+    assert_eq!(body.solid_modes(), snapcap::stability::DEFAULT_MODES);
+    let mut cap = Case::default();
+    cap.cap.radius = 20.0;
+    cap.cap.h = 0.5;
+    cap.cap.theta = 1.0;
+    cap.material.nu = 0.3;
+    let verdict = |c: &Case| {
+        let r = solve::<SolidProblem>(c, &TO_FOLD, &mut |_| {}).unwrap();
+        let s = r.result.solid().unwrap();
+        assert_eq!(s.modes_checked, snapcap::stability::DEFAULT_MODES);
+        let b = s.bifurcation.clone().expect("a loss of symmetry");
+        assert!(b.before_fold);
+        (b.value, b.n, r.result.kappa_c.unwrap())
+    };
+    let (kb_body, n_body, kc_body) = verdict(&body);
+    let (kb_cap, n_cap, kc_cap) = verdict(&cap);
+    println!(
+        "deep cap: built-in n = {n_cap} at kappa_b R {:.6} (kappa_c R {:.6}); body n = {n_body} at {:.6} ({:.6}); kappa_b body/cap - 1 = {:+.2e}",
+        kb_cap * 20.0,
+        kc_cap * 20.0,
+        kb_body * 20.0,
+        kc_body * 20.0,
+        kb_body / kb_cap - 1.0
+    );
+    assert_eq!((n_body, n_cap), (3, 3));
+    assert!((kb_body / kb_cap - 1.0).abs() < 2e-4);
+    assert!((kc_body / kc_cap - 1.0).abs() < 2e-4);
+}
