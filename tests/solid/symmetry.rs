@@ -83,8 +83,8 @@ fn deep_caps_break_symmetry_in_the_solid_as_in_the_shell() {
         assert_eq!(n_so, n_sh);
         // Before their folds (asserted above), at kappa_b within the thick-shell
         // reduction's difference of kappa_c at these h/R (up to 1.3 %, the 0.04 cap's).
-        // Measured 0.15 % to 0.25 % (docs/VALIDATION.md): not falling as h/R falls at a
-        // fixed depth, unexplained so far.
+        // Measured 0.15 % to 0.25 % (docs/VALIDATION.md: at a fixed depth it falls
+        // about as sqrt(h/R) on thinner caps).
         let rb = kb_so / kb_sh;
         assert!((rb - 1.0).abs() < 1e-2, "{rb}");
     }
@@ -96,21 +96,50 @@ fn the_reference_cap_stays_axisymmetric_to_its_fold_in_the_solid() {
     assert!(b.is_none(), "{b:?}");
 }
 
+/// kappa_b R and n of the deep cap R 20, h 0.5, theta 1, nu 0.3 on n_thick x n_merid.
+fn deep_cap_on(n_thick: usize, n_merid: usize) -> (f64, usize) {
+    let mut c = checked_cap(20.0, 0.5, 1.0, 0.3);
+    c.solid.n_thick = Some(n_thick);
+    c.solid.n_merid = Some(n_merid);
+    let (b, _) = verdict_of(Model::Solid, &c);
+    let (v, n) = b.expect("a loss of symmetry");
+    (v * 20.0, n)
+}
+
 #[test]
 fn the_solids_kappa_b_converges_with_the_mesh() {
-    let values: Vec<f64> = [32, 64, 128]
-        .iter()
-        .map(|&nm| {
-            verdict(Model::Solid, 20.0, 0.5, 1.0, 0.3, Some(nm))
-                .0
-                .unwrap()
-                .0
-        })
-        .collect();
-    println!("kappa_b R on 2 x 32, 64, 128: {values:?}");
-    let (d1, d2) = ((values[1] - values[0]).abs(), (values[2] - values[1]).abs());
-    assert!(d2 < 1e-5 * values[2], "{values:?}");
-    assert!(d1 < 1e-4 * values[2], "{values:?}");
+    // Q2 elements (Qua9): an eigenvalue's error falls as the element size to the fourth
+    // power, through the thickness and along the meridian alike. Each direction is
+    // refined with the other fine enough for its error to be 10 to 100 times smaller.
+    let order = |v: &[f64]| ((v[0] - v[1]) / (v[1] - v[2])).log2();
+    let merid: Vec<(f64, usize)> = [16, 32, 64].iter().map(|&m| deep_cap_on(4, m)).collect();
+    let thick: Vec<(f64, usize)> = [1, 2, 4].iter().map(|&t| deep_cap_on(t, 64)).collect();
+    assert!(
+        merid.iter().chain(&thick).all(|v| v.1 == 3),
+        "n = 3 on every mesh"
+    );
+    let (vm, vt): (Vec<f64>, Vec<f64>) = (
+        merid.iter().map(|v| v.0).collect(),
+        thick.iter().map(|v| v.0).collect(),
+    );
+    println!(
+        "kappa_b R on 4 x 16, 32, 64: {vm:?}, order {:.2}; on 1, 2, 4 x 64: {vt:?}, order {:.2}",
+        order(&vm),
+        order(&vt)
+    );
+    assert!(
+        (3.4..4.6).contains(&order(&vm)),
+        "meridian order {}",
+        order(&vm)
+    );
+    assert!(
+        (3.4..4.8).contains(&order(&vt)),
+        "thickness order {}",
+        order(&vt)
+    );
+    // The default mesh (2 x 63) is within 2e-5 of the finest.
+    let (default, _) = verdict(Model::Solid, 20.0, 0.5, 1.0, 0.3, None);
+    assert!((default.unwrap().0 / vm[2] - 1.0).abs() < 2e-5);
 }
 
 #[test]
