@@ -222,7 +222,8 @@ struct SolidFlags {
     /// [solid] solver: auto | skyline | sparse (the tangent's factorisation).
     #[arg(long)]
     solver: Option<String>,
-    /// [solid] modes: the solid's symmetry check, harmonics n = 2..=MODES (0: off).
+    /// [solid] modes: the solid's symmetry check, harmonics n = 2..=MODES (0: off; unset: 16
+    /// where it applies, off under a follower pressure or an edge moment).
     #[arg(long = "modes")]
     modes: Option<usize>,
 }
