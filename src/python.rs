@@ -220,6 +220,35 @@ fn shell_columns(run: &CapRun<ShellProblem>, modes: usize) -> serde_json::Value 
     serde_json::Value::Object(m)
 }
 
+/// The solid's path: the common columns, the energy (N mm) and, with its symmetry check,
+/// `lambda_n2..` (each harmonic's signed eigenvalue of K_n nearest zero up to the first
+/// fold, null past it), as in `snapcap solid --path`.
+fn solid_columns(run: &CapRun<SolidProblem>) -> serde_json::Value {
+    use serde_json::json;
+    let mut m = common_columns(run);
+    let rows = crate::solid::path_table(run);
+    m.insert(
+        "energy".into(),
+        json!(rows.iter().map(|r| r.energy).collect::<Vec<_>>()),
+    );
+    let harmonics = rows
+        .iter()
+        .map(|r| r.lowest_eigenvalues.len())
+        .max()
+        .unwrap_or(0);
+    for k in 0..harmonics {
+        m.insert(
+            format!("lambda_n{}", k + 2),
+            json!(
+                rows.iter()
+                    .map(|r| r.lowest_eigenvalues.get(k).copied().filter(|v| !v.is_nan()))
+                    .collect::<Vec<_>>()
+            ),
+        );
+    }
+    serde_json::Value::Object(m)
+}
+
 #[pymodule(name = "_snapcap")]
 mod snapcap_python {
     use super::*;
@@ -286,11 +315,7 @@ mod snapcap_python {
                         crate::output::solid_vtk::write_vtk(&s.run, d)
                             .map_err(|e| Failure::write(d, e))?;
                     }
-                    Ok(reply(
-                        &s,
-                        |r| serde_json::Value::Object(common_columns(r)),
-                        path,
-                    ))
+                    Ok(reply(&s, solid_columns, path))
                 }
                 other => Err(Failure::BadInput(format!(
                     "model: \"{other}\" is not a model: use \"shell\" or \"solid\""

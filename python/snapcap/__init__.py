@@ -187,7 +187,9 @@ def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = 
 
     As :func:`shell`, plus ``stimulus``, ``eps_c`` (a laminate's stimulus at the fold),
     ``pressure_dofs`` and, for a general body (``solid.regions``), ``observed``;
-    ``path=True`` gives the common path columns (no energies or harmonics).
+    ``path=True`` gives the common path columns, ``energy`` and, with the symmetry
+    check (``solid.modes``; on by default), ``lambda_n2``... (each harmonic's signed
+    eigenvalue of K_n nearest zero up to the first fold, nan past it).
     """
     return _solve("solid", case, path, None, error_estimates, stop_at_fold, vtk, keys)
 

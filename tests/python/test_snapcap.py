@@ -147,6 +147,14 @@ def test_path_arrays():
     j = np.flatnonzero(q["fold"])[0]
     assert q["kappa"][j] == pytest.approx(s["kappa_c"], rel=1e-14)
     assert q["stable"][:j].all() and not q["stable"][j + 1]
+    # Its symmetry check (on by default, n = 2..16): each harmonic's eigenvalue of K_n
+    # nearest zero up to the fold, nan past it; all positive exactly when the inertia
+    # found no loss (two computations: Rayleigh quotients and pivot counts).
+    assert s["modes_checked"] == 16
+    lam = np.array([q[f"lambda_n{n}"] for n in range(2, 17)])
+    assert lam.shape == (15, len(q["s"]))
+    assert np.isfinite(lam[:, : j + 1]).all() and np.isnan(lam[:, j + 1:]).all()
+    assert (s["bifurcation"] is None) == bool((lam[:, : j + 1] > 0).all())
 
 
 def test_solid_and_compare_are_the_cli_s():
