@@ -528,10 +528,13 @@ fn every_example_file_loads() {
 
 #[test]
 fn the_solids_path_csv_carries_each_harmonics_eigenvalue_up_to_the_fold() {
-    // The deep cap R 20, h 0.5, theta 1, nu 0.3 (n = 3 before its fold): the inertia
-    // located the bifurcation; the eigenvalue of K_3 nearest zero (inverse iteration,
-    // another computation) must change sign between the two rows that bracket it, every
-    // harmonic be positive before, and no eigenvalue be given past the fold.
+    // The deep cap R 20, h 0.5, theta 1, nu 0.3 (n = 3 before its fold). A column's sign
+    // is the inertia's (the mixed K_n has the pressure block's negative eigenvalues, so
+    // the eigenvalue nearest zero carries no sign of its own); its magnitude is inverse
+    // iteration's. K_3's column must change sign between the two rows that bracket the
+    // located kappa_b, every harmonic be positive before, none be given past the fold,
+    // and the magnitudes, interpolated linearly, must put the zero near kappa_b (an
+    // independent estimate: the location bisected on the inertia).
     let d = tmp("solid-path-csv");
     let csv = d.join("path.csv");
     let (code, out, err) = snapcap(&[
@@ -596,6 +599,14 @@ fn the_solids_path_csv_carries_each_harmonics_eigenvalue_up_to_the_fold() {
         "{} < {kappa_b} < {}",
         value(a, lambda),
         value(b, lambda)
+    );
+    let (ga, gb) = (value(a, n3), value(b, n3));
+    let (la, lb) = (value(a, lambda), value(b, lambda));
+    let zero = la + (lb - la) * ga / (ga - gb);
+    assert!(
+        (zero - kappa_b).abs() < 0.2 * (lb - la),
+        "the eigenvalues' zero {zero} against kappa_b {kappa_b} (step {})",
+        lb - la
     );
     for row in &rows[..first_negative] {
         for n in ["lambda_n2", "lambda_n3", "lambda_n4"] {

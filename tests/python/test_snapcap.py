@@ -148,8 +148,8 @@ def test_path_arrays():
     assert q["kappa"][j] == pytest.approx(s["kappa_c"], rel=1e-14)
     assert q["stable"][:j].all() and not q["stable"][j + 1]
     # Its symmetry check (on by default, n = 2..16): each harmonic's eigenvalue of K_n
-    # nearest zero up to the fold, nan past it; all positive exactly when the inertia
-    # found no loss (two computations: Rayleigh quotients and pivot counts).
+    # nearest zero up to the fold (its sign the inertia's), nan past it; all positive
+    # exactly when the check found no loss.
     assert s["modes_checked"] == 16
     lam = np.array([q[f"lambda_n{n}"] for n in range(2, 17)])
     assert lam.shape == (15, len(q["s"]))
