@@ -10,7 +10,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use shell1d::{Assembly, Config, ShellModel, ShellParams};
 use snapcap::linalg::SkylineLdlt;
-use snapcap::shell::{default_settings, run_shell};
+use snapcap::models::shell::default_settings;
+use snapcap::run::run_shell;
 use std::hint::black_box;
 
 fn bench_kappa_c(c: &mut Criterion) {
@@ -67,7 +68,7 @@ fn bench_symmetry_check(c: &mut Criterion) {
         .map_or(run.path.points.len(), |f| f.after + 1);
     eprintln!("symmetry check: {fold} path points up to the fold");
     let q = &run.path.points[fold / 2];
-    let mut check = snapcap::stability::HarmonicCheck::new(&run.model, 16);
+    let mut check = snapcap::models::shell::symmetry::HarmonicCheck::new(&run.model, 16);
     c.bench_function("harmonics/assemble_n2..16", |b| {
         b.iter(|| {
             black_box(run.model.model.harmonic_tangents_with(
@@ -110,12 +111,12 @@ fn path(
     p: &ShellParams,
     to_fold: bool,
     modes: bool,
-) -> (Option<f64>, Option<snapcap::stability::Bifurcation>) {
+) -> (Option<f64>, Option<snapcap::continuation::scan::ModeLoss>) {
     let mut s = default_settings(p);
     s.stop_at_first_fold = to_fold;
     let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
     let b = modes
-        .then(|| snapcap::stability::first_bifurcation(&run.model, &run.path, 16, &s))
+        .then(|| snapcap::models::shell::symmetry::first_bifurcation(&run.model, &run.path, 16, &s))
         .flatten();
     (run.snap.map(|f| f.value), b)
 }

@@ -8,7 +8,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use snapcap::linalg::{SkylineLdlt, SparseLdlt, SymmetricSolver};
-use snapcap::solid::{default_settings, run_solid};
+use snapcap::models::solid::default_settings;
+use snapcap::run::run_solid;
 use solid2d::cap::{SolidCap, SolidCapParams};
 use std::hint::black_box;
 

@@ -4,7 +4,8 @@
 //!
 //!     cargo run --release --example findings
 use shell1d::{Config, ShellParams};
-use snapcap::shell::{default_settings, run_shell};
+use snapcap::models::shell::default_settings;
+use snapcap::run::run_shell;
 
 fn snap(p: ShellParams) -> Option<(f64, f64, f64)> {
     let mut s = default_settings(&p);

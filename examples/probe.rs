@@ -1,8 +1,9 @@
 //! Probe: symmetry breaking on the shell issue's natural-curvature caps.
 //!     cargo run --release --example probe
 use shell1d::{Config, ShellParams};
-use snapcap::shell::{default_settings, run_shell};
-use snapcap::stability::first_bifurcation;
+use snapcap::models::shell::default_settings;
+use snapcap::models::shell::symmetry::first_bifurcation;
+use snapcap::run::run_shell;
 
 fn main() {
     let deep = |c: Config, f: f64| {

@@ -1,4 +1,4 @@
-use snapcap::solid::*;
+use snapcap::run::solid_kappa_c as kappa_c;
 use solid2d::cap::{ActiveRegion, SolidCapParams, Stimulus};
 fn main() {
     let a: Vec<String> = std::env::args().collect();

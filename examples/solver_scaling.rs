@@ -162,11 +162,11 @@ fn main() {
         } else {
             SolverChoice::Sparse
         };
-        let mut s = snapcap::solid::default_settings(&cap.params);
+        let mut s = snapcap::models::solid::default_settings(&cap.params);
         s.stop_at_first_fold = true;
         let t = Instant::now();
         let run = snapcap::run::CapRun::follow(
-            snapcap::solid::SolidProblem::stimulus(cap, choice),
+            snapcap::models::solid::SolidProblem::stimulus(cap, choice),
             s,
             &mut |_| {},
         );

@@ -13,8 +13,9 @@
 use serde::Serialize;
 use shell1d::{LoadParameter, PressureKind, ShellParams, Support};
 
-use crate::shell::{classical_pressure, default_settings, run_shell};
-use crate::stability::{first_bifurcation, first_bifurcation_among};
+use crate::models::shell::symmetry::{first_bifurcation, first_bifurcation_among};
+use crate::models::shell::{classical_pressure, default_settings};
+use crate::run::run_shell;
 
 /// Published axisymmetric snap-through pressures p_cr/p_cl of clamped caps (nu = 0.3).
 #[derive(Clone, Copy, Debug)]

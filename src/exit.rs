@@ -1,4 +1,4 @@
-//! How a command ends (DESIGN.md): 0 success (a cap without a fold too), 2 bad input,
+//! How a command ends: 0 success (a cap without a fold too), 2 bad input,
 //! 3 a solve that failed. One type carries the reason to `main`, which prints it and
 //! exits with its code.
 
@@ -44,12 +44,6 @@ impl Failure {
     pub fn exit(&self) -> ExitCode {
         eprintln!("error: {self}");
         ExitCode::from(self.code())
-    }
-}
-
-impl From<crate::case::CaseError> for Failure {
-    fn from(e: crate::case::CaseError) -> Self {
-        Failure::BadInput(e.to_string())
     }
 }
 

@@ -2,18 +2,17 @@
 //! and recorded ([`CaseRecord`], [`CompareRecord`]); every command is a thin layer over
 //! these functions.
 
-use serde_json::json;
-
 use crate::case::{Case, StimulusKind};
 use crate::continuation::PathPoint;
 use crate::exit::Failure;
 use crate::model::CapModel;
+use crate::models::shell::ShellProblem;
+use crate::models::solid::SolidProblem;
 pub use crate::record::Model;
+pub use crate::record::case_id;
 use crate::record::{BilayerComparison, CapResult, CaseRecord, CompareRecord, ModelOutcome, Ratio};
 pub use crate::run::RunOptions;
 use crate::run::{CapRun, Twins};
-use crate::shell::ShellProblem;
-use crate::solid::SolidProblem;
 
 /// One model's run of a case: the path (for fields, CSV and VTK) and its record.
 pub struct Solved<M> {
@@ -166,10 +165,10 @@ pub fn evaluate_case_with(
     r
 }
 
-/// The one-modulus stand-in of a bilayer case ([`crate::shell::bilayer_equivalent_case`]),
+/// The one-modulus stand-in of a bilayer case ([`crate::models::shell::bilayer_equivalent_case`]),
 /// its record saying which modulus it stands in with.
 fn one_modulus_shell(case: &Case, options: &RunOptions) -> ModelOutcome {
-    let (eq_case, note) = crate::shell::bilayer_equivalent_case(case);
+    let (eq_case, note) = crate::models::shell::bilayer_equivalent_case(case);
     let mut eq = outcome::<ShellProblem>(&eq_case, options);
     if let ModelOutcome::Solved(r) = &mut eq
         && let crate::record::ModelExtras::Shell(x) = &mut r.extras
@@ -227,7 +226,7 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
     gradient.stimulus.layers = None;
     gradient.stimulus.passive_layers = None;
     if let Some(c) = &gradient.stimulus.calibration
-        && c.calibrated() == crate::calibration::Calibrated::Eps
+        && c.calibrated() == crate::case::calibration::Calibrated::Eps
     {
         gradient.stimulus.calibration = None;
     }
@@ -278,16 +277,4 @@ pub fn compare(case: &Case, options: RunOptions) -> CompareRecord {
         bilayer,
         symmetry,
     }
-}
-
-/// A stable content hash of a case and its models (FNV-1a, 64 bits, of the canonical JSON).
-pub fn case_id(case: &Case, models: &[Model]) -> String {
-    let text =
-        serde_json::to_string(&json!({ "case": case, "models": models })).expect("serialisable");
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
 }

@@ -1,8 +1,15 @@
-//! A case's laminate (a bilayer or `[[stimulus.layers]]`, MODEL.md section 9) in each
-//! model's terms, and the laminate quantities the harness reports: the free plate's
-//! natural curvature per unit stimulus and the one-modulus bending equivalent.
+//! The laminate arithmetic (docs/MODEL.md §3, §4): plies through the thickness in each
+//! model's terms, the free plate's natural curvature per unit stimulus and the one-modulus
+//! bending equivalent. Knows no case: the case layer resolves its layers into [`Ply`]s.
 
-use crate::case::Ply;
+/// A resolved layer: thickness fraction, E (MPa), nu, eigenstrain per unit stimulus.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ply {
+    pub fraction: f64,
+    pub e: f64,
+    pub nu: f64,
+    pub eigenstrain: f64,
+}
 
 /// The plies' (zeta0, zeta1) through the thickness h (mm), from the inner face -h/2
 /// outwards, the last ending exactly at +h/2 (the solid's layers' bounds: one definition).

@@ -12,11 +12,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snapcap::case::{Case, parse_value};
 use snapcap::exit::{Failure, exit_code};
 use snapcap::harness::{self, Solved};
+use snapcap::models::shell::ShellProblem;
+use snapcap::models::solid::SolidProblem;
 use snapcap::output;
 use snapcap::record::Model;
 use snapcap::run::RunOptions;
-use snapcap::shell::ShellProblem;
-use snapcap::solid::SolidProblem;
 
 #[derive(Parser)]
 #[command(
@@ -262,7 +262,7 @@ struct ShellArgs {
     #[arg(long)]
     mode: Option<PathBuf>,
     /// Check the harmonics n = 2..=MODES for symmetry breaking up to the fold (0: off).
-    #[arg(long, default_value_t = snapcap::stability::DEFAULT_MODES)]
+    #[arg(long, default_value_t = snapcap::case::limits::DEFAULT_MODES)]
     modes: usize,
 }
 
@@ -458,7 +458,13 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
     if let Some(file) = &args.mode
         && let Some(b) = result.shell().and_then(|s| s.bifurcation.as_ref())
     {
-        let local = snapcap::stability::bifurcation_mode(&run.model, b)
+        let b = run
+            .symmetry
+            .loss
+            .as_ref()
+            .filter(|l| l.n == b.n)
+            .ok_or_else(|| Failure::Solve("the bifurcation state is not in the run".into()))?;
+        let local = snapcap::models::shell::symmetry::bifurcation_mode(&run.model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         // The bifurcation lies between path points: no arclength of its own.
         let tag = output::shell_vtk::StateTag {
@@ -470,15 +476,19 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::write(file, e))?;
     }
     if let Some(p) = &args.path {
-        output::csv::write_path(&snapcap::shell::path_table(run, args.modes), p)
+        output::csv::write_path(&run.model.path_rows(&run.path, args.modes), p)
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(d) = &args.vtk {
         output::shell_vtk::write_shell_vtk(run, d).map_err(|e| Failure::write(d, e))?;
     }
     if let Some(p) = &args.profile {
-        output::csv::write_profile(&snapcap::shell::profile_table(run), p)
-            .map_err(|e| Failure::write(p, e))?;
+        output::csv::write_profile(
+            &run.model
+                .profile_rows(run.snap.as_ref().map(|s| (s.value, s.u.as_slice()))),
+            p,
+        )
+        .map_err(|e| Failure::write(p, e))?;
     }
     finish(&case, &solved, args.json)
 }
@@ -491,14 +501,21 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
         output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
     }
     if let Some(p) = &args.outputs.path {
-        output::csv::write_solid_path(&snapcap::solid::path_table(&solved.run), p)
+        output::csv::write_solid_path(&solved.run.model.path_rows(&solved.run.path), p)
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(file) = &args.outputs.mode
         && let Some(b) = solved.result.solid().and_then(|s| s.bifurcation.as_ref())
     {
         let model = &solved.run.model;
-        let abc = snapcap::stability::solid_bifurcation_mode(model, b)
+        let b = solved
+            .run
+            .symmetry
+            .loss
+            .as_ref()
+            .filter(|l| l.n == b.n)
+            .ok_or_else(|| Failure::Solve("the bifurcation state is not in the run".into()))?;
+        let abc = snapcap::models::solid::symmetry::solid_bifurcation_mode(model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         let radius = case.cap.radius;
         let kpp = model.cap.params.kappa_per_parameter();
@@ -758,7 +775,7 @@ fn demo(out: &Path) -> Result<(), Failure> {
     output::shell_vtk::write_shell_vtk(&ref_shell.run, &vtk)
         .map_err(|e| Failure::write(&vtk, e))?;
     let csv = out.join("reference_shell_path.csv");
-    output::csv::write_path(&snapcap::shell::path_table(&ref_shell.run, 0), &csv)
+    output::csv::write_path(&ref_shell.run.model.path_rows(&ref_shell.run.path, 0), &csv)
         .map_err(|e| Failure::write(&csv, e))?;
     output::solid_vtk::write_vtk(&ref_solid.run, &vtk).map_err(|e| Failure::write(&vtk, e))?;
     let solved = t0.elapsed().as_secs_f64();

@@ -1,25 +1,39 @@
-//! What a cap model gives the driver ([`crate::run::CapRun`]) beyond the path follower's
-//! [`Equilibrium`]: how it is built from a case (refusing what it cannot honour), the
-//! observables of MODEL.md section 2, what its path parameter means, its discretisation
+//! The contract between a cap model and the driver (`run::CapRun`), beyond the path
+//! follower's [`Equilibrium`]: how a model is built from a case (refusing what it cannot
+//! honour), the observables of docs/MODEL.md §2, what its path parameter means and its
+//! scale, the end-of-path rule every cap shares, its symmetry check, its discretisation
 //! for error estimates, and the fields of its own in the result record.
 //!
-//! Adding a model means implementing this trait; the stop rules, the snap point, kappa_c,
-//! its error estimate, the fully active twin and the record are the driver's.
+//! Adding a model means implementing [`CapModel`]; following the path, running the
+//! symmetry check, the snap point, kappa_c, its error estimate, the fully active twin and
+//! the record are the driver's.
 
-use crate::case::Case;
-use crate::continuation::{Equilibrium, Path, Settings};
+use crate::case::{Case, short};
+use crate::continuation::preload::PreloadError;
+use crate::continuation::scan::ModeLoss;
+use crate::continuation::{Equilibrium, Path, Settings, Verdict};
 use crate::exit::Failure;
+pub use crate::record::CapObservables;
 use crate::record::ModelExtras;
 
-/// The observables of MODEL.md section 2 at one equilibrium state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CapObservables {
-    /// Edge rotation theta - phi(L) (rad), positive when the edge curls up.
-    pub dbeta_out: f64,
-    /// Rotation at the active/passive interface (rad), when there is one.
-    pub dbeta_in: Option<f64>,
-    /// Apex deflection (mm), positive downwards.
-    pub apex_deflection: f64,
+/// Margin past the mirrored, inverted shape (in units of theta for the edge rotation, of
+/// the cap height for the apex) that ends a path: a cap that gets there without a fold
+/// everts smoothly (docs/MODEL.md §7.4).
+pub const EVERSION_MARGIN: f64 = 0.25;
+
+/// kappa R that serves as the stimulus' scale in the arclength: the stimulus that everts
+/// a cap (kappa_c R is 1 to 10 over the source paper's range), so that kappa and the
+/// displacements (over R) weigh alike. Weighting kappa more makes the fold a sharp corner
+/// of the scaled path and costs 2-3 times the steps, for the same kappa_c.
+pub const STIMULUS_SCALE: f64 = 10.0;
+
+/// What a model's symmetry check found along a path.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Symmetry {
+    /// The highest harmonic checked (0: not checked).
+    pub modes_checked: usize,
+    /// The first loss of axisymmetry, with its state.
+    pub loss: Option<ModeLoss>,
 }
 
 /// Sizes of a discretised model.
@@ -66,11 +80,43 @@ pub trait CapModel: Equilibrium + Sized {
     fn kappa_per_parameter(&self) -> Option<f64>;
 
     /// Whether a path without a fold goes on past the cap's eversion to the end of its
-    /// range ([`crate::continuation::Settings::past_eversion`]), so that the symmetry
-    /// check sees the everted cap too. The shell does on a stimulus path (milliseconds);
-    /// the solid stops at the eversion (it has no symmetry check yet).
+    /// range ([`crate::continuation::Settings::past_soft_end`]), so that the symmetry
+    /// check sees the everted cap too.
     fn follows_past_eversion(&self) -> bool {
         false
+    }
+
+    /// The end-of-path rule of every cap model (docs/MODEL.md §7.4): a self-contacting
+    /// meridian is inadmissible (nothing from it is reported); a cap whose apex has moved
+    /// past (2 + margin) times the cap height R (1 - cos theta), or whose edge has rotated
+    /// past (2 + margin) theta, has everted past its mirrored shape (the follower's soft
+    /// end).
+    fn end_of_path(&self, u: &[f64], radius: f64, theta: f64) -> Verdict {
+        if let Some(why) = self.self_contact(u) {
+            return Verdict::Inadmissible(why);
+        }
+        let o = self.observe(u);
+        let h0 = radius * (1.0 - theta.cos());
+        if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
+            return Verdict::SoftEnd(format!(
+                "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
+                o.apex_deflection, h0
+            ));
+        }
+        if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
+            return Verdict::SoftEnd(format!(
+                "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
+                o.dbeta_out,
+                2.0 * theta
+            ));
+        }
+        Verdict::Continue
+    }
+
+    /// The symmetry check along `path` (followed with `settings`), harmonics 2..=`modes`
+    /// where the model takes the request (docs/MODEL.md §5). By default: none.
+    fn symmetry(&self, _path: &Path, _settings: &Settings, _modes: usize) -> Symmetry {
+        Symmetry::default()
     }
 
     /// The path parameter's symbol and unit when it is a load ("p", "MPa").
@@ -85,6 +131,27 @@ pub trait CapModel: Equilibrium + Sized {
 
     fn size(&self) -> ModelSize;
 
-    /// The model's own record fields for a followed path (`settings` as followed).
-    fn extras(&self, case: &Case, path: &Path, settings: &Settings, modes: usize) -> ModelExtras;
+    /// The model's own record fields for a followed path, with what its symmetry check
+    /// found.
+    fn extras(&self, case: &Case, path: &Path, symmetry: &Symmetry) -> ModelExtras;
+}
+
+/// The failure of a case's preload ramp (docs/MODEL.md §7.5), in the case's terms: held
+/// loads beyond the first fold under them are bad input (hold less), a ramp that did not
+/// reach them a failed solve.
+pub fn preload_failure(e: PreloadError, case: &Case) -> Failure {
+    match e {
+        PreloadError::FoldAt(t) => Failure::BadInput(format!(
+            "load.pressure = {}, load.edge_moment = {}: the cap snaps under them before they are reached (a fold at {t:.6} of them): no preloaded equilibrium on the first branch; hold less",
+            short(case.load.pressure),
+            short(case.load.edge_moment),
+        )),
+        PreloadError::StoppedAt(t, why) => Failure::Solve(format!(
+            "the preload path under the held loads stopped at {t:.6} of them: {why}"
+        )),
+        PreloadError::NoPoint => Failure::Solve("the preload path has no point".into()),
+        PreloadError::Landing => Failure::Solve(
+            "Newton at the full held loads did not converge on the preload path".into(),
+        ),
+    }
 }

@@ -17,9 +17,9 @@ use crate::case::Case;
 use crate::exit::Failure;
 use crate::harness::{self, Model, RunOptions, Solved};
 use crate::model::CapModel;
+use crate::models::shell::ShellProblem;
+use crate::models::solid::SolidProblem;
 use crate::run::CapRun;
-use crate::shell::ShellProblem;
-use crate::solid::SolidProblem;
 
 create_exception!(
     snapcap,
@@ -197,7 +197,7 @@ fn common_columns<M: CapModel>(run: &CapRun<M>) -> serde_json::Map<String, serde
 fn shell_columns(run: &CapRun<ShellProblem>, modes: usize) -> serde_json::Value {
     use serde_json::json;
     let mut m = common_columns(run);
-    let rows = crate::shell::path_table(run, modes);
+    let rows = run.model.path_rows(&run.path, modes);
     m.insert(
         "membrane_energy".into(),
         json!(rows.iter().map(|r| r.membrane_energy).collect::<Vec<_>>()),
@@ -226,7 +226,7 @@ fn shell_columns(run: &CapRun<ShellProblem>, modes: usize) -> serde_json::Value 
 fn solid_columns(run: &CapRun<SolidProblem>) -> serde_json::Value {
     use serde_json::json;
     let mut m = common_columns(run);
-    let rows = crate::solid::path_table(run);
+    let rows = run.model.path_rows(&run.path);
     m.insert(
         "energy".into(),
         json!(rows.iter().map(|r| r.energy).collect::<Vec<_>>()),
@@ -294,7 +294,7 @@ mod snapcap_python {
         let run = || -> Result<Reply, Failure> {
             let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
             let options = RunOptions {
-                modes: modes.unwrap_or(crate::stability::DEFAULT_MODES),
+                modes: modes.unwrap_or(crate::case::limits::DEFAULT_MODES),
                 error_estimates,
                 after_fold: !stop_at_fold,
                 ..RunOptions::single()

@@ -4,94 +4,15 @@
 //! kappa_c^full of the fully active twin, and the record.
 
 use crate::case::{ActiveConfig, Case};
-use crate::continuation::{self, Path, PathPoint, Settings, Termination, Verdict};
+use crate::continuation::{self, Path, PathPoint, Settings, Termination};
 use crate::exit::Failure;
-use crate::model::{CapModel, CapObservables};
+use crate::model::{CapModel, CapObservables, Symmetry};
+use crate::models::shell::ShellProblem;
+use crate::models::solid::SolidProblem;
 use crate::record::{CapResult, Derived, PathSummary};
-
-/// Margin past the mirrored, inverted shape (in units of theta for the edge rotation, of
-/// the cap height for the apex) that ends a path: a cap that gets there without a fold
-/// everts smoothly.
-pub const EVERSION_MARGIN: f64 = 0.25;
-
-/// kappa R that serves as the stimulus' scale in the arclength: the stimulus that everts
-/// a cap (kappa_c R is 1 to 10 over the ranges of MODEL.md), so that kappa and the
-/// displacements (over R) weigh alike. Weighting kappa more makes the fold a sharp corner
-/// of the scaled path and costs 2-3 times the steps, for the same kappa_c.
-pub const STIMULUS_SCALE: f64 = 10.0;
-
-/// The end-of-path rule of every cap model: a self-contacting meridian is inadmissible
-/// (nothing from it is reported); a cap whose apex has moved past (2 + margin) times the
-/// cap height R (1 - cos theta), or whose edge has rotated past (2 + margin) theta, has
-/// everted past its mirrored shape.
-pub fn end_of_path<M: CapModel>(model: &M, u: &[f64], radius: f64, theta: f64) -> Verdict {
-    if let Some(why) = model.self_contact(u) {
-        return Verdict::Inadmissible(why);
-    }
-    let o = model.observe(u);
-    let h0 = radius * (1.0 - theta.cos());
-    if o.apex_deflection > (2.0 + EVERSION_MARGIN) * h0 {
-        return Verdict::Everted(format!(
-            "inverted: the apex has moved {:.4} mm, past twice the cap height {:.4} mm",
-            o.apex_deflection, h0
-        ));
-    }
-    if o.dbeta_out > (2.0 + EVERSION_MARGIN) * theta {
-        return Verdict::Everted(format!(
-            "everted: dbeta_out = {:.4} rad is past the mirrored orientation 2 theta = {:.4} rad",
-            o.dbeta_out,
-            2.0 * theta
-        ));
-    }
-    Verdict::Continue
-}
-
-/// The equilibrium at t = 1 of a preload path `ramp` (lambda = t, the factor of the
-/// case's held `[load]` pressure and edge moment, no stimulus), from which a path in
-/// another parameter starts: followed from the stress-free state with the case's
-/// `max_steps`, landed on t = 1 by Newton at fixed load. Held loads beyond the first fold
-/// under them (a snap on the way) have no such equilibrium on the first branch and are
-/// refused with the fold's load factor.
-pub fn preload<E: crate::continuation::Equilibrium>(
-    ramp: &E,
-    case: &Case,
-) -> Result<Vec<f64>, Failure> {
-    let settings = Settings {
-        lambda_max: 1.0,
-        lambda_min: -1.0,
-        max_steps: case.path.max_steps,
-        stop_at_first_fold: true,
-        ..Settings::default()
-    };
-    let path = continuation::follow(ramp, &settings, &mut |_| {});
-    if let Some(f) = path.first_fold() {
-        return Err(Failure::BadInput(format!(
-            "load.pressure = {}, load.edge_moment = {}: the cap snaps under them before they are reached (a fold at {:.6} of them): no preloaded equilibrium on the first branch; hold less",
-            crate::case::short(case.load.pressure),
-            crate::case::short(case.load.edge_moment),
-            f.lambda
-        )));
-    }
-    let before = path
-        .points
-        .iter()
-        .rev()
-        .find(|q| q.lambda <= 1.0)
-        .ok_or_else(|| Failure::Solve("the preload path has no point".into()))?;
-    if let Some(q) = path.points.last().filter(|q| q.lambda < 1.0) {
-        return Err(Failure::Solve(format!(
-            "the preload path under the held loads stopped at {:.6} of them: {}",
-            q.lambda,
-            match &path.termination {
-                Termination::Failed(why) => why.clone(),
-                other => format!("{other:?}"),
-            }
-        )));
-    }
-    continuation::solve_at(ramp, &before.u, 1.0, &settings).ok_or_else(|| {
-        Failure::Solve("Newton at the full held loads did not converge on the preload path".into())
-    })
-}
+use shell1d::ShellParams;
+use solid2d::cap::CapError;
+use solid2d::cap::{SolidCap, SolidCapParams};
 
 /// What a run computes beyond the path.
 #[derive(Clone, Copy, Debug)]
@@ -114,7 +35,7 @@ impl RunOptions {
             error_estimates: true,
             keep_path: false,
             after_fold: true,
-            modes: crate::stability::DEFAULT_MODES,
+            modes: crate::case::limits::DEFAULT_MODES,
         }
     }
 }
@@ -175,6 +96,8 @@ pub struct CapRun<M> {
     pub path: Path,
     pub settings: Settings,
     pub snap: Option<SnapPoint>,
+    /// What the model's symmetry check found (not checked unless the run asked).
+    pub symmetry: Symmetry,
     pub seconds: f64,
 }
 
@@ -187,7 +110,7 @@ pub fn settings<M: CapModel>(model: &M, case: &Case, stop_at_first_fold: bool) -
         lambda_min: -lmax,
         max_steps: case.path.max_steps,
         stop_at_first_fold,
-        past_eversion: model.follows_past_eversion(),
+        past_soft_end: model.follows_past_eversion(),
         ..Settings::default()
     }
 }
@@ -210,6 +133,7 @@ impl<M: CapModel> CapRun<M> {
             path,
             settings,
             snap,
+            symmetry: Symmetry::default(),
             seconds: t0.elapsed().as_secs_f64(),
         }
     }
@@ -225,6 +149,9 @@ impl<M: CapModel> CapRun<M> {
         let s = settings(&model, case, !options.after_fold);
         let mut run = Self::follow(model, s, progress);
         run.seconds = t0.elapsed().as_secs_f64();
+        if !run.path.points.is_empty() {
+            run.symmetry = run.model.symmetry(&run.path, &run.settings, options.modes);
+        }
         Ok(run)
     }
 
@@ -292,8 +219,8 @@ impl<M: CapModel> CapRun<M> {
         let value_c = self.snap.as_ref().map(|s| s.kappa_c.unwrap_or(s.value));
         match (value_c, &self.path.termination) {
             (Some(k), _) => format!("snap-through at {name}_c = {k:.6e} {unit}"),
-            (None, end) if self.path.everted.is_some() => {
-                let (i, why) = self.path.everted.as_ref().unwrap();
+            (None, end) if self.path.soft_end.is_some() => {
+                let (i, why) = self.path.soft_end.as_ref().unwrap();
                 let kpp = self.model.kappa_per_parameter().unwrap_or(1.0);
                 let at = self.path.points[*i].lambda * kpp;
                 let last = self.path.points.last().map_or(f64::NAN, |p| p.lambda * kpp);
@@ -304,6 +231,9 @@ impl<M: CapModel> CapRun<M> {
                     Termination::Failed(w) => format!("until the solve failed: {w}"),
                     Termination::Finished(w) => format!("until {w} at {name} = {last:.6e} {unit}"),
                     Termination::StoppedAtFold => "to a fold".into(),
+                    Termination::LimitPastSoftEnd => format!(
+                        "until a limit point of the everted cap at {name} = {last:.6e} {unit}"
+                    ),
                 };
                 format!(
                     "no fold: the cap everts smoothly ({why} at {name} = {at:.6e} {unit}), followed on past the eversion {then}"
@@ -320,6 +250,9 @@ impl<M: CapModel> CapRun<M> {
             }
             (None, Termination::MaxSteps) => "no fold within the step limit".into(),
             (None, Termination::StoppedAtFold) => "stopped at a fold that was not located".into(),
+            (None, Termination::LimitPastSoftEnd) => {
+                "no fold: the cap everts smoothly (a limit point of the everted cap)".into()
+            }
             (None, Termination::Failed(why)) => format!("solve failed: {why}"),
         }
     }
@@ -407,7 +340,7 @@ impl<M: CapModel> CapRun<M> {
             seconds: self.seconds,
             path: options.keep_path.then(|| self.path_summary()),
             stimulus_c: case.stimulus.calibration.as_ref().and_then(|c| {
-                use crate::calibration::Calibrated;
+                use crate::case::calibration::Calibrated;
                 let snap = self.snap.as_ref()?;
                 match c.calibrated() {
                     Calibrated::Kappa => snap.kappa_c.map(|k| c.value_at(k)),
@@ -415,9 +348,76 @@ impl<M: CapModel> CapRun<M> {
                     Calibrated::Eps => Some(c.value_at(snap.value)),
                 }
             }),
-            extras: self
-                .model
-                .extras(case, &self.path, &self.settings, options.modes),
+            extras: self.model.extras(case, &self.path, &self.symmetry),
         }
     }
+}
+
+/// One followed shell path.
+pub type ShellRun = CapRun<ShellProblem>;
+
+/// One followed solid path.
+pub type SolidRun = CapRun<SolidProblem>;
+
+// Studies that build a model's parameters directly (benches, mesh studies, the classical
+// tables): followed by the driver without a case.
+
+/// Follows the path of the cap `params`.
+pub fn run_shell(
+    params: ShellParams,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Result<ShellRun, shell1d::ParamError> {
+    let t0 = std::time::Instant::now();
+    let problem = ShellProblem::new(params)?;
+    let mut run = CapRun::follow(problem, settings.clone(), progress);
+    run.seconds = t0.elapsed().as_secs_f64();
+    Ok(run)
+}
+
+/// The path parameter at the first fold of a cap (kappa_c for a stimulus path; None when
+/// it has no fold), stopping at the fold.
+pub fn shell_fold_value(params: ShellParams) -> Result<Option<f64>, shell1d::ParamError> {
+    let mut s = crate::models::shell::default_settings(&params);
+    s.stop_at_first_fold = true;
+    Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.value))
+}
+
+/// Follows the solid cap's path.
+pub fn run_solid(
+    params: SolidCapParams,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> Result<SolidRun, CapError> {
+    let t0 = std::time::Instant::now();
+    let cap = SolidCap::new(params)?;
+    let mut run = run_solid_cap(cap, settings, progress);
+    run.seconds = t0.elapsed().as_secs_f64();
+    Ok(run)
+}
+
+/// Follows the path of an already built cap (any mesh).
+pub fn run_solid_cap(
+    cap: SolidCap,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&PathPoint),
+) -> SolidRun {
+    // `auto` resolved once here, not at every workspace the follower sets up; if it
+    // cannot be, the follower's own setup reports why.
+    let solver = crate::models::solid::resolve_solver(&cap.model, crate::case::SolverChoice::Auto)
+        .unwrap_or(crate::case::SolverChoice::Auto);
+    CapRun::follow(
+        SolidProblem::stimulus(cap, solver),
+        settings.clone(),
+        progress,
+    )
+}
+
+/// kappa_c of a solid cap (None without a fold), stopping at the fold.
+pub fn solid_kappa_c(params: SolidCapParams) -> Result<Option<f64>, CapError> {
+    let mut s = crate::models::solid::default_settings(&params);
+    s.stop_at_first_fold = true;
+    Ok(run_solid(params, &s, &mut |_| {})?
+        .snap
+        .and_then(|s| s.kappa_c))
 }

@@ -114,7 +114,7 @@ impl SweepSpec {
             error_estimates: false,
             keep_path: false,
             after_fold: false,
-            modes: crate::stability::DEFAULT_MODES,
+            modes: crate::case::limits::DEFAULT_MODES,
         };
         for (k, v) in sweep {
             match (k.as_str(), v) {

@@ -127,6 +127,29 @@ impl Stimulus {
 /// digits, and its bending across the layer is not resolved.
 pub const LAYER_ASPECT_MAX: f64 = 100.0;
 
+/// Why a cap cannot be built: a mesh that cannot resolve the cap (its layers, its
+/// midsurface) or a model that cannot be assembled on it.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum CapError {
+    #[error(
+        "the mesh has fewer than 3 nodes on the midsurface rho = R = {radius} mm: the cap's rotations are measured there (put the midsurface on element edges)"
+    )]
+    NoMidsurface { radius: f64 },
+    #[error(
+        "{region} layer {layer} is {thickness:.3e} mm thick, thinner than the mesh resolves: the longest meridian element ({element:.3e} mm) would be more than {} times its thickness; use solid.n_merid >= {n_merid} or a thicker layer",
+        LAYER_ASPECT_MAX
+    )]
+    ThinLayer {
+        region: &'static str,
+        layer: usize,
+        thickness: f64,
+        element: f64,
+        n_merid: usize,
+    },
+    #[error(transparent)]
+    Model(#[from] SolidError),
+}
+
 /// How the cap's edge face is supported (the pole's axis condition u_r = 0 always holds).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Support {
@@ -290,7 +313,7 @@ impl SolidCapParams {
 
     /// Checks that the built-in mesh resolves every layer: its longest meridian element is
     /// at most [`LAYER_ASPECT_MAX`] times a layer's thickness.
-    pub fn check_layers(&self) -> Result<(), SolidError> {
+    pub fn check_layers(&self) -> Result<(), CapError> {
         let longest = self
             .mesh_spec()
             .meridian_element_lengths()
@@ -303,7 +326,7 @@ impl SolidCapParams {
             for (k, (z0, z1)) in layer_bounds(layers, self.h).into_iter().enumerate() {
                 let t = z1 - z0;
                 if longest > LAYER_ASPECT_MAX * t {
-                    return Err(SolidError::ThinLayer {
+                    return Err(CapError::ThinLayer {
                         region,
                         layer: k + 1,
                         thickness: t,
@@ -497,12 +520,12 @@ impl SolidCapParams {
 
 impl SolidCap {
     /// The cap on the built-in structured mesh.
-    pub fn new(params: SolidCapParams) -> Result<Self, SolidError> {
+    pub fn new(params: SolidCapParams) -> Result<Self, CapError> {
         Self::loaded(params, CapLoading::default(), None)
     }
 
     /// The cap on a given mesh of its section (see [`SolidCap::loaded`]).
-    pub fn with_mesh(params: SolidCapParams, mesh: Mesh) -> Result<Self, SolidError> {
+    pub fn with_mesh(params: SolidCapParams, mesh: Mesh) -> Result<Self, CapError> {
         Self::loaded(params, CapLoading::default(), Some(mesh))
     }
 
@@ -513,7 +536,7 @@ impl SolidCap {
         params: SolidCapParams,
         loading: CapLoading,
         mesh: Option<Mesh>,
-    ) -> Result<Self, SolidError> {
+    ) -> Result<Self, CapError> {
         let mesh = match mesh {
             Some(m) => m,
             None => Self::builtin_mesh(&params)?,
@@ -521,7 +544,7 @@ impl SolidCap {
         Self::build(params, loading, mesh)
     }
 
-    fn builtin_mesh(params: &SolidCapParams) -> Result<Mesh, SolidError> {
+    fn builtin_mesh(params: &SolidCapParams) -> Result<Mesh, CapError> {
         params.check_layers()?;
         let spec = params.mesh_spec();
         let layer_of = |active: bool, zeta: f64| {
@@ -533,7 +556,7 @@ impl SolidCap {
         Ok(spec.build_layered(&|psi| params.is_active(psi), &layer_of))
     }
 
-    fn build(params: SolidCapParams, loading: CapLoading, mesh: Mesh) -> Result<Self, SolidError> {
+    fn build(params: SolidCapParams, loading: CapLoading, mesh: Mesh) -> Result<Self, CapError> {
         let midsurface = match mesh.node_sets.get("midsurface") {
             Some(m) => m.clone(),
             None => {
@@ -585,7 +608,7 @@ impl SolidCap {
             // observables and the hinge are placed.
             let convention = Boundary::axis_and_apex(&mesh)?;
             SolidModel::new(mesh, &body, &convention, radius, emax)?;
-            return Err(SolidError::NoMidsurface { radius });
+            return Err(CapError::NoMidsurface { radius });
         }
         let boundary = cap_boundary(&mesh, &loading, *midsurface.last().unwrap(), &params)?;
         let model = SolidModel::new(mesh, &body, &boundary, radius, emax)?;

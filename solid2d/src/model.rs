@@ -27,25 +27,10 @@ pub enum SolidError {
     NodeLeftOfAxis { node: usize, r: f64 },
     #[error("the mesh has no node set `{0}` (the naming convention needs `axis` and `apex`)")]
     MissingSet(String),
-    #[error(
-        "the mesh has fewer than 3 nodes on the midsurface rho = R = {radius} mm: the cap's rotations are measured there (put the midsurface on element edges)"
-    )]
-    NoMidsurface { radius: f64 },
     #[error("the mesh has no edge set `{0}` to carry the pressure")]
     MissingEdges(String),
     #[error("the edge set `{0}` has no edges: it cannot carry a load")]
     EmptyEdges(String),
-    #[error(
-        "{region} layer {layer} is {thickness:.3e} mm thick, thinner than the mesh resolves: the longest meridian element ({element:.3e} mm) would be more than {} times its thickness; use solid.n_merid >= {n_merid} or a thicker layer",
-        crate::cap::LAYER_ASPECT_MAX
-    )]
-    ThinLayer {
-        region: &'static str,
-        layer: usize,
-        thickness: f64,
-        element: f64,
-        n_merid: usize,
-    },
 }
 
 /// What one chunk of cells contributes: energy, residual, d residual / d lambda.

@@ -29,8 +29,10 @@
 
 pub mod fold;
 pub mod illinois;
+pub mod preload;
 #[cfg(test)]
 mod samples;
+pub mod scan;
 
 use crate::linalg::{LinalgError, SkylineLdlt, SymmetricSolver};
 
@@ -74,9 +76,9 @@ pub enum Verdict {
     Continue,
     /// The path has reached its end.
     Finished(String),
-    /// The cap has everted past its mirrored shape: the end of the path, unless
-    /// [`Settings::past_eversion`] and no fold so far.
-    Everted(String),
+    /// A soft end the model defines (for a cap: everted past its mirrored shape): the end
+    /// of the path, unless [`Settings::past_soft_end`] and no fold so far.
+    SoftEnd(String),
     /// The state is unphysical (for the cap: self-contact); nothing from here is reported.
     Inadmissible(String),
 }
@@ -103,10 +105,11 @@ pub struct Settings {
     pub lambda_max: f64,
     /// Stop at the first fold once it is located (skips the inverted branch).
     pub stop_at_first_fold: bool,
-    /// A path without a fold goes on past its eversion ([`Verdict::Everted`]) to the end
-    /// of its range: the everted cap may still lose axisymmetry further along. With a fold
-    /// behind it, an eversion ends the path (the inverted branch has been seen).
-    pub past_eversion: bool,
+    /// A path without a fold goes on past its soft end ([`Verdict::SoftEnd`]) to the end
+    /// of its range (a model's auxiliary check may still see something further along); a
+    /// limit point past the soft end then ends it ([`Termination::LimitPastSoftEnd`]).
+    /// With a fold behind it, the soft end ends the path.
+    pub past_soft_end: bool,
 }
 
 impl Default for Settings {
@@ -123,7 +126,7 @@ impl Default for Settings {
             lambda_min: f64::NEG_INFINITY,
             lambda_max: f64::INFINITY,
             stop_at_first_fold: false,
-            past_eversion: false,
+            past_soft_end: false,
         }
     }
 }
@@ -169,6 +172,8 @@ pub enum Termination {
     LambdaRange,
     MaxSteps,
     StoppedAtFold,
+    /// A limit point past the model's soft end ([`Settings::past_soft_end`]).
+    LimitPastSoftEnd,
     /// The solve failed; the path holds what was computed before.
     Failed(String),
 }
@@ -195,9 +200,9 @@ pub struct Path {
     pub factorisations: usize,
     /// Steps rejected (no convergence, drift or turn too large, unconfirmed fold).
     pub rejected_steps: usize,
-    /// A path followed past its eversion: the index of the first point past it, and the
+    /// A path followed past its soft end: the index of the first point past it, and the
     /// model's statement of it.
-    pub everted: Option<(usize, String)>,
+    pub soft_end: Option<(usize, String)>,
 }
 
 /// Largest turn of the unit tangent accepted in one step (rad).
@@ -388,7 +393,7 @@ pub fn follow<P: Equilibrium>(
         timings: Timings::default(),
         factorisations: 0,
         rejected_steps: 0,
-        everted: None,
+        soft_end: None,
     };
     let mut ws = match Workspace::new(p) {
         Ok(ws) => ws,
@@ -528,15 +533,15 @@ pub fn follow<P: Equilibrium>(
                 );
                 return finish(path, ws, Termination::Finished(why));
             }
-            Verdict::Everted(why) if !(settings.past_eversion && path.folds.is_empty()) => {
+            Verdict::SoftEnd(why) if !(settings.past_soft_end && path.folds.is_empty()) => {
                 push_point(
                     &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
                 );
                 return finish(path, ws, Termination::Finished(why));
             }
-            Verdict::Everted(why) => {
-                if path.everted.is_none() {
-                    path.everted = Some((path.points.len(), why));
+            Verdict::SoftEnd(why) => {
+                if path.soft_end.is_none() {
+                    path.soft_end = Some((path.points.len(), why));
                 }
             }
             Verdict::Inadmissible(why) => return finish(path, ws, Termination::Inadmissible(why)),
@@ -545,15 +550,11 @@ pub fn follow<P: Equilibrium>(
             &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
         );
         let idx = path.points.len() - 1;
-        if fold_here && path.everted.is_some() {
-            // A limit point of the everted cap, past its smooth eversion: not a snap
-            // through of the cap (MODEL.md: a cap that everts smoothly has no kappa_c); the
-            // path has shown what it was followed on for, and ends here.
-            return finish(
-                path,
-                ws,
-                Termination::Finished("a limit point of the everted cap".into()),
-            );
+        if fold_here && path.soft_end.is_some() {
+            // A limit point past the soft end (for a cap: of the everted cap, past its
+            // smooth eversion, not a snap-through: docs/MODEL.md §7.4); the path has shown
+            // what it was followed on for, and ends here.
+            return finish(path, ws, Termination::LimitPastSoftEnd);
         }
         if fold_here {
             let t0 = std::time::Instant::now();
@@ -592,7 +593,7 @@ pub fn follow<P: Equilibrium>(
         }
         if !fold_here
             && !anticipation_failed
-            && path.everted.is_none()
+            && path.soft_end.is_none()
             && prev.dlambda_ds * tl > 0.0
             && tl.abs() < prev.dlambda_ds.abs()
         {

@@ -1,11 +1,10 @@
 //! CSV files of a shell run: the path and the deformed meridian. The rows are computed by
-//! the model ([`crate::shell::path_table`], [`crate::shell::profile_table`]); this module
+//! the model ([`crate::models::shell::path_table`], [`crate::models::shell::profile_table`]); this module
 //! only formats them.
 
 use std::path::Path;
 
-use crate::shell::{PathRow, ProfileRow};
-use crate::solid::SolidPathRow;
+use crate::record::{ProfileRow, ShellPathRow as PathRow, SolidPathRow};
 
 /// Writes the path: `s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,
 /// bending_energy,stable,negative_pivots,fold` and `lambda_n2..lambda_nN` when the rows

@@ -14,7 +14,7 @@ use vtkio::model::{
 
 pub use super::vtk::StateTag;
 use super::vtk::{SeriesEntry, scalars, write_path_series, write_piece};
-use crate::shell::ShellRun;
+use crate::run::ShellRun;
 
 /// Samples per element on the meridian, and segments around the axis.
 const PER_ELEMENT: usize = 8;

@@ -17,7 +17,7 @@ use vtkio::model::{
 };
 
 use super::vtk::{SeriesEntry, StateTag, fold_arclength, scalars, write_path_series, write_piece};
-use crate::solid::SolidRun;
+use crate::run::SolidRun;
 
 /// Writes state `u` of `m` (a cap of midsurface radius `radius`, mm) at `tag` (growth
 /// parameter = `tag.parameter`, natural curvature `tag.kappa` in 1/mm) as a VTU file, with

@@ -364,7 +364,7 @@ fn every_case_key_is_honoured_or_refused_by_each_model() {
     let msh = dir.join("cap.msh");
     let geo = dir.join("cap.geo");
     std::fs::write(&geo, solid2d::cap::CAP_GEO).unwrap();
-    let mut p = snapcap::solid::solid_params(&base);
+    let mut p = snapcap::models::solid::solid_params(&base);
     p.n_merid = 10;
     solid2d::gmsh::run_gmsh(
         &geo,

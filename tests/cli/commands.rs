@@ -123,7 +123,7 @@ fn json_contract_and_outputs() {
     assert_eq!(v["model"], "shell");
     assert_eq!(v["fold"], true);
     let kc = v["kappa_c"].as_f64().unwrap();
-    let lib = snapcap::shell::kappa_c(
+    let lib = snapcap::run::shell_fold_value(
         shell1d::ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5),
     )
     .unwrap()
@@ -247,14 +247,14 @@ fn solid_json_and_bad_solid_input() {
     // What the CLI reports is the library's solve of the same mesh, and it is within the
     // thin-shell reduction's O(h/R) error (h/R = 0.04) of the shell's kappa_c.
     let kc = v["kappa_c"].as_f64().unwrap();
-    let lib = snapcap::solid::kappa_c(solid2d::cap::SolidCapParams {
+    let lib = snapcap::run::solid_kappa_c(solid2d::cap::SolidCapParams {
         n_merid: 24,
         ..solid2d::cap::SolidCapParams::reference_cap()
     })
     .unwrap()
     .unwrap();
     assert!((kc - lib).abs() < 1e-9 * lib, "{kc} vs {lib}");
-    let shell = snapcap::shell::kappa_c(shell1d::ShellParams::reference_cap())
+    let shell = snapcap::run::shell_fold_value(shell1d::ShellParams::reference_cap())
         .unwrap()
         .unwrap();
     assert!((kc / shell - 1.0).abs() < 1.0 / 25.0, "{kc} vs {shell}");

@@ -12,7 +12,8 @@
 //! expected 4 from the 1 that a continuous interface stretch gives (shown below too).
 
 use shell1d::{Config, ShellParams};
-use snapcap::shell::{default_settings, run_shell};
+use snapcap::models::shell::default_settings;
+use snapcap::run::run_shell;
 
 fn fold(config: Config, fraction: f64, elements: usize, continuous: bool) -> (f64, f64) {
     let mut p = ShellParams::reference_cap().with_active(config, fraction);

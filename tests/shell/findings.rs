@@ -9,10 +9,11 @@
 //! PRL 120, 048002 (2018) for kappa_c R ~ theta / ((1 + nu) sqrt(h/R)).
 
 use shell1d::{Assembly, Config, NodeDofs, ShellModel, ShellParams};
-use snapcap::shell::{default_settings, run_shell};
+use snapcap::models::shell::default_settings;
+use snapcap::run::run_shell;
 
 fn kappa_c(p: ShellParams) -> Option<f64> {
-    snapcap::shell::kappa_c(p).unwrap()
+    snapcap::run::shell_fold_value(p).unwrap()
 }
 
 #[test]

@@ -69,12 +69,12 @@ fn hinged_deep_cap_under_pressure_matches_the_membrane_sphere() {
 /// h/R = 1e-4, nu = 0.3, under follower pressure: p_cr / p_cl at the first fold, if any.
 fn clamped_snap(lam: f64, ds_max: f64) -> Option<f64> {
     let p = snapcap::classical::clamped_cap(lam, 0.3, Some(48));
-    let mut s = snapcap::shell::default_settings(&p);
+    let mut s = snapcap::models::shell::default_settings(&p);
     s.stop_at_first_fold = true;
     s.ds_max = ds_max;
     s.ds_initial = s.ds_initial.min(ds_max);
-    let pcl = snapcap::shell::classical_pressure(&p);
-    let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
+    let pcl = snapcap::models::shell::classical_pressure(&p);
+    let run = snapcap::run::run_shell(p, &s, &mut |_| {}).unwrap();
     run.snap.map(|sn| sn.value / pcl)
 }
 
@@ -101,11 +101,11 @@ fn clamped_shallow_caps_snap_only_above_the_rise_threshold() {
 /// (axisymmetric snap p_cr/p_cl, first bifurcation (n, p_b/p_cl, before the fold)).
 fn clamped_stability(lam: f64) -> (Option<f64>, Option<(usize, f64, bool)>) {
     let p = snapcap::classical::clamped_cap(lam, 1.0 / 3.0, Some(48));
-    let mut s = snapcap::shell::default_settings(&p);
+    let mut s = snapcap::models::shell::default_settings(&p);
     s.stop_at_first_fold = true;
-    let pcl = snapcap::shell::classical_pressure(&p);
-    let run = snapcap::shell::run_shell(p, &s, &mut |_| {}).unwrap();
-    let b = snapcap::stability::first_bifurcation(&run.model, &run.path, 16, &s);
+    let pcl = snapcap::models::shell::classical_pressure(&p);
+    let run = snapcap::run::run_shell(p, &s, &mut |_| {}).unwrap();
+    let b = snapcap::models::shell::symmetry::first_bifurcation(&run.model, &run.path, 16, &s);
     (
         run.snap.map(|sn| sn.value / pcl),
         b.map(|b| (b.n, b.value / pcl, b.before_fold)),

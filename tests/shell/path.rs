@@ -5,7 +5,8 @@
 
 use shell1d::{Config, ShellParams};
 use snapcap::continuation::Termination;
-use snapcap::shell::{default_settings, run_shell};
+use snapcap::models::shell::default_settings;
+use snapcap::run::run_shell;
 
 #[test]
 fn kappa_c_does_not_depend_on_the_steps() {

@@ -25,7 +25,7 @@ fn held_pressure_then_stimulus_meets_both_pure_folds() {
     let kappa_pure = snapcap::harness::kappa_c(Model::Shell, &Case::default()).unwrap();
     let p_c = {
         let c = case(&[("load.parameter", "\"pressure\"".into())]);
-        let run = snapcap::run::CapRun::<snapcap::shell::ShellProblem>::of_case(
+        let run = snapcap::run::CapRun::<snapcap::models::shell::ShellProblem>::of_case(
             &c,
             &snapcap::run::RunOptions {
                 after_fold: false,

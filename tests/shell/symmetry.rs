@@ -8,8 +8,9 @@
 //! symmetry with more waves (the wavelength scales with the boundary layer sqrt(R h)).
 
 use shell1d::{ShellModel, ShellParams};
-use snapcap::shell::{default_settings, run_shell};
-use snapcap::stability::first_bifurcation;
+use snapcap::models::shell::default_settings;
+use snapcap::models::shell::symmetry::first_bifurcation;
+use snapcap::run::run_shell;
 
 fn cap(h: f64, theta: f64, elements: usize) -> ShellParams {
     let mut p = ShellParams::reference_cap();
@@ -17,7 +18,10 @@ fn cap(h: f64, theta: f64, elements: usize) -> ShellParams {
     p
 }
 
-fn bifurcation(p: ShellParams, ds_max: f64) -> (Option<snapcap::stability::Bifurcation>, f64) {
+fn bifurcation(
+    p: ShellParams,
+    ds_max: f64,
+) -> (Option<snapcap::continuation::scan::ModeLoss>, f64) {
     let mut s = default_settings(&p);
     s.stop_at_first_fold = true;
     s.ds_max = ds_max;
@@ -135,7 +139,7 @@ fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
     s.stop_at_first_fold = true;
     let run = run_shell(p, &s, &mut |_| {}).unwrap();
     let b = first_bifurcation(&run.model, &run.path, 16, &s).unwrap();
-    let local = snapcap::stability::bifurcation_mode(&run.model, &b).unwrap();
+    let local = snapcap::models::shell::symmetry::bifurcation_mode(&run.model, &b).unwrap();
     // Rayleigh quotient of the mode at the bifurcation state, against K_n's diagonal scale:
     // the state is the first unstable bisection point, 1e-10 of a step past the crossing.
     let m = &run.model.model;

@@ -11,7 +11,7 @@
 
 use snapcap::case::{Case, Choice, parse_value};
 use snapcap::harness::{RunOptions, solve};
-use snapcap::solid::SolidProblem;
+use snapcap::models::solid::SolidProblem;
 
 use crate::common::{run, s, tmp};
 
@@ -452,7 +452,7 @@ fn a_deep_cap_as_a_body_breaks_symmetry_as_the_built_in_cap() {
         &msh,
         &[("cap.R", "20.0"), ("solid.regions[0].nu", "0.3")],
     );
-    assert_eq!(body.solid_modes(), snapcap::stability::DEFAULT_MODES);
+    assert_eq!(body.solid_modes(), snapcap::case::limits::DEFAULT_MODES);
     let mut cap = Case::default();
     cap.cap.radius = 20.0;
     cap.cap.h = 0.5;
@@ -461,7 +461,7 @@ fn a_deep_cap_as_a_body_breaks_symmetry_as_the_built_in_cap() {
     let verdict = |c: &Case| {
         let r = solve::<SolidProblem>(c, &TO_FOLD, &mut |_| {}).unwrap();
         let s = r.result.solid().unwrap();
-        assert_eq!(s.modes_checked, snapcap::stability::DEFAULT_MODES);
+        assert_eq!(s.modes_checked, snapcap::case::limits::DEFAULT_MODES);
         let b = s.bifurcation.clone().expect("a loss of symmetry");
         assert!(b.before_fold);
         (b.value, b.n, r.result.kappa_c.unwrap())

@@ -10,7 +10,8 @@
 //! this project (independent discretisation, independent theory) for the thin limit;
 //! Timoshenko (1925), J. Opt. Soc. Am. 11, 233, for the bilayer.
 
-use snapcap::solid::{default_settings, run_solid};
+use snapcap::models::solid::default_settings;
+use snapcap::run::run_solid;
 use solid2d::cap::{SolidCap, SolidCapParams, Stimulus};
 
 fn kappa_c(p: SolidCapParams) -> f64 {
@@ -144,7 +145,7 @@ fn thin_limit_approaches_the_shell() {
         sp.h = h;
         sp.theta = theta;
         sp.theta_a = theta;
-        let shell = snapcap::shell::kappa_c(sp).unwrap().unwrap();
+        let shell = snapcap::run::shell_fold_value(sp).unwrap().unwrap();
         println!(
             "h/R = {h_over_r}: kappa_c R solid {:.5}, shell {:.5}, ratio {:.5}",
             solid * radius,
@@ -297,8 +298,8 @@ fn a_bilayer_gets_one_element_per_layer_at_least() {
         .collect();
     assert_eq!(layers.len(), 2, "cells in both layers");
     assert_eq!(one.model.n_cells(), 2 * 12);
-    let k1 = snapcap::solid::kappa_c(p(1)).unwrap().unwrap();
-    let k2 = snapcap::solid::kappa_c(p(2)).unwrap().unwrap();
+    let k1 = snapcap::run::solid_kappa_c(p(1)).unwrap().unwrap();
+    let k2 = snapcap::run::solid_kappa_c(p(2)).unwrap().unwrap();
     assert_eq!(k1, k2);
 }
 

@@ -18,8 +18,8 @@
 use rayon::prelude::*;
 use snapcap::case::{Case, parse_value};
 use snapcap::harness::{RunOptions, solve};
-use snapcap::shell::ShellProblem;
-use snapcap::solid::SolidProblem;
+use snapcap::models::shell::ShellProblem;
+use snapcap::models::solid::SolidProblem;
 
 fn case(settings: &[(&str, String)]) -> Case {
     let o: Vec<(String, toml::Value)> = settings

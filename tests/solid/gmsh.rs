@@ -7,7 +7,8 @@
 
 use std::process::Command;
 
-use snapcap::solid::{default_settings, run_solid_cap};
+use snapcap::models::solid::default_settings;
+use snapcap::run::run_solid_cap;
 use solid2d::cap::{GmshElements, SolidCap, SolidCapParams};
 
 fn kappa_c(cap: SolidCap) -> f64 {

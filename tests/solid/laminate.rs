@@ -175,11 +175,12 @@ fn the_gmsh_template_meshes_every_layer() {
     );
     let builtin = case(&text);
     let gmsh = case(&format!("{text}mesher = \"gmsh\"\n"));
-    let params = snapcap::solid::solid_params(&gmsh);
+    let params = snapcap::models::solid::solid_params(&gmsh);
     let mesh = params
         .gmsh_mesh(solid2d::cap::GmshElements::Quad9)
         .expect("gmsh runs (apt-get install gmsh)");
-    snapcap::solid::check_mesh(&mesh, &params).expect("the template's layers are the case's");
+    snapcap::models::solid::check_mesh(&mesh, &params)
+        .expect("the template's layers are the case's");
     for active in [true, false] {
         let n = params.layers(active).unwrap().len();
         let found: std::collections::BTreeSet<usize> = mesh
@@ -196,7 +197,7 @@ fn the_gmsh_template_meshes_every_layer() {
     let other = bilayer
         .gmsh_mesh(solid2d::cap::GmshElements::Quad9)
         .unwrap();
-    let e = snapcap::solid::check_mesh(&other, &params).unwrap_err();
+    let e = snapcap::models::solid::check_mesh(&other, &params).unwrap_err();
     assert!(e.contains("layer"), "{e}");
     let (a, b) = (eps_c(Model::Solid, &builtin), eps_c(Model::Solid, &gmsh));
     println!(

@@ -11,7 +11,8 @@
 
 use snapcap::case::SolverChoice;
 use snapcap::linalg::{SkylineLdlt, SparseLdlt, SymmetricSolver};
-use snapcap::solid::{default_settings, run_solid_cap, solid_solver};
+use snapcap::models::solid::{default_settings, solid_solver};
+use snapcap::run::run_solid_cap;
 use solid2d::cap::GmshElements;
 use solid2d::cap::{SolidCap, SolidCapParams};
 
@@ -160,7 +161,7 @@ fn both_solvers_follow_the_same_path_and_confirm_the_fold_once() {
         for (name, cap) in caps() {
             let s = default_settings(&cap.params);
             let pressures = cap.model.n_pressure();
-            let p = snapcap::solid::SolidProblem::stimulus(cap, choice);
+            let p = snapcap::models::solid::SolidProblem::stimulus(cap, choice);
             let run = snapcap::run::CapRun::follow(p, s, &mut |_| {});
             let f = run.path.first_fold().expect("a fold");
             assert!(f.located, "{name} {choice:?}");
@@ -187,7 +188,8 @@ fn both_solvers_follow_the_same_path_and_confirm_the_fold_once() {
 #[test]
 fn auto_chooses_by_profile() {
     let structured = SolidCap::new(SolidCapParams::reference_cap()).unwrap();
-    let resolved = snapcap::solid::resolve_solver(&structured.model, SolverChoice::Auto).unwrap();
+    let resolved =
+        snapcap::models::solid::resolve_solver(&structured.model, SolverChoice::Auto).unwrap();
     assert_eq!(resolved, SolverChoice::Skyline);
     let p = SolidCapParams {
         n_merid: 40,
@@ -204,9 +206,9 @@ fn auto_chooses_by_profile() {
         m.ndof(),
         sparse.factor_len()
     );
-    let resolved = snapcap::solid::resolve_solver(m, SolverChoice::Auto).unwrap();
-    let expected = if m.ndof() >= snapcap::solid::AUTO_SPARSE_DIM
-        || profile as f64 > snapcap::solid::AUTO_PROFILE_RATIO * sparse.factor_len() as f64
+    let resolved = snapcap::models::solid::resolve_solver(m, SolverChoice::Auto).unwrap();
+    let expected = if m.ndof() >= snapcap::models::solid::AUTO_SPARSE_DIM
+        || profile as f64 > snapcap::models::solid::AUTO_PROFILE_RATIO * sparse.factor_len() as f64
     {
         SolverChoice::Sparse
     } else {
@@ -220,9 +222,9 @@ fn auto_chooses_by_profile() {
         ..SolidCapParams::reference_cap()
     })
     .unwrap();
-    assert!(large.model.ndof() >= snapcap::solid::AUTO_SPARSE_DIM);
+    assert!(large.model.ndof() >= snapcap::models::solid::AUTO_SPARSE_DIM);
     assert_eq!(
-        snapcap::solid::resolve_solver(&large.model, SolverChoice::Auto).unwrap(),
+        snapcap::models::solid::resolve_solver(&large.model, SolverChoice::Auto).unwrap(),
         SolverChoice::Sparse
     );
 }

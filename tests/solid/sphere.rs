@@ -12,7 +12,7 @@
 //! deformations, 5.3); Lame: u(A) = P A^3/((B^3 - A^3) E) ((1 - 2 nu) A + (1 + nu) B^3/(2 A^2)).
 
 use snapcap::continuation::{Settings, Verdict, follow};
-use snapcap::solid::BodyProblem;
+use snapcap::models::solid::BodyProblem;
 use solid2d::material::NeoHookean;
 use solid2d::mesh::{CapMeshSpec, Region};
 use solid2d::model::{BodySpec, SolidModel};

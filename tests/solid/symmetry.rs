@@ -387,5 +387,5 @@ fn a_dead_pressure_moves_the_bifurcation_alike_in_both_models() {
     c.load.pressure = p_cl * 0.02;
     assert_eq!(c.solid_modes(), 0);
     c.load.pressure_kind = snapcap::case::PressureKind::Dead;
-    assert_eq!(c.solid_modes(), snapcap::stability::DEFAULT_MODES);
+    assert_eq!(c.solid_modes(), snapcap::case::limits::DEFAULT_MODES);
 }

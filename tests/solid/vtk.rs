@@ -1,8 +1,9 @@
 //! The VTU/PVD output reads back (vtkio), with the counts and fields it promises, and the
 //! projected stresses are right: Lame's hoop stress at the inner surface of a thick sphere.
 
+use snapcap::models::solid::default_settings;
 use snapcap::output::solid_vtk::write_vtk;
-use snapcap::solid::{default_settings, run_solid};
+use snapcap::run::run_solid;
 use solid2d::cap::SolidCapParams;
 use vtkio::model::DataSet;
 

@@ -3,13 +3,51 @@
 //! DESIGN.md's contract), the record of one case of a sweep ([`CaseRecord`]) and of a
 //! comparison ([`CompareRecord`]). They serialise and deserialise, so sweeps, merge,
 //! report and figures work on the same types; writers only format what a record holds.
+//! The record layer knows the case and nothing above it: no model, driver or output.
 
 use serde::{Deserialize, Serialize};
 
 use crate::case::{ActiveConfig, Case, LoadParameter, StimulusKind};
-use crate::stability::Bifurcation;
 
-/// The figures every report carries (MODEL.md section 2).
+pub mod rows;
+pub use rows::*;
+
+/// The first non-axisymmetric bifurcation of a path (the JSON key `bifurcation`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Bifurcation {
+    /// The path parameter there (kappa in 1/mm for the stimulus, eps for a laminate, the
+    /// load in its units).
+    pub value: f64,
+    /// The harmonic that goes unstable first.
+    pub n: usize,
+    /// Whether it comes before the first fold (then the axisymmetric kappa_c is not the snap).
+    pub before_fold: bool,
+}
+
+impl From<&crate::continuation::scan::ModeLoss> for Bifurcation {
+    fn from(l: &crate::continuation::scan::ModeLoss) -> Self {
+        Bifurcation {
+            value: l.value,
+            n: l.n,
+            before_fold: l.before_fold,
+        }
+    }
+}
+
+/// A content hash of a case and the models it asks for (FNV-1a of their canonical JSON):
+/// a sweep's record identity, for resume and merge.
+pub fn case_id(case: &Case, models: &[Model]) -> String {
+    let text = serde_json::to_string(&serde_json::json!({ "case": case, "models": models }))
+        .expect("serialisable");
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// The figures every report carries (docs/MODEL.md §2).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Derived {
     /// kappa_c R (dimensionless).
@@ -106,7 +144,7 @@ pub struct CapResult {
     pub path: Option<PathSummary>,
     /// With `[stimulus.calibration]`: the physical quantity's value at the fold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stimulus_c: Option<crate::calibration::StimulusValue>,
+    pub stimulus_c: Option<crate::case::calibration::StimulusValue>,
     #[serde(flatten)]
     pub extras: ModelExtras,
 }
@@ -334,7 +372,7 @@ impl From<Ratio> for SolidShellRatio {
 /// One case solved by the models it asks for: a line of a sweep's results file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseRecord {
-    /// A content hash of the case and its models ([`crate::harness::case_id`]).
+    /// A content hash of the case and its models ([`case_id`]).
     pub case_id: String,
     pub case: Case,
     pub models: Vec<Model>,

@@ -1,19 +1,23 @@
 //! The shell model (shell1d) behind the driver: the case mapped to its parameters, the
 //! path parameter (kappa, a pressure or an edge moment) and its scale, and the shell's own
-//! record fields (every fold, the load at the fold, the symmetry check).
+//! record fields (every fold, the load at the fold, the symmetry check), and its path and
+//! profile sampled into record rows.
+
+pub mod symmetry;
 
 use shell1d::{Assembly, Config, LoadParameter, Loads, ShellModel, ShellParams};
 
 use crate::case::{self, Case};
-use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
+use crate::continuation::{Equilibrium, Path, Settings, Verdict};
 use crate::exit::Failure;
-use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
-use crate::record::{ModelExtras, ShellExtras};
-use crate::run::{CapRun, STIMULUS_SCALE};
+use crate::model::{
+    CapModel, CapObservables, ModelSize, Refinement, STIMULUS_SCALE, Symmetry, preload_failure,
+};
+use crate::record::{ModelExtras, ProfileRow, ShellExtras, ShellPathRow};
 
 /// The cap as an [`Equilibrium`]: lambda is kappa (1/mm), a pressure (MPa) or an edge
-/// moment (N mm/mm), as `[load] parameter` says. The path ends by the driver's rule
-/// ([`crate::run::end_of_path`]).
+/// moment (N mm/mm), as `[load] parameter` says. The path ends by the cap's rule
+/// ([`CapModel::end_of_path`]).
 #[derive(Clone, Debug)]
 pub struct ShellProblem {
     pub model: ShellModel,
@@ -28,9 +32,6 @@ pub struct ShellProblem {
     /// carries either on its midsurface, pushing into the cap.
     pub pressure_sign: f64,
 }
-
-/// One followed shell path.
-pub type ShellRun = CapRun<ShellProblem>;
 
 impl Equilibrium for ShellProblem {
     fn dim(&self) -> usize {
@@ -112,7 +113,7 @@ impl Equilibrium for ShellProblem {
     }
     fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
         let p = &self.model.params;
-        crate::run::end_of_path(self, u, p.radius, p.theta)
+        self.end_of_path(u, p.radius, p.theta)
     }
 }
 
@@ -253,10 +254,18 @@ impl CapModel for ShellProblem {
         }
     }
 
-    fn extras(&self, _case: &Case, path: &Path, settings: &Settings, modes: usize) -> ModelExtras {
-        let bifurcation = (modes >= 2 && !path.points.is_empty())
-            .then(|| crate::stability::first_bifurcation(self, path, modes, settings))
-            .flatten();
+    /// The harmonics 2..=modes of shell1d::fourier along the path ([`symmetry`]).
+    fn symmetry(&self, path: &Path, settings: &Settings, modes: usize) -> Symmetry {
+        if modes < 2 {
+            return Symmetry::default();
+        }
+        Symmetry {
+            modes_checked: modes,
+            loss: symmetry::first_bifurcation(self, path, modes, settings),
+        }
+    }
+
+    fn extras(&self, _case: &Case, path: &Path, symmetry: &Symmetry) -> ModelExtras {
         ModelExtras::Shell(ShellExtras {
             folds: path.folds.iter().map(|f| f.lambda).collect(),
             load_parameter: match self.model.params.parameter {
@@ -265,8 +274,8 @@ impl CapModel for ShellProblem {
                 LoadParameter::EdgeMoment => case::LoadParameter::EdgeMoment,
             },
             load_c: path.first_fold().map(|f| f.lambda),
-            bifurcation,
-            modes_checked: if modes >= 2 { modes } else { 0 },
+            bifurcation: symmetry.loss.as_ref().map(Into::into),
+            modes_checked: symmetry.modes_checked,
             shell_modulus: self.modulus_note.clone(),
             eps_c: path
                 .first_fold()
@@ -281,7 +290,7 @@ impl CapModel for ShellProblem {
 
 /// The equilibrium under the held loads of `problem` (its `[load]` pressure and edge
 /// moment at their values), from which the path in the followed parameter starts
-/// ([`crate::run::preload`] on the shell's preload path t (p, M)).
+/// ([`crate::continuation::preload`] on the shell's preload path t (p, M)).
 fn preload(problem: &ShellProblem, case: &Case) -> Result<Vec<f64>, Failure> {
     let ramp = ShellProblem {
         ramp: true,
@@ -290,7 +299,8 @@ fn preload(problem: &ShellProblem, case: &Case) -> Result<Vec<f64>, Failure> {
         model: problem.model.clone(),
         pressure_sign: problem.pressure_sign,
     };
-    crate::run::preload(&ramp, case)
+    crate::continuation::preload::preload(&ramp, case.path.max_steps)
+        .map_err(|e| preload_failure(e, case))
 }
 
 /// The shell's parameters of a case (its `[cap]`, `[active]`, `[material]`, `[shell]`,
@@ -424,123 +434,68 @@ pub fn default_settings(params: &ShellParams) -> Settings {
     }
 }
 
-/// Follows the path of the cap `params`.
-pub fn run_shell(
-    params: ShellParams,
-    settings: &Settings,
-    progress: &mut dyn FnMut(&PathPoint),
-) -> Result<ShellRun, shell1d::ParamError> {
-    let t0 = std::time::Instant::now();
-    let problem = ShellProblem::new(params)?;
-    let mut run = CapRun::follow(problem, settings.clone(), progress);
-    run.seconds = t0.elapsed().as_secs_f64();
-    Ok(run)
-}
-
-/// The path parameter at the first fold of a cap (kappa_c for a stimulus path; None when
-/// it has no fold), stopping at the fold.
-pub fn kappa_c(params: ShellParams) -> Result<Option<f64>, shell1d::ParamError> {
-    let mut s = default_settings(&params);
-    s.stop_at_first_fold = true;
-    Ok(run_shell(params, &s, &mut |_| {})?.snap.map(|s| s.value))
-}
-
-/// One point of a shell path with what the path CSV shows (see [`path_table`]).
-#[derive(Clone, Debug)]
-pub struct PathRow {
-    /// Arclength of the path (dimensionless).
-    pub s: f64,
-    /// The path parameter (kappa in 1/mm for a stimulus path).
-    pub lambda: f64,
-    /// lambda R.
-    pub lambda_r: f64,
-    pub observables: CapObservables,
-    /// Membrane and bending energy (N mm).
-    pub membrane_energy: f64,
-    pub bending_energy: f64,
-    pub negative_pivots: usize,
-    pub fold: bool,
-    /// The lowest eigenvalue of K_n for n = 2..=modes (unit-free; its sign matters).
-    pub lowest_eigenvalues: Vec<f64>,
-}
-
-/// The path of a run as rows (every located fold among them, [`Path::points_with_folds`]):
-/// observables, energies, the tangent's inertia, and with `modes` >= 2 the lowest
-/// eigenvalue of each harmonic K_n, n = 2..=modes.
-///
-/// [`Path::points_with_folds`]: crate::continuation::Path::points_with_folds
-pub fn path_table(run: &ShellRun, modes: usize) -> Vec<PathRow> {
-    let p = &run.model;
-    let m = &p.model;
-    let mut check = (modes >= 2).then(|| crate::stability::HarmonicCheck::new(p, modes));
-    run.path
-        .points_with_folds()
-        .iter()
-        .map(|q| {
-            let kappa = p.loads_at(q.lambda).0;
-            let e = m.assemble(
-                &q.u,
-                kappa,
-                Assembly {
-                    residual: None,
-                    tangent: None,
-                    residual_kappa: None,
-                },
-            );
-            PathRow {
-                s: q.s,
-                lambda: q.lambda,
-                lambda_r: q.lambda * m.params.radius,
-                observables: p.observe(&q.u),
-                membrane_energy: e.membrane,
-                bending_energy: e.bending,
-                negative_pivots: q.negative_pivots,
-                fold: q.is_fold,
-                lowest_eigenvalues: check
-                    .as_mut()
-                    .map(|c| crate::stability::lowest_eigenvalues(p, c, &q.u, q.lambda))
-                    .unwrap_or_default(),
-            }
-        })
-        .collect()
-}
-
-/// One point of a deformed meridian (see [`profile_table`]).
-#[derive(Clone, Debug)]
-pub struct ProfileRow {
-    /// "start" or "fold".
-    pub state: &'static str,
-    /// The path parameter of the state.
-    pub lambda: f64,
-    /// Reference arclength S (mm) and colatitude psi = S/R (rad).
-    pub s: f64,
-    pub psi: f64,
-    /// Position (mm), tangent angle (rad), stretch.
-    pub r: f64,
-    pub z: f64,
-    pub phi: f64,
-    pub stretch: f64,
-}
-
-/// The deformed meridian at the start and at the fold, 8 points per element.
-pub fn profile_table(run: &ShellRun) -> Vec<ProfileRow> {
-    let m = &run.model.model;
-    let mut states = vec![("start", 0.0, m.reference_state())];
-    if let Some(s) = &run.snap {
-        states.push(("fold", s.value, s.u.clone()));
+/// The shell's path and profile as record rows.
+impl ShellProblem {
+    /// The path of a run as rows (every located fold among them, [`Path::points_with_folds`]):
+    /// observables, energies, the tangent's inertia, and with `modes` >= 2 the lowest
+    /// eigenvalue of each harmonic K_n, n = 2..=modes.
+    ///
+    /// [`Path::points_with_folds`]: crate::continuation::Path::points_with_folds
+    pub fn path_rows(&self, path: &Path, modes: usize) -> Vec<ShellPathRow> {
+        let p = self;
+        let m = &p.model;
+        let mut check = (modes >= 2).then(|| symmetry::HarmonicCheck::new(p, modes));
+        path.points_with_folds()
+            .iter()
+            .map(|q| {
+                let kappa = p.loads_at(q.lambda).0;
+                let e = m.assemble(
+                    &q.u,
+                    kappa,
+                    Assembly {
+                        residual: None,
+                        tangent: None,
+                        residual_kappa: None,
+                    },
+                );
+                ShellPathRow {
+                    s: q.s,
+                    lambda: q.lambda,
+                    lambda_r: q.lambda * m.params.radius,
+                    observables: p.observe(&q.u),
+                    membrane_energy: e.membrane,
+                    bending_energy: e.bending,
+                    negative_pivots: q.negative_pivots,
+                    fold: q.is_fold,
+                    lowest_eigenvalues: check
+                        .as_mut()
+                        .map(|c| symmetry::lowest_eigenvalues(p, c, &q.u, q.lambda))
+                        .unwrap_or_default(),
+                }
+            })
+            .collect()
     }
-    let mut rows = Vec::new();
-    for (state, lambda, u) in states {
-        rows.extend(m.meridian(&u, 8).into_iter().map(|p| ProfileRow {
-            state,
-            lambda,
-            s: p.s,
-            psi: p.s / m.params.radius,
-            r: p.r,
-            z: p.z,
-            phi: p.phi,
-            stretch: p.lambda,
-        }));
+
+    /// The deformed meridian at the start and at the fold, 8 points per element.
+    pub fn profile_rows(&self, snap: Option<(f64, &[f64])>) -> Vec<ProfileRow> {
+        let m = &self.model;
+        let mut states = vec![("start", 0.0, m.reference_state())];
+        if let Some((value, u)) = snap {
+            states.push(("fold", value, u.to_vec()));
+        }
+        let mut rows = Vec::new();
+        for (state, lambda, u) in states {
+            rows.extend(m.meridian(&u, 8).into_iter().map(|p| ProfileRow {
+                state,
+                lambda,
+                s: p.s,
+                psi: p.s / m.params.radius,
+                r: p.r,
+                z: p.z,
+                phi: p.phi,
+                stretch: p.lambda,
+            }));
+        }
+        rows
     }
-    rows
 }

@@ -1,22 +1,26 @@
 //! The solid model (solid2d) behind the driver: the case mapped to the solid cap on the
 //! mesh it asks for (built-in, gmsh on the embedded template, or the user's MSH file),
-//! the keys the solid cannot honour yet refused, and the solid's own record fields.
+//! the keys the solid cannot honour yet refused, the solid's own record fields and its
+//! path sampled into record rows.
+
+pub mod symmetry;
 
 use solid2d::cap::{ActiveRegion, CapLoading, SolidCap, SolidCapParams, Stimulus};
-use solid2d::model::{Affine, LoadPath, SolidError};
+use solid2d::model::{Affine, LoadPath};
 
 use crate::case::{self, Case, GmshElements, Mesher};
-use crate::continuation::{Equilibrium, Path, PathPoint, Settings, Verdict};
+use crate::continuation::{Equilibrium, Path, Settings, Verdict};
 use crate::exit::Failure;
 use crate::linalg::{LinalgError, SkylineLdlt, SparseLdlt, SymmetricSolver};
-use crate::model::{CapModel, CapObservables, ModelSize, Refinement};
-use crate::record::{ModelExtras, SolidExtras};
-use crate::run::{CapRun, STIMULUS_SCALE};
+use crate::model::{
+    CapModel, CapObservables, ModelSize, Refinement, STIMULUS_SCALE, Symmetry, preload_failure,
+};
+use crate::record::{ModelExtras, SolidExtras, SolidPathRow};
 
 /// The solid cap as an [`Equilibrium`]; lambda is the growth parameter (kappa for the
 /// gradient stimulus, eps for the bilayer), a pressure (MPa) or an edge moment (N mm/mm),
 /// as `[load] parameter` says (the cap model's [`solid2d::model::LoadPath`]). The path
-/// ends by the driver's rule ([`crate::run::end_of_path`]) measured on the midsurface.
+/// ends by the cap's rule ([`CapModel::end_of_path`]) measured on the midsurface.
 pub struct SolidProblem {
     pub cap: SolidCap,
     /// The factorisation of the tangent (`[solid] solver`).
@@ -24,13 +28,13 @@ pub struct SolidProblem {
     /// What lambda is.
     pub parameter: case::LoadParameter,
     /// The scale of a load parameter in the arclength, as the shell's
-    /// ([`crate::shell::parameter_scale`]); unused for the stimulus.
+    /// ([`super::shell::parameter_scale`]); unused for the stimulus.
     pub load_scale: f64,
     /// The state the path starts from: the stress-free cap, or the equilibrium under the
-    /// held loads ([`crate::run::preload`]).
+    /// held loads ([`crate::continuation::preload`]).
     pub start: Option<Vec<f64>>,
-    /// A general body ([`crate::body`]): what it reports; None for the cap.
-    pub body: Option<crate::body::BodyObserve>,
+    /// A general body ([`super::body`]): what it reports; None for the cap.
+    pub body: Option<super::body::BodyObserve>,
     /// Whether a body's stimulus is kappa (its regions grow by the gradient or not at all).
     pub body_kappa: bool,
     /// The largest |lambda| of a body's load factor (`path.load_factor_max`).
@@ -55,10 +59,10 @@ impl SolidProblem {
         }
     }
 
-    /// The general body of a case with `[[solid.regions]]` ([`crate::body`]): held
+    /// The general body of a case with `[[solid.regions]]` ([`super::body`]): held
     /// boundary loads applied first by a preload path.
     fn body_of_case(case: &Case) -> Result<Self, Failure> {
-        let built = crate::body::build(case)?;
+        let built = super::body::build(case)?;
         let cap = SolidCap::from_model(solid_params(case), built.model);
         let solver = resolve_solver(&cap.model, case.solid.solver)
             .map_err(|e| Failure::Solve(format!("solid.solver: {e}")))?;
@@ -88,7 +92,10 @@ impl SolidProblem {
                 },
                 problem: &problem,
             };
-            problem.start = Some(crate::run::preload(&ramp, case)?);
+            problem.start = Some(
+                crate::continuation::preload::preload(&ramp, case.path.max_steps)
+                    .map_err(|e| preload_failure(e, case))?,
+            );
         }
         Ok(problem)
     }
@@ -210,7 +217,6 @@ pub fn solid_solver(
 }
 
 /// One followed solid path.
-pub type SolidRun = CapRun<SolidProblem>;
 
 impl Equilibrium for SolidProblem {
     fn dim(&self) -> usize {
@@ -255,7 +261,7 @@ impl Equilibrium for SolidProblem {
     }
     fn check(&self, u: &[f64], _lambda: f64) -> Verdict {
         let p = &self.cap.params;
-        crate::run::end_of_path(self, u, p.radius, p.theta)
+        self.end_of_path(u, p.radius, p.theta)
     }
     fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
         solid_solver(&self.cap.model, self.solver)
@@ -343,7 +349,7 @@ impl CapModel for SolidProblem {
             cap,
             solver,
             parameter: case.load.parameter,
-            load_scale: crate::shell::parameter_scale(&crate::shell::shell_params(case)),
+            load_scale: super::shell::parameter_scale(&super::shell::shell_params(case)),
             start: None,
             body: None,
             body_kappa: false,
@@ -362,7 +368,10 @@ impl CapModel for SolidProblem {
                     .load_path(Affine::default(), ramp_of(p), ramp_of(m)),
                 problem: &problem,
             };
-            problem.start = Some(crate::run::preload(&ramp, case)?);
+            problem.start = Some(
+                crate::continuation::preload::preload(&ramp, case.path.max_steps)
+                    .map_err(|e| preload_failure(e, case))?,
+            );
         }
         Ok(problem)
     }
@@ -469,19 +478,26 @@ impl CapModel for SolidProblem {
         }
     }
 
-    fn extras(&self, case: &Case, path: &Path, settings: &Settings, _modes: usize) -> ModelExtras {
-        let bilayer = case.is_laminate() && self.parameter == case::LoadParameter::Kappa;
-        // The solid's own symmetry check (solid.modes; the shell's --modes is the shell's).
-        let check = (self.modes >= 2 && !path.points.is_empty())
-            .then(|| {
-                crate::stability::SolidHarmonicCheck::of(self, (2..=self.modes).collect()).ok()
-            })
+    /// The solid's own check, harmonics 2..=solid.modes (the case's key: the run's
+    /// `modes` is the shell's), where its K_n can be built.
+    fn symmetry(&self, path: &Path, settings: &Settings, _modes: usize) -> Symmetry {
+        let check = (self.modes >= 2)
+            .then(|| symmetry::SolidHarmonicCheck::of(self, (2..=self.modes).collect()).ok())
             .flatten();
-        let modes_checked = if check.is_some() { self.modes } else { 0 };
-        let bifurcation = check.and_then(|c| crate::stability::scan_path(self, c, path, settings));
+        match check {
+            Some(c) => Symmetry {
+                modes_checked: self.modes,
+                loss: crate::continuation::scan::scan_path(self, c, path, settings),
+            },
+            None => Symmetry::default(),
+        }
+    }
+
+    fn extras(&self, case: &Case, path: &Path, symmetry: &Symmetry) -> ModelExtras {
+        let bilayer = case.is_laminate() && self.parameter == case::LoadParameter::Kappa;
         ModelExtras::Solid(SolidExtras {
-            bifurcation,
-            modes_checked,
+            bifurcation: symmetry.loss.as_ref().map(Into::into),
+            modes_checked: symmetry.modes_checked,
             stimulus: case.stimulus.kind,
             eps_c: path.first_fold().filter(|_| bilayer).map(|f| f.lambda),
             load_parameter: self.parameter,
@@ -677,45 +693,6 @@ pub fn default_settings(params: &SolidCapParams) -> Settings {
     }
 }
 
-/// Follows the solid cap's path.
-pub fn run_solid(
-    params: SolidCapParams,
-    settings: &Settings,
-    progress: &mut dyn FnMut(&PathPoint),
-) -> Result<SolidRun, SolidError> {
-    let t0 = std::time::Instant::now();
-    let cap = SolidCap::new(params)?;
-    let mut run = run_solid_cap(cap, settings, progress);
-    run.seconds = t0.elapsed().as_secs_f64();
-    Ok(run)
-}
-
-/// Follows the path of an already built cap (any mesh).
-pub fn run_solid_cap(
-    cap: SolidCap,
-    settings: &Settings,
-    progress: &mut dyn FnMut(&PathPoint),
-) -> SolidRun {
-    // `auto` resolved once here, not at every workspace the follower sets up; if it
-    // cannot be, the follower's own setup reports why.
-    let solver =
-        resolve_solver(&cap.model, case::SolverChoice::Auto).unwrap_or(case::SolverChoice::Auto);
-    CapRun::follow(
-        SolidProblem::stimulus(cap, solver),
-        settings.clone(),
-        progress,
-    )
-}
-
-/// kappa_c of a solid cap (None without a fold), stopping at the fold.
-pub fn kappa_c(params: SolidCapParams) -> Result<Option<f64>, SolidError> {
-    let mut s = default_settings(&params);
-    s.stop_at_first_fold = true;
-    Ok(run_solid(params, &s, &mut |_| {})?
-        .snap
-        .and_then(|s| s.kappa_c))
-}
-
 /// An end-of-path rule of a body: (model, state, lambda) -> verdict.
 pub type StopRule = dyn Fn(&solid2d::model::SolidModel, &[f64], f64) -> Verdict;
 
@@ -759,55 +736,132 @@ impl Equilibrium for BodyProblem {
     }
 }
 
-/// One point of a solid path (see [`path_table`]).
-#[derive(Clone, Debug)]
-pub struct SolidPathRow {
-    /// Arclength of the path (dimensionless).
-    pub s: f64,
-    /// The path parameter (kappa in 1/mm, a laminate's eps, a load).
-    pub lambda: f64,
-    /// The stimulus kappa (1/mm) of the point, where the parameter is one (else NaN).
-    pub kappa: f64,
-    pub observables: CapObservables,
-    /// Elastic energy of the section's revolution (N mm).
-    pub energy: f64,
-    pub negative_pivots: usize,
-    pub fold: bool,
-    /// Per harmonic n = 2..=modes the signed eigenvalue of K_n nearest zero (negative:
-    /// lost), at the points up to the first fold (the symmetry check's range); empty
-    /// beyond it or without the check.
-    pub lowest_eigenvalues: Vec<f64>,
+/// The solid's path as record rows.
+impl SolidProblem {
+    /// The path of a solid run as rows (every located fold among them): observables, energy,
+    /// the tangent's inertia and, where the run's symmetry check is on, each harmonic's
+    /// eigenvalue nearest zero up to the first fold.
+    pub fn path_rows(&self, path: &Path) -> Vec<SolidPathRow> {
+        let p = self;
+        let mut check = (p.modes >= 2)
+            .then(|| symmetry::SolidHarmonicCheck::of(p, (2..=p.modes).collect()).ok())
+            .flatten();
+        let kappa_per = p.kappa_per_parameter();
+        let mut before_fold = true;
+        path.points_with_folds()
+            .iter()
+            .map(|q| {
+                let lowest = match (&mut check, before_fold) {
+                    (Some(c), true) => c.lowest_eigenvalues(p, &q.u, q.lambda),
+                    _ => Vec::new(),
+                };
+                before_fold &= !q.is_fold;
+                SolidPathRow {
+                    s: q.s,
+                    lambda: q.lambda,
+                    kappa: kappa_per.map_or(f64::NAN, |k| k * q.lambda),
+                    observables: p.observe(&q.u),
+                    energy: p.cap.model.energy(&q.u, q.lambda),
+                    negative_pivots: q.negative_pivots,
+                    fold: q.is_fold,
+                    lowest_eigenvalues: lowest,
+                }
+            })
+            .collect()
+    }
 }
 
-/// The path of a solid run as rows (every located fold among them): observables, energy,
-/// the tangent's inertia and, where the run's symmetry check is on, each harmonic's
-/// eigenvalue nearest zero up to the first fold.
-pub fn path_table(run: &crate::run::CapRun<SolidProblem>) -> Vec<SolidPathRow> {
-    let p = &run.model;
-    let mut check = (p.modes >= 2)
-        .then(|| crate::stability::SolidHarmonicCheck::of(p, (2..=p.modes).collect()).ok())
-        .flatten();
-    let kappa_per = p.kappa_per_parameter();
-    let mut before_fold = true;
-    run.path
-        .points_with_folds()
-        .iter()
-        .map(|q| {
-            let lowest = match (&mut check, before_fold) {
-                (Some(c), true) => c.lowest_eigenvalues(p, &q.u, q.lambda),
-                _ => Vec::new(),
-            };
-            before_fold &= !q.is_fold;
-            SolidPathRow {
-                s: q.s,
-                lambda: q.lambda,
-                kappa: kappa_per.map_or(f64::NAN, |k| k * q.lambda),
-                observables: p.observe(&q.u),
-                energy: p.cap.model.energy(&q.u, q.lambda),
-                negative_pivots: q.negative_pivots,
-                fold: q.is_fold,
-                lowest_eigenvalues: lowest,
+#[cfg(test)]
+mod fold_derivatives {
+    //! GOAL: the Newton matrix of (6) is the derivative of (6): g_u of (7) and g_lambda of
+    //! (8) against central differences of g itself (the bordered solve at perturbed
+    //! states, border fixed), near the fold of a thick solid cap (mixed u-p, nu = 1/2),
+    //! along the null vector and along an arbitrary direction.
+    //! (In the solid's adapter because it needs a mixed model; the follower's own tests
+    //! use model-free samples.)
+    use super::{SolidProblem, default_settings};
+    use crate::continuation::fold::{DerivativeScratch, g_derivatives};
+    use crate::continuation::{Equilibrium, Workspace};
+    use solid2d::cap::{SolidCap, SolidCapParams};
+
+    #[test]
+    fn g_derivatives_match_differences_of_g() {
+        let params = SolidCapParams {
+            radius: 10.0,
+            h: 1.35,
+            theta: 1.0,
+            n_thick: 2,
+            n_merid: 40,
+            ..SolidCapParams::reference_cap()
+        };
+        let mut settings = default_settings(&params);
+        settings.stop_at_first_fold = true;
+        let p = SolidProblem::stimulus(
+            SolidCap::new(params).unwrap(),
+            crate::case::SolverChoice::Skyline,
+        );
+        let path = crate::continuation::follow(&p, &settings, &mut |_| {});
+        let fold = path.first_fold().expect("the thick cap folds").clone();
+        assert!(fold.located);
+        let n = p.dim();
+        let mut ws = Workspace::new(&p).unwrap();
+        ws.linearise(&p, &fold.u, fold.lambda).unwrap();
+        let border: Vec<f64> = fold
+            .null_vector
+            .iter()
+            .zip(&ws.w)
+            .map(|(t, w)| t * w)
+            .collect();
+        let zeros = vec![0.0; n];
+        let g_at = |ws: &mut Workspace, u: &[f64], l: f64| {
+            ws.linearise(&p, u, l).unwrap();
+            ws.ldlt.solve_bordered(&border, &border, 0.0, &zeros, 1.0)
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let arbitrary: Vec<f64> = (0..n)
+            .map(|i| {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                ((seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0) * p.unknown_scales()[i]
+            })
+            .collect();
+        for delta in [1e-3, -1e-4] {
+            // A state off the fold.
+            let u0: Vec<f64> = fold
+                .u
+                .iter()
+                .zip(&fold.null_vector)
+                .map(|(a, b)| a + delta * b)
+                .collect();
+            let (v, _) = g_at(&mut ws, &u0, fold.lambda);
+            let nv = ws.dot_u(&v, &v).sqrt();
+            let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
+            // (7) and (8) as solve_augmented forms them.
+            let mut scratch = DerivativeScratch::new(&p);
+            let (g_u, g_l) = g_derivatives(&p, &u0, fold.lambda, &vh, nv, &mut scratch);
+            let h = 1e-5;
+            for (name, d) in [
+                ("null vector", &fold.null_vector),
+                ("arbitrary", &arbitrary),
+            ] {
+                let analytic: f64 = g_u.iter().zip(d).map(|(a, b)| a * b).sum();
+                let a: Vec<f64> = u0.iter().zip(d).map(|(x, y)| x + h * y).collect();
+                let b: Vec<f64> = u0.iter().zip(d).map(|(x, y)| x - h * y).collect();
+                let fd = (g_at(&mut ws, &a, fold.lambda).1 - g_at(&mut ws, &b, fold.lambda).1)
+                    / (2.0 * h);
+                let err = (fd - analytic).abs() / analytic.abs();
+                assert!(
+                    err < 1e-3,
+                    "delta {delta}, {name}: g_u.d {analytic:e}, fd {fd:e}"
+                );
             }
-        })
-        .collect()
+            let hl = 1e-5 * fold.lambda;
+            let fd = (g_at(&mut ws, &u0, fold.lambda + hl).1
+                - g_at(&mut ws, &u0, fold.lambda - hl).1)
+                / (2.0 * hl);
+            let err = (fd - g_l).abs() / g_l.abs();
+            assert!(err < 1e-4, "delta {delta}: g_lambda {g_l:e}, fd {fd:e}");
+        }
+    }
 }

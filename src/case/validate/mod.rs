@@ -1,0 +1,82 @@
+//! Validation of a case, by topic: every key is checked with its field named and what is
+//! allowed; the first problem is reported. The order of the topics is the order of the
+//! file's sections, so a case with several problems reports the first a reader meets.
+
+mod body;
+mod cap;
+mod layers;
+mod loads;
+mod mesh;
+
+use super::Case;
+use super::error::{CaseError, invalid};
+use super::limits::{E_MAX, E_MIN, short};
+
+/// `field` = `v` must be positive and finite (`unit` for the message).
+pub(super) fn positive(field: &str, v: f64, unit: &str) -> Result<(), CaseError> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!(
+                "{} is out of range: allowed {} > 0 ({unit})",
+                short(v),
+                field.rsplit('.').next().unwrap_or(field)
+            ),
+        ))
+    }
+}
+
+/// A Young's modulus `field` = `v` (MPa) within [E_MIN, E_MAX].
+pub(super) fn modulus(field: &str, v: f64) -> Result<(), CaseError> {
+    positive(field, v, "MPa")?;
+    if (E_MIN..=E_MAX).contains(&v) {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!(
+                "{} is out of range: allowed {} <= E <= {} MPa (1 Pa to 1 TPa)",
+                short(v),
+                short(E_MIN),
+                short(E_MAX)
+            ),
+        ))
+    }
+}
+
+impl Case {
+    /// Checks every field; the first problem is reported with its field name.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        self.validate_cap()?;
+        self.validate_material()?;
+        self.validate_profile()?;
+        self.validate_layers()?;
+        self.validate_modes()?;
+        self.validate_bilayer_keys()?;
+        self.validate_mesh()?;
+        self.validate_path()?;
+        self.validate_load_values()?;
+        self.validate_loads()?;
+        self.validate_calibration()?;
+        self.validate_body()
+    }
+
+    /// `[stimulus.calibration]`: only on a stimulus path, and a valid map.
+    fn validate_calibration(&self) -> Result<(), CaseError> {
+        if let Some(c) = &self.stimulus.calibration {
+            if self.load.parameter != super::choices::LoadParameter::Kappa {
+                return Err(invalid(
+                    "stimulus.calibration",
+                    format!(
+                        "maps the stimulus, but the path follows a load (load.parameter = \"{}\"): remove it or follow the stimulus",
+                        self.load.parameter
+                    ),
+                ));
+            }
+            c.validate(self.is_laminate())?;
+        }
+        Ok(())
+    }
+}
