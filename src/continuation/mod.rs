@@ -27,12 +27,18 @@
 //! fold value is exact to the discretisation, not to the step size. An inertia change
 //! without a sign change of t_lambda is a bifurcation point, recorded as such.
 
+mod corrector;
 pub mod fold;
 pub mod illinois;
 pub mod preload;
 #[cfg(test)]
 mod samples;
 pub mod scan;
+mod workspace;
+
+pub(crate) use corrector::correct;
+pub use corrector::{Chord, solve_at};
+pub(crate) use workspace::Workspace;
 
 use crate::linalg::{LinalgError, SkylineLdlt, SymmetricSolver};
 
@@ -247,134 +253,6 @@ impl Path {
             out.push(q.clone());
         }
         out
-    }
-}
-
-/// Scratch space and the factorisation, sized once per model.
-pub(crate) struct Workspace {
-    pub ldlt: Box<dyn SymmetricSolver>,
-    pub k: Vec<f64>,
-    pub r: Vec<f64>,
-    pub rl: Vec<f64>,
-    pub w: Vec<f64>,
-    pub wl: f64,
-    pub force_scale: f64,
-    pub timings: Timings,
-    pub factorisations: usize,
-}
-
-impl Workspace {
-    pub fn new<P: Equilibrium>(p: &P) -> Result<Self, LinalgError> {
-        let n = p.dim();
-        let w = p
-            .unknown_scales()
-            .iter()
-            .map(|c| 1.0 / (n as f64 * c * c))
-            .collect();
-        let cl = p.lambda_scale();
-        Ok(Workspace {
-            ldlt: p.solver()?,
-            k: vec![0.0; p.tangent_pattern().len()],
-            r: vec![0.0; n],
-            rl: vec![0.0; n],
-            w,
-            wl: 1.0 / (cl * cl),
-            force_scale: 1.0,
-            timings: Timings::default(),
-            factorisations: 0,
-        })
-    }
-
-    /// Residual, R_lambda and factorised tangent at (u, lambda).
-    pub fn linearise<P: Equilibrium>(
-        &mut self,
-        p: &P,
-        u: &[f64],
-        lambda: f64,
-    ) -> Result<(), LinalgError> {
-        let t0 = std::time::Instant::now();
-        p.evaluate(
-            u,
-            lambda,
-            Some(&mut self.r),
-            Some(&mut self.k),
-            Some(&mut self.rl),
-        );
-        let t1 = std::time::Instant::now();
-        self.ldlt.load(&self.k);
-        let res = self.ldlt.factor();
-        self.factorisations += 1;
-        self.timings.assembly += (t1 - t0).as_secs_f64();
-        self.timings.factorisation += t1.elapsed().as_secs_f64();
-        res
-    }
-
-    /// The force of a unit scaled parameter at the point last linearised,
-    /// max_i |R_lambda,i c_i| c_lambda: the scale of the residual criterion.
-    pub fn set_force_scale<P: Equilibrium>(&mut self, p: &P) {
-        self.force_scale = self
-            .rl
-            .iter()
-            .zip(p.unknown_scales())
-            .map(|(r, c)| (r * c).abs())
-            .fold(0.0, f64::max)
-            * p.lambda_scale();
-    }
-
-    /// Scaled residual norm max_i |R_i c_i| / force_scale; NaN when any component is
-    /// (an inverted element: `f64::max` alone would drop the NaN and report 0).
-    pub fn residual_norm<P: Equilibrium>(&self, p: &P) -> f64 {
-        self.r
-            .iter()
-            .zip(p.unknown_scales())
-            .map(|(r, c)| (r * c).abs())
-            .fold(0.0, |m: f64, x: f64| {
-                if x.is_nan() || m.is_nan() {
-                    f64::NAN
-                } else {
-                    m.max(x)
-                }
-            })
-            / self.force_scale
-    }
-
-    pub fn solve(&mut self, b: &mut [f64]) {
-        let t0 = std::time::Instant::now();
-        self.ldlt.solve_in_place(b);
-        self.timings.solves += t0.elapsed().as_secs_f64();
-    }
-
-    /// <a, b>_W of (1) on the u parts.
-    pub fn dot_u(&self, a: &[f64], b: &[f64]) -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(&self.w)
-            .map(|((x, y), w)| x * y * w)
-            .sum()
-    }
-
-    pub fn norm(&self, du: &[f64], dl: f64) -> f64 {
-        (self.dot_u(du, du) + dl * dl * self.wl).sqrt()
-    }
-
-    /// Unit tangent (4) at the point last linearised, oriented along `previous`.
-    pub fn tangent(&mut self, previous: Option<(&[f64], f64)>) -> (Vec<f64>, f64) {
-        let mut b = self.rl.clone();
-        self.solve(&mut b);
-        let mut tu: Vec<f64> = b.iter().map(|v| -v).collect();
-        let mut tl = 1.0;
-        let nrm = self.norm(&tu, tl);
-        tu.iter_mut().for_each(|v| *v /= nrm);
-        tl /= nrm;
-        let sign = match previous {
-            Some((pu, pl)) => self.dot_u(&tu, pu) + tl * pl * self.wl,
-            None => tl,
-        };
-        if sign < 0.0 {
-            tu.iter_mut().for_each(|v| *v = -*v);
-            tl = -tl;
-        }
-        (tu, tl)
     }
 }
 
@@ -654,67 +532,6 @@ pub fn follow<P: Equilibrium>(
     finish(path, ws, Termination::MaxSteps)
 }
 
-/// A corrected point (3) and its predictor (2).
-pub(crate) struct Corrected {
-    pub u: Vec<f64>,
-    pub lambda: f64,
-    pub iterations: usize,
-    pub u_pred: Vec<f64>,
-    pub lambda_pred: f64,
-}
-
-/// Predictor (2) from `from` along the unit tangent `(tu, tl)` by `ds`, then Newton on
-/// (3) with block elimination on K. On success `ws` holds the factorisation of the last
-/// Newton iterate (a correction below `step_tolerance` away from the point).
-pub(crate) fn correct<P: Equilibrium>(
-    p: &P,
-    ws: &mut Workspace,
-    from: &PathPoint,
-    (tu, tl): (&[f64], f64),
-    ds: f64,
-    settings: &Settings,
-) -> Option<Corrected> {
-    let n = p.dim();
-    let mut u: Vec<f64> = from.u.iter().zip(tu).map(|(a, t)| a + ds * t).collect();
-    let mut lambda = from.lambda + ds * tl;
-    let (up, lp) = (u.clone(), lambda);
-    for it in 0..settings.max_newton {
-        ws.linearise(p, &u, lambda).ok()?;
-        let res = ws.residual_norm(p);
-        if !res.is_finite() {
-            return None;
-        }
-        let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
-        let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
-        let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
-        ws.solve(&mut a);
-        let mut b = ws.rl.clone();
-        ws.solve(&mut b);
-        let dl = (-c - ws.dot_u(tu, &a)) / (tl * ws.wl - ws.dot_u(tu, &b));
-        let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
-        let step = ws.norm(&du, dl);
-        for i in 0..n {
-            u[i] += du[i];
-        }
-        lambda += dl;
-        if !step.is_finite() || step > 10.0 * ds.abs().max(0.1) {
-            return None;
-        }
-        // Quadratic convergence: after a correction of size `step` the error is of order
-        // step^2, so a small correction ends the iteration without another evaluation.
-        if step < settings.step_tolerance && res < settings.residual_tolerance {
-            return Some(Corrected {
-                u,
-                lambda,
-                iterations: it + 1,
-                u_pred: up,
-                lambda_pred: lp,
-            });
-        }
-    }
-    None
-}
-
 #[allow(clippy::too_many_arguments)]
 fn push_point(
     path: &mut Path,
@@ -737,100 +554,4 @@ fn push_point(
         is_fold: false,
     });
     progress(path.points.last().unwrap());
-}
-
-/// The equilibrium at the fixed parameter `lambda` near `u0`, by Newton's method on
-/// R(u, lambda) = 0 (load control: valid away from folds, where K is regular), converged
-/// by the criteria of [`Settings`] with the force scale of a unit scaled parameter at
-/// `u0`. None when Newton does not converge in `max_newton` (times 4) iterations or K is
-/// singular.
-pub fn solve_at<P: Equilibrium>(
-    p: &P,
-    u0: &[f64],
-    lambda: f64,
-    settings: &Settings,
-) -> Option<Vec<f64>> {
-    let mut ws = Workspace::new(p).ok()?;
-    let mut u = u0.to_vec();
-    ws.linearise(p, &u, lambda).ok()?;
-    ws.set_force_scale(p);
-    if !(ws.force_scale > 0.0 && ws.force_scale.is_finite()) {
-        return None;
-    }
-    for _ in 0..4 * settings.max_newton {
-        let mut du: Vec<f64> = ws.r.iter().map(|v| -v).collect();
-        ws.solve(&mut du);
-        u.iter_mut().zip(&du).for_each(|(a, b)| *a += b);
-        ws.linearise(p, &u, lambda).ok()?;
-        if ws.norm(&du, 0.0) < settings.step_tolerance
-            && ws.residual_norm(p) < settings.residual_tolerance
-        {
-            return Some(u);
-        }
-    }
-    None
-}
-
-/// The path between two nearby path points `from` (t = 0) and `to` (t = 1): the point at
-/// the fraction t of their chord is the corrector (3) on the hyperplane normal to the
-/// chord there. One workspace (its symbolic factorisation) and one force scale serve
-/// every point, and each corrector starts from the point already found nearest to t on
-/// the same hyperplane family, so that a converging search costs one or two Newton
-/// iterations per point.
-pub struct Chord {
-    ws: Workspace,
-    tu: Vec<f64>,
-    tl: f64,
-    len: f64,
-    /// The points found so far, with their t (from and to first).
-    known: Vec<(f64, PathPoint)>,
-}
-
-impl Chord {
-    /// The chord from `from` to `to`; None where the tangent cannot be built.
-    pub fn new<P: Equilibrium>(p: &P, from: &PathPoint, to: &PathPoint) -> Option<Self> {
-        let mut ws = Workspace::new(p).ok()?;
-        ws.linearise(p, &from.u, from.lambda).ok()?;
-        ws.set_force_scale(p);
-        if ws.force_scale.is_nan() || ws.force_scale <= 0.0 {
-            ws.force_scale = 1.0;
-        }
-        let du: Vec<f64> = to.u.iter().zip(&from.u).map(|(a, b)| a - b).collect();
-        let dl = to.lambda - from.lambda;
-        let len = ws.norm(&du, dl);
-        let tu: Vec<f64> = du.iter().map(|x| x / len).collect();
-        Some(Chord {
-            ws,
-            tu,
-            tl: dl / len,
-            len,
-            known: vec![(0.0, from.clone()), (1.0, to.clone())],
-        })
-    }
-
-    /// The equilibrium (u, lambda) at the fraction `t` of the chord; None where the
-    /// corrector does not converge.
-    pub fn point<P: Equilibrium>(
-        &mut self,
-        p: &P,
-        t: f64,
-        settings: &Settings,
-    ) -> Option<(Vec<f64>, f64)> {
-        let (tk, start) = self
-            .known
-            .iter()
-            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))?;
-        if self.len.is_nan() || self.len <= 0.0 || t == *tk {
-            return Some((start.u.clone(), start.lambda));
-        }
-        let ds = (t - tk) * self.len;
-        let c = correct(p, &mut self.ws, start, (&self.tu, self.tl), ds, settings)?;
-        let point = PathPoint {
-            u: c.u.clone(),
-            lambda: c.lambda,
-            ..start.clone()
-        };
-        self.known.push((t, point));
-        Some((c.u, c.lambda))
-    }
 }

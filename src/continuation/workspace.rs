@@ -1,0 +1,134 @@
+//! The linear algebra of one path: the tangent's factorisation in a fixed pattern, the
+//! weights of the scaled inner product (1), and the block elimination of the bordered
+//! systems (3) and (4).
+
+use super::{Equilibrium, Timings};
+use crate::linalg::{LinalgError, SymmetricSolver};
+
+/// Scratch space and the factorisation, sized once per model.
+pub(crate) struct Workspace {
+    pub ldlt: Box<dyn SymmetricSolver>,
+    pub k: Vec<f64>,
+    pub r: Vec<f64>,
+    pub rl: Vec<f64>,
+    pub w: Vec<f64>,
+    pub wl: f64,
+    pub force_scale: f64,
+    pub timings: Timings,
+    pub factorisations: usize,
+}
+
+impl Workspace {
+    pub fn new<P: Equilibrium>(p: &P) -> Result<Self, LinalgError> {
+        let n = p.dim();
+        let w = p
+            .unknown_scales()
+            .iter()
+            .map(|c| 1.0 / (n as f64 * c * c))
+            .collect();
+        let cl = p.lambda_scale();
+        Ok(Workspace {
+            ldlt: p.solver()?,
+            k: vec![0.0; p.tangent_pattern().len()],
+            r: vec![0.0; n],
+            rl: vec![0.0; n],
+            w,
+            wl: 1.0 / (cl * cl),
+            force_scale: 1.0,
+            timings: Timings::default(),
+            factorisations: 0,
+        })
+    }
+
+    /// Residual, R_lambda and factorised tangent at (u, lambda).
+    pub fn linearise<P: Equilibrium>(
+        &mut self,
+        p: &P,
+        u: &[f64],
+        lambda: f64,
+    ) -> Result<(), LinalgError> {
+        let t0 = std::time::Instant::now();
+        p.evaluate(
+            u,
+            lambda,
+            Some(&mut self.r),
+            Some(&mut self.k),
+            Some(&mut self.rl),
+        );
+        let t1 = std::time::Instant::now();
+        self.ldlt.load(&self.k);
+        let res = self.ldlt.factor();
+        self.factorisations += 1;
+        self.timings.assembly += (t1 - t0).as_secs_f64();
+        self.timings.factorisation += t1.elapsed().as_secs_f64();
+        res
+    }
+
+    /// The force of a unit scaled parameter at the point last linearised,
+    /// max_i |R_lambda,i c_i| c_lambda: the scale of the residual criterion.
+    pub fn set_force_scale<P: Equilibrium>(&mut self, p: &P) {
+        self.force_scale = self
+            .rl
+            .iter()
+            .zip(p.unknown_scales())
+            .map(|(r, c)| (r * c).abs())
+            .fold(0.0, f64::max)
+            * p.lambda_scale();
+    }
+
+    /// Scaled residual norm max_i |R_i c_i| / force_scale; NaN when any component is
+    /// (an inverted element: `f64::max` alone would drop the NaN and report 0).
+    pub fn residual_norm<P: Equilibrium>(&self, p: &P) -> f64 {
+        self.r
+            .iter()
+            .zip(p.unknown_scales())
+            .map(|(r, c)| (r * c).abs())
+            .fold(0.0, |m: f64, x: f64| {
+                if x.is_nan() || m.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(x)
+                }
+            })
+            / self.force_scale
+    }
+
+    pub fn solve(&mut self, b: &mut [f64]) {
+        let t0 = std::time::Instant::now();
+        self.ldlt.solve_in_place(b);
+        self.timings.solves += t0.elapsed().as_secs_f64();
+    }
+
+    /// <a, b>_W of (1) on the u parts.
+    pub fn dot_u(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&self.w)
+            .map(|((x, y), w)| x * y * w)
+            .sum()
+    }
+
+    pub fn norm(&self, du: &[f64], dl: f64) -> f64 {
+        (self.dot_u(du, du) + dl * dl * self.wl).sqrt()
+    }
+
+    /// Unit tangent (4) at the point last linearised, oriented along `previous`.
+    pub fn tangent(&mut self, previous: Option<(&[f64], f64)>) -> (Vec<f64>, f64) {
+        let mut b = self.rl.clone();
+        self.solve(&mut b);
+        let mut tu: Vec<f64> = b.iter().map(|v| -v).collect();
+        let mut tl = 1.0;
+        let nrm = self.norm(&tu, tl);
+        tu.iter_mut().for_each(|v| *v /= nrm);
+        tl /= nrm;
+        let sign = match previous {
+            Some((pu, pl)) => self.dot_u(&tu, pu) + tl * pl * self.wl,
+            None => tl,
+        };
+        if sign < 0.0 {
+            tu.iter_mut().for_each(|v| *v = -*v);
+            tl = -tl;
+        }
+        (tu, tl)
+    }
+}

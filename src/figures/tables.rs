@@ -1,0 +1,115 @@
+//! The report's tables: one row per case and model (CSV and Markdown).
+
+use std::path::Path;
+
+use super::geometry;
+use crate::record::{CaseRecord, Model};
+
+/// The per-case table as CSV and Markdown.
+pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), String> {
+    let header = [
+        "case_id",
+        "values",
+        "R",
+        "h",
+        "theta",
+        "config",
+        "theta_a",
+        "stimulus",
+        "kappa_c_shell",
+        "kappa_c_solid",
+        "ratio_solid_shell",
+        "ratio_uncertainty",
+        "kappa_c_over_full_shell",
+        "prefactor_shell",
+        "depth",
+        "dbeta_out_shell",
+        "dbeta_out_solid",
+        "dbeta_eq_shell",
+        "dbeta_eq_solid",
+        "eps_c_shell",
+        "eps_c_solid",
+        "stimulus_quantity",
+        "stimulus_c_shell",
+        "stimulus_c_solid",
+        "error",
+    ];
+    // The physical stimulus at the fold, "(extrapolated)" when outside the table.
+    let stimulus_c = |x: Option<&crate::record::CapResult>| {
+        x.and_then(|x| x.stimulus_c.as_ref())
+            .map(|v| {
+                format!(
+                    "{:.6}{}",
+                    v.value,
+                    if v.extrapolated {
+                        " (extrapolated)"
+                    } else {
+                        ""
+                    }
+                )
+            })
+            .unwrap_or_default()
+    };
+    let mut rows = Vec::new();
+    for r in records {
+        let (radius, h, theta, ta, config) = geometry(r);
+        let f = |v: Option<f64>| v.map(|x| format!("{x:.8}")).unwrap_or_default();
+        let err: Vec<String> = [Model::Shell, Model::Solid]
+            .iter()
+            .filter_map(|&m| {
+                r.outcome(m)
+                    .and_then(|o| o.error())
+                    .map(|e| format!("{}: {e}", m.name()))
+            })
+            .collect();
+        let sh = r.result(Model::Shell);
+        let so = r.result(Model::Solid);
+        rows.push(vec![
+            r.case_id.clone(),
+            r.values.clone().unwrap_or_default(),
+            radius.to_string(),
+            h.to_string(),
+            theta.to_string(),
+            config.to_string(),
+            format!("{ta:.6}"),
+            r.case.stimulus.kind.to_string(),
+            f(sh.and_then(|x| x.kappa_c)),
+            f(so.and_then(|x| x.kappa_c)),
+            f(r.ratio_solid_shell()),
+            f(r.ratio.and_then(|x| x.ratio_uncertainty)),
+            f(sh.and_then(|x| x.kappa_c_over_full)),
+            f(sh.and_then(|x| x.prefactor)),
+            f(sh.map(|x| x.depth)),
+            f(sh.and_then(|x| x.dbeta_out)),
+            f(so.and_then(|x| x.dbeta_out)),
+            f(sh.and_then(|x| x.dbeta_eq)),
+            f(so.and_then(|x| x.dbeta_eq)),
+            f(sh.and_then(|x| x.eps_c())),
+            f(so.and_then(|x| x.eps_c())),
+            r.case
+                .stimulus
+                .calibration
+                .as_ref()
+                .map(|c| format!("{} ({})", c.quantity, c.unit))
+                .unwrap_or_default(),
+            stimulus_c(sh),
+            stimulus_c(so),
+            err.join("; "),
+        ]);
+    }
+    let mut w = csv::Writer::from_path(dir.join("cases.csv")).map_err(|e| e.to_string())?;
+    w.write_record(header).map_err(|e| e.to_string())?;
+    for row in &rows {
+        w.write_record(row).map_err(|e| e.to_string())?;
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    let mut md = format!(
+        "| {} |\n|{}\n",
+        header.join(" | "),
+        "---|".repeat(header.len())
+    );
+    for row in &rows {
+        md.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    std::fs::write(dir.join("cases.md"), md).map_err(|e| e.to_string())
+}
