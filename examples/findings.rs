@@ -1,4 +1,4 @@
-//! Prints the shell's version of the source paper's findings (MODEL.md section 7):
+//! Prints the shell's version of the source paper's findings (docs/MODEL.md §9):
 //! kappa_c / kappa_c^full over theta_a / theta for edge and bulk, for the reference cap and
 //! a deeper one, and the prefactor C for fully active caps across the parameter ranges.
 //!

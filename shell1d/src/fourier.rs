@@ -20,7 +20,7 @@
 //!
 //! with w_gg the Hessian at the axisymmetric state (independent of t): no azimuthal
 //! quadrature is involved. The 2D density uses the mixed (physical) components of the
-//! membrane and bending strains with the reference metric, MODEL.md section 3 extended by
+//! membrane and bending strains with the reference metric, docs/MODEL.md §3 extended by
 //! the shear / twist terms 2 (1 - nu) E_12^2 and 2 (1 - nu) K_12^2.
 //!
 //! Perturbation dofs per node: (a, a', b, b', c, c'), Hermite in S. Pole conditions (smooth
@@ -74,7 +74,7 @@ fn one(dof: usize, coeff: f64) -> Image {
 /// (r', z') = lambda (cos phi, -sin phi) on each side, the perturbation of the meridian's
 /// derivative is (a', c') = t (cos phi, -sin phi) + lambda omega (-sin phi, -cos phi):
 /// the rotation omega is common to both sides, the stretch t (and the shear b') may jump,
-/// as the split stretch of MODEL.md section 8.
+/// as the split stretch of docs/MODEL.md §3.
 #[derive(Clone, Copy, Debug)]
 pub struct InterfaceFactors(pub [f64; 7]);
 

@@ -1,6 +1,6 @@
 //! # shell1d: the axisymmetric Koiter cap with a natural-curvature stimulus
 //!
-//! The model of MODEL.md section 3: a spherical cap (radius R, thickness h, opening angle
+//! The model of docs/MODEL.md §3: a spherical cap (radius R, thickness h, opening angle
 //! theta) whose meridian deforms with large rotations, loaded by a natural-curvature
 //! stimulus kappa on an active region at the edge, around the pole, or everywhere.
 //! This crate knows geometry, elements, energy, residual, tangent and d residual / d kappa;

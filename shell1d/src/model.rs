@@ -5,7 +5,7 @@
 //!   the rigid translation along z;
 //! - ordinary nodes: (r, r', z, z');
 //! - the active/passive interface: (r, z, phi, lambda-, lambda+). Position and tangent
-//!   angle are shared, but the stretch may jump (MODEL.md section 8): each side sees
+//!   angle are shared, but the stretch may jump (docs/MODEL.md §3): each side sees
 //!   (r', z') = lambda+- (cos phi, -sin phi). This local map is nonlinear, so its second
 //!   derivatives enter the tangent.
 //!
@@ -100,7 +100,7 @@ pub struct ShellModel {
     pub loads: Loads,
 }
 
-/// Mechanical loads (MODEL.md section 3): surface pressure and edge moment.
+/// Mechanical loads (docs/MODEL.md §3): surface pressure and edge moment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Loads {
     /// Pressure on the outer surface (MPa, positive inward).

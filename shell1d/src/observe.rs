@@ -1,4 +1,4 @@
-//! Observables of a state (MODEL.md section 2) and the physical admissibility check.
+//! Observables of a state (docs/MODEL.md §2) and the physical admissibility check.
 
 use crate::hermite::hermite_basis;
 use crate::model::ShellModel;
@@ -16,7 +16,7 @@ pub struct MeridianPoint {
     pub lambda: f64,
 }
 
-/// The observables of MODEL.md section 2 at one state.
+/// The observables of docs/MODEL.md §2 at one state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Observables {
     /// Edge rotation theta - phi(L) (rad): positive as the edge curls up.
@@ -131,7 +131,7 @@ fn segments_cross(a0: (f64, f64), a1: (f64, f64), b0: (f64, f64), b1: (f64, f64)
     d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
-/// Fields at one sampled meridian point, for output (MODEL.md names and units).
+/// Fields at one sampled meridian point, for output (docs/MODEL.md names and units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FieldSample {
     pub point: MeridianPoint,

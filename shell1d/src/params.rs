@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-/// Where the stimulus acts (MODEL.md section 1).
+/// Where the stimulus acts (docs/MODEL.md §1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Config {
     /// Active for psi in [theta - theta_a, theta].
@@ -96,7 +96,7 @@ pub struct ShellParams {
     /// The passive region's layered section; None: one layer of `e_passive` and `nu`.
     pub passive_layers: Option<Vec<crate::strains::Layer>>,
     /// Force a continuous stretch at the active/passive interface (an ordinary C1 node).
-    /// Wrong physics (MODEL.md section 8), kept to demonstrate the first-order convergence
+    /// Wrong physics (docs/MODEL.md §3), kept to demonstrate the first-order convergence
     /// it causes; the default `false` lets the stretch jump.
     pub continuous_stretch: bool,
 }

@@ -1,4 +1,4 @@
-//! Koiter strains of the axisymmetric meridian and the energy density (MODEL.md section 3).
+//! Koiter strains of the axisymmetric meridian and the energy density (docs/MODEL.md §3).
 //!
 //! The meridian is parametrised by the element coordinate xi. At a Gauss point the
 //! deformed state enters through `q = (r, r_xi, r_xixi, z_xi, z_xixi)`; z itself never
@@ -81,7 +81,7 @@ pub struct Layer {
     pub phi1: f64,
 }
 
-/// A shell section about its midsurface (MODEL.md section 9), per unit reference area:
+/// A shell section about its midsurface (docs/MODEL.md §3), per unit reference area:
 /// with the membrane strains e = (e_s, e_t, e_st), bending strains k = (k_s, k_t, k_st)
 /// (the shear / twist components as in [`crate::density2d`]) and the stimulus s,
 ///
@@ -94,7 +94,7 @@ pub struct Layer {
 /// Q = E/(1 - nu^2) [[1, nu, 0], [nu, 1, 0], [0, 0, 2 (1 - nu)]]:
 /// A, B, D = Int Q (1, z, z^2) dz; N_e, M_e = Int Q (1, 1, 0) phi (1, z) dz (their normal
 /// components); w_e = Int (1, 1, 0) . Q (1, 1, 0) phi^2 dz. One homogeneous layer with
-/// phi = -z is the Koiter section of MODEL.md section 3 (C, D, nu; B = 0, N_e = 0,
+/// phi = -z is the Koiter section of docs/MODEL.md §3 (C, D, nu; B = 0, N_e = 0,
 /// M_e = -D (1 + nu) (1, 1), w_e = 2 D (1 + nu)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Section {
@@ -108,7 +108,7 @@ pub struct Section {
 
 impl Section {
     /// The homogeneous section of thickness h (E, nu) under the gradient stimulus
-    /// (phi = -z): the shell of MODEL.md section 3.
+    /// (phi = -z): the shell of docs/MODEL.md §3.
     pub fn new(e: f64, h: f64, nu: f64) -> Self {
         Self::layered(&[Layer {
             z0: -0.5 * h,

@@ -1,9 +1,9 @@
-//! GOAL: the layered section (MODEL.md section 9, shell1d::strains::Section): its
+//! GOAL: the layered section (docs/MODEL.md §3, shell1d::strains::Section): its
 //! stiffness and eigen-resultants are the through-thickness integrals, a homogeneous
 //! section is today's Koiter energy, its free curvature is Timoshenko's, and the layered
 //! cap's residual, tangent, d residual / d stimulus and K_0 are right.
 //! REFERENCES: the integrals by Gauss-Legendre quadrature per layer (exact for the
-//! polynomials, computed independently of the closed forms); MODEL.md section 3's energy;
+//! polynomials, computed independently of the closed forms); docs/MODEL.md §3's energy;
 //! Timoshenko's bimetal formula for unequal moduli and thicknesses (one nu).
 
 #![allow(clippy::needless_range_loop)]
@@ -144,7 +144,7 @@ fn stiffness_and_eigen_resultants_are_the_through_thickness_integrals() {
     assert!((s.m_e[0] + 1.5 * (cg + cp) / 8.0).abs() < 1e-15);
 }
 
-/// One homogeneous layer under the gradient stimulus is MODEL.md section 3's energy.
+/// One homogeneous layer under the gradient stimulus is docs/MODEL.md §3's energy.
 #[test]
 fn a_homogeneous_section_is_the_koiter_energy() {
     let (e, h, nu) = (1.7, 0.8, 0.35);

@@ -1,4 +1,4 @@
-//! The spherical cap as a solid (MODEL.md section 4): its section meshed by the built-in
+//! The spherical cap as a solid (docs/MODEL.md §4): its section meshed by the built-in
 //! mesher, materials and growth by region, and the observables measured on the midsurface.
 //!
 //! Stimuli, with zeta = rho - R:
@@ -406,7 +406,7 @@ pub struct SolidCap {
     pub interface: Option<usize>,
 }
 
-/// Observables on the midsurface (MODEL.md section 2).
+/// Observables on the midsurface (docs/MODEL.md §2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolidObservables {
     pub dbeta_out: f64,

@@ -5,7 +5,7 @@
 //! Displacement: the element's quadratic basis (Qua9). Pressure: linear and discontinuous
 //! across elements, p = p_0 + p_1 (R - R_c)/l_e + p_2 (Z - Z_c)/l_e (Q2/P1-disc): inf-sup
 //! stable, free of volumetric locking at nu = 1/2, and able to jump where growth or modulus
-//! jumps (MODEL.md section 8), which a continuous pressure cannot.
+//! jumps (docs/MODEL.md §3), which a continuous pressure cannot.
 //!
 //! With w_g the weights of [`crate::axisym::AxiPoint`] and (1) of [`crate::material`]:
 //!

@@ -1,6 +1,6 @@
 //! # solid2d: the axisymmetric finite-strain solid with growth eigenstrain
 //!
-//! The model of MODEL.md section 4: a body of revolution (the cap's annular section, or
+//! The model of docs/MODEL.md §4: a body of revolution (the cap's annular section, or
 //! any meshed section) of neo-Hookean material, F = Fe Fg with isotropic growth Fg = g I,
 //! in a mixed displacement / pressure formulation that is exact at nu = 1/2. This crate
 //! knows meshes, elements, material, residual, tangent and d residual / d stimulus; path

@@ -1,5 +1,5 @@
 //! Boundary loads of the axisymmetric solid, each as a potential on the 3-node boundary
-//! edges of the section (edges stored with the body on their left, MODEL.md section 4):
+//! edges of the section (edges stored with the body on their left, docs/MODEL.md §4):
 //!
 //! - follower pressure P (MPa, pushing into the body): potential -P V with
 //!   V = -Int pi r^2 dz along the loaded curve (the volume swept on the side away from the

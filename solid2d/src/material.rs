@@ -1,5 +1,5 @@
 //! Neo-Hookean material with multiplicative isotropic growth, in mixed (displacement /
-//! pressure) form (MODEL.md section 4).
+//! pressure) form (docs/MODEL.md §4).
 //!
 //! With F = Fe Fg, Fg = g I, the stored energy per reference volume is J_g W(Fe),
 //! J_g = g^3, W = mu/2 (I1 - 3 - 2 ln J) + lambda_L/2 (ln J)^2. The volumetric part is

@@ -6,7 +6,7 @@
 //! the nodes by reference colatitude psi = atan2(R, Z) (then by distance from the
 //! origin), and each cell's pressures come right after the last of its nodes: the tangent
 //! is a narrow band, and no pressure is eliminated before the displacements it couples to,
-//! so LDL^T without pivoting meets no zero pivot even at nu = 1/2 (DEPENDENCIES.md).
+//! so LDL^T without pivoting meets no zero pivot even at nu = 1/2 (the dof order of this module).
 
 use thiserror::Error;
 

@@ -182,7 +182,7 @@ impl Case {
     }
 
     /// The same cap with the whole cap active and a uniform stimulus: the reference
-    /// kappa_c^full of MODEL.md section 2 is this twin's kappa_c.
+    /// kappa_c^full of docs/MODEL.md §2 is this twin's kappa_c.
     pub fn fully_active(&self) -> Case {
         let mut c = self.clone();
         c.active = ActiveSection::default();

@@ -7,7 +7,7 @@
 //! AMD on the graph of the displacement unknowns, then each pressure unknown placed right
 //! after the last displacement unknown (in that order) it couples to. A pressure's zero
 //! diagonal (at nu = 1/2) is then filled by its displacements' elimination before its own
-//! pivot comes (../shared/DEPENDENCIES.md, section 2: plain AMD meets a zero pivot, and
+//! pivot comes (measured when faer was chosen: plain AMD meets a zero pivot, and
 //! faer's intranodal Bunch-Kaufman fails on saddle points). Without pivoting, D gives the
 //! inertia.
 

@@ -1,6 +1,6 @@
 //! The records every command writes and reads back: one model's result ([`CapResult`]:
 //! the fields common to all models once, each model's own beside them, the JSON keys of
-//! DESIGN.md's contract), the record of one case of a sweep ([`CaseRecord`]) and of a
+//! the README's JSON contract), the record of one case of a sweep ([`CaseRecord`]) and of a
 //! comparison ([`CompareRecord`]). They serialise and deserialise, so sweeps, merge,
 //! report and figures work on the same types; writers only format what a record holds.
 //! The record layer knows the case and nothing above it: no model, driver or output.
@@ -103,7 +103,7 @@ pub struct PathSummary {
 }
 
 /// One model's result for one cap: the JSON object of `snapcap shell --json` and
-/// `snapcap solid --json` (DESIGN.md's contract).
+/// `snapcap solid --json` (the README's JSON contract).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CapResult {
     /// "shell" | "solid".
@@ -428,7 +428,7 @@ impl CaseRecord {
 /// The bilayer part of a comparison.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BilayerComparison {
-    /// The layered shell of the same bilayer (MODEL.md section 9).
+    /// The layered shell of the same bilayer (docs/MODEL.md §3).
     pub shell_laminate: ModelOutcome,
     /// The one-modulus shell with the bending-equivalent active modulus.
     pub shell_bilayer_equivalent: ModelOutcome,

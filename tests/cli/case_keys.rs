@@ -1,4 +1,4 @@
-//! GOAL: no case key is accepted and ignored (DESIGN.md, the standards): every documented
+//! GOAL: no case key is accepted and ignored (the README: a key the model cannot honour is refused): every documented
 //! key, set to a non-default value, either changes what each model computes or is refused
 //! with an error naming the key and the model; a key of the other model's discretisation
 //! changes nothing. The table is checked against the case type itself, so a new key

@@ -1,5 +1,5 @@
 //! The command line as a user meets it: exit codes, messages naming the field and its
-//! allowed range, the JSON contract of DESIGN.md, the CSV outputs and the demo.
+//! allowed range, the JSON contract of the README, the CSV outputs and the demo.
 
 use crate::common::{run as snapcap, tmp};
 

@@ -1,4 +1,4 @@
-//! The JSON contract (DESIGN.md, "machine-readable output"): scripts depend on the keys of
+//! The JSON contract (the README's `--json` key lists): scripts depend on the keys of
 //! `shell --json`, `solid --json`, `compare --json` and of a sweep's result lines, so the
 //! set of key paths of each is compared with the stored list in tests/data/json_keys/.
 //! A deliberate change of the contract rewrites the lists with SNAPCAP_BLESS_KEYS=1 and

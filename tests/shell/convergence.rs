@@ -1,6 +1,6 @@
 //! GOAL: mesh convergence of the shell's kappa_c and interface rotation, with the observed
 //! order, for the fully active reference cap and for edge and bulk active regions
-//! (MODEL.md section 8: the split interface stretch must keep the full order).
+//! (docs/MODEL.md §3: the split interface stretch must keep the full order).
 //!
 //! MESH: the default graded meridian mesh, N = 8, 16, 32, 64, 128 elements (each halving
 //! the element sizes of the same family), reference N = 256.
@@ -99,7 +99,7 @@ fn edge_and_bulk_keep_the_order_with_the_split_stretch() {
 
 #[test]
 fn a_continuous_interface_stretch_converges_at_first_order_only() {
-    // MODEL.md section 8: forcing a continuous stretch where kappa jumps is a consistency
+    // docs/MODEL.md §3: forcing a continuous stretch where kappa jumps is a consistency
     // error of order le at the interface. Errors against the converged (split) solution.
     let truth = fold(Config::Edge, 0.5, 256, false);
     let errs: Vec<f64> = [32, 64, 128, 256]

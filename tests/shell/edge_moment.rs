@@ -1,4 +1,4 @@
-//! GOAL: the edge-moment character of the stimulus (MODEL.md section 3). Linearised, the
+//! GOAL: the edge-moment character of the stimulus (docs/MODEL.md §3). Linearised, the
 //! stimulus' potential D (1+nu) kappa Int (p_s + p_t) dA is an edge moment per unit length
 //! M = D (1+nu) kappa plus a bulk term (1/R) Int (e_s + e_t) dA against membrane strain,
 //! which fades as h/R -> 0. So the small-kappa response of the fully active cap must
@@ -7,7 +7,7 @@
 //! MESH: default graded meshes. BOUNDARY CONDITIONS: pole held, free edge (moment at the
 //! edge for the passive cap). PARAMETERS: R = 25 mm, theta = 0.8 rad, nu = 0.5, E = 1 MPa,
 //! h = 1, 0.25, 0.0625 mm (h/R = 0.04, 0.01, 0.0025).
-//! REFERENCE: the integration by parts of MODEL.md section 3 (exact); the test checks
+//! REFERENCE: the integration by parts of docs/MODEL.md §3 (exact); the test checks
 //! the trend and that the discrepancy shrinks at least like sqrt(h/R).
 
 use shell1d::{Assembly, ShellModel, ShellParams};

@@ -1,10 +1,10 @@
-//! GOAL: the source paper's findings that the shell alone can show (MODEL.md section 7),
+//! GOAL: the source paper's findings that the shell alone can show (docs/MODEL.md §9),
 //! and two exact properties of the natural-curvature problem, as tests that fail if the
 //! physics is wrong.
 //!
 //! BOUNDARY CONDITIONS: pole held, free edge. PARAMETERS: the reference cap R = 25 mm,
 //! h = 1 mm, theta = 0.8 rad, nu = 0.5 (depth theta/sqrt(h/R) = 4), a deeper cap R = 25,
-//! h = 0.5, theta = 0.85 (depth 6.01), and fully active caps across MODEL.md's ranges.
+//! h = 0.5, theta = 0.85 (depth 6.01), and fully active caps across docs/MODEL.md's ranges.
 //! REFERENCES: Stein-Montalvo et al. (the source paper) for the trends; Pezzulla et al.,
 //! PRL 120, 048002 (2018) for kappa_c R ~ theta / ((1 + nu) sqrt(h/R)).
 

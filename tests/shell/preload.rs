@@ -73,7 +73,7 @@ fn a_held_edge_moment_lowers_kappa_c() {
     let kappa_pure = snapcap::harness::kappa_c(Model::Shell, &Case::default()).unwrap();
     let k = snapcap::harness::kappa_c(Model::Shell, &case(&[("load.edge_moment", "0.002".into())]))
         .unwrap();
-    // The stimulus acts on a free cap like the edge moment D (1 + nu) kappa (MODEL.md
+    // The stimulus acts on a free cap like the edge moment D (1 + nu) kappa (docs/MODEL.md
     // section 3): a held moment M that curls the edge up stands in for part of it.
     assert!(k < kappa_pure, "{k} vs {kappa_pure}");
 }

@@ -168,7 +168,7 @@ impl CapModel for ShellProblem {
 
     /// Every key of the case is the shell's except `[solid]` (the solid's discretisation).
     /// A laminate stimulus (a bilayer or `[[stimulus.layers]]`) is the layered section of
-    /// MODEL.md section 9 (the same layers as the solid's, driven by the stimulus s, the
+    /// docs/MODEL.md §3 (the same layers as the solid's, driven by the stimulus s, the
     /// mismatch eps of a bilayer; kappa_c is the free laminate's curvature at s_c), the
     /// passive region its own laminate when the case gives one; the one-modulus stand-in
     /// is [`bilayer_equivalent_case`].

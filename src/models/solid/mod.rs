@@ -222,8 +222,6 @@ pub fn solid_solver(
     })
 }
 
-/// One followed solid path.
-
 impl Equilibrium for SolidProblem {
     fn dim(&self) -> usize {
         self.cap.model.ndof()
