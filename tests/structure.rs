@@ -30,6 +30,8 @@ const LAYERS: &[(&str, u8)] = &[
     ("output", 6),
     ("figures", 6),
     ("python", 6),
+    // The binary's own modules (src/main.rs mounts them), on top of everything.
+    ("cli", 7),
 ];
 
 fn layer(module: &str) -> Option<u8> {

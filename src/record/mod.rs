@@ -296,7 +296,7 @@ impl ModelOutcome {
 }
 
 /// The models a case is solved with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Model {
     Shell,
@@ -304,6 +304,13 @@ pub enum Model {
 }
 
 impl Model {
+    /// The model of a name ("shell", "solid").
+    pub fn from_name(name: &str) -> Option<Model> {
+        [Model::Shell, Model::Solid]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Model::Shell => "shell",
