@@ -121,7 +121,7 @@ impl SweepSpec {
                 ("models", toml::Value::Array(a)) => {
                     models = a
                         .iter()
-                        .map(|m| m.as_str().and_then(|m| Model::from_name(m)).ok_or_else(|| bad(format!("sweep.models: {m} is not allowed: use \"shell\" and/or \"solid\""))))
+                        .map(|m| m.as_str().and_then(Model::from_name).ok_or_else(|| bad(format!("sweep.models: {m} is not allowed: use \"shell\" and/or \"solid\""))))
                         .collect::<Result<_, _>>()?;
                     if models.is_empty() {
                         return Err(bad("sweep.models is empty".into()));
