@@ -81,16 +81,11 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
         ..RunOptions::single()
     });
     let solved = solve_with_progress::<ShellProblem>(&case, &options)?;
-    let (run, result) = (&solved.run, &solved.result);
+    let run = &solved.run;
+    // The record's bifurcation is the run's symmetry loss without its state.
     if let Some(file) = &args.mode
-        && let Some(b) = result.shell().and_then(|s| s.bifurcation.as_ref())
+        && let Some(b) = run.symmetry.loss.as_ref()
     {
-        let b = run
-            .symmetry
-            .loss
-            .as_ref()
-            .filter(|l| l.n == b.n)
-            .ok_or_else(|| Failure::Solve("the bifurcation state is not in the run".into()))?;
         let local = snapcap::models::shell::symmetry::bifurcation_mode(&run.model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         // The bifurcation lies between path points: no arclength of its own.
@@ -132,16 +127,9 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(file) = &args.outputs.mode
-        && let Some(b) = solved.result.solid().and_then(|s| s.bifurcation.as_ref())
+        && let Some(b) = solved.run.symmetry.loss.as_ref()
     {
         let model = &solved.run.model;
-        let b = solved
-            .run
-            .symmetry
-            .loss
-            .as_ref()
-            .filter(|l| l.n == b.n)
-            .ok_or_else(|| Failure::Solve("the bifurcation state is not in the run".into()))?;
         let abc = snapcap::models::solid::symmetry::solid_bifurcation_mode(model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         let radius = case.cap.radius;

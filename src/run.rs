@@ -11,8 +11,7 @@ use crate::models::shell::ShellProblem;
 use crate::models::solid::SolidProblem;
 use crate::record::{CapResult, Derived, PathSummary};
 use shell1d::ShellParams;
-use solid2d::cap::CapError;
-use solid2d::cap::{SolidCap, SolidCapParams};
+use solid2d::cap::{CapError, SolidCap, SolidCapParams};
 
 /// What a run computes beyond the path.
 #[derive(Clone, Copy, Debug)]

@@ -103,11 +103,7 @@ fn imports(text: &str) -> BTreeSet<String> {
                 }
             }
         } else {
-            let head: String = code[start..]
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            out.insert(head);
+            push_head(&code[start..], &mut out);
         }
         i = start;
     }
