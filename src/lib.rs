@@ -15,7 +15,7 @@
 //! | L3 | [`models`] | the shell, the solid and general bodies behind the contract |
 //! | L4 | [`run`] | the one driver: follows, runs the symmetry check, fills the record |
 //! | L5 | [`harness`], [`sweep`], [`optimize`], [`classical`] | cases solved into records |
-//! | L6 | [`output`], [`figures`], `python` | writers and figures from records; Python |
+//! | L6 | [`output`], [`figures`], [`demo`], `python` | writers and figures from records; the demo; Python |
 //!
 //! The CLI (`src/main.rs`) sits on top of all of them.
 
@@ -25,6 +25,7 @@
 pub mod case;
 pub mod classical;
 pub mod continuation;
+pub mod demo;
 pub mod exit;
 pub mod figures;
 pub mod harness;

@@ -20,7 +20,6 @@ use snapcap::run::RunOptions;
 mod cli;
 
 use cli::args::*;
-use cli::demo::demo;
 
 /// A spinner on a terminal's stderr (hidden otherwise: output stays clean in pipes).
 fn spinner() -> ProgressBar {
@@ -88,29 +87,21 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
     {
         let local = snapcap::models::shell::symmetry::bifurcation_mode(&run.model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
-        // The bifurcation lies between path points: no arclength of its own.
-        let tag = output::shell_vtk::StateTag {
-            kappa: run.model.loads_at(b.value).0,
-            parameter: b.value,
-            arclength: f64::NAN,
-        };
-        output::shell_vtk::write_mode(file, &run.model.model, &b.state, tag, b.n, &local)
-            .map_err(|e| Failure::write(file, e))?;
+        let frame = run.model.mode_frame(&b.state, b.value, b.n, &local);
+        output::series::write_mode(file, &frame, false).map_err(|e| Failure::write(file, e))?;
     }
+    let snap = run.snap.as_ref().map(|s| (s.value, s.u.as_slice()));
     if let Some(p) = &args.path {
-        output::csv::write_path(&run.model.path_rows(&run.path, args.modes), p)
+        output::csv::write_path(&run.model.path_table(&run.path, args.modes), p)
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(d) = &args.vtk {
-        output::shell_vtk::write_shell_vtk(run, d).map_err(|e| Failure::write(d, e))?;
+        output::series::write_shell_series(d, &run.model.path_fields(&run.path, snap))
+            .map_err(|e| Failure::write(d, e))?;
     }
     if let Some(p) = &args.profile {
-        output::csv::write_profile(
-            &run.model
-                .profile_rows(run.snap.as_ref().map(|s| (s.value, s.u.as_slice()))),
-            p,
-        )
-        .map_err(|e| Failure::write(p, e))?;
+        output::csv::write_profile(&run.model.profile_rows(snap), p)
+            .map_err(|e| Failure::write(p, e))?;
     }
     finish(&case, &solved, args.json)
 }
@@ -119,28 +110,22 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
     let case = args.case.load(args.solid.overrides())?;
     let solved =
         solve_with_progress::<SolidProblem>(&case, &args.run.options(RunOptions::single()))?;
+    let run = &solved.run;
     if let Some(dir) = &args.vtk {
-        output::solid_vtk::write_vtk(&solved.run, dir).map_err(|e| Failure::write(dir, e))?;
+        output::series::write_solid_series(dir, &run.model.path_fields(&run.path))
+            .map_err(|e| Failure::write(dir, e))?;
     }
     if let Some(p) = &args.outputs.path {
-        output::csv::write_solid_path(&solved.run.model.path_rows(&solved.run.path), p)
+        output::csv::write_path(&run.model.path_table(&run.path), p)
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(file) = &args.outputs.mode
-        && let Some(b) = solved.run.symmetry.loss.as_ref()
+        && let Some(b) = run.symmetry.loss.as_ref()
     {
-        let model = &solved.run.model;
-        let abc = snapcap::models::solid::symmetry::solid_bifurcation_mode(model, b)
+        let abc = snapcap::models::solid::symmetry::solid_bifurcation_mode(&run.model, b)
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
-        let radius = case.cap.radius;
-        let kpp = model.cap.params.kappa_per_parameter();
-        let tag = output::vtk::StateTag {
-            kappa: b.value * kpp,
-            parameter: b.value,
-            arclength: f64::NAN,
-        };
-        output::solid_vtk::write_mode(file, &model.cap.model, &b.state, radius, tag, b.n, &abc)
-            .map_err(|e| Failure::write(file, e))?;
+        let frame = run.model.mode_frame(&b.state, b.value, b.n, &abc);
+        output::series::write_mode(file, &frame, true).map_err(|e| Failure::write(file, e))?;
     }
     finish(&case, &solved, args.json)
 }
@@ -308,7 +293,7 @@ fn main() -> ExitCode {
     exit_code(match cli.command {
         Command::Shell(a) => shell(*a),
         Command::Solid(a) => solid(*a),
-        Command::Demo { out } => demo(&out),
+        Command::Demo { out } => snapcap::demo::demo(&out, std::io::stderr().is_terminal()),
         Command::Render { vtk, out, json } => render_cmd(&vtk, out.as_deref(), json),
         Command::Compare {
             case,

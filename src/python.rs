@@ -19,6 +19,7 @@ use crate::harness::{self, Model, RunOptions, Solved};
 use crate::model::CapModel;
 use crate::models::shell::ShellProblem;
 use crate::models::solid::SolidProblem;
+use crate::output::csv::path_columns;
 use crate::run::CapRun;
 
 create_exception!(
@@ -144,111 +145,6 @@ fn reply<M: CapModel>(
     )
 }
 
-/// The columns every model's path has: `s` (arclength, 1), `parameter` (the path
-/// parameter), `kappa` (1/mm, null on a load path), `dbeta_out`, `dbeta_in` (rad, null
-/// without an interface), `apex_deflection` (mm), `negative_pivots`, `stable`, `fold`.
-fn common_columns<M: CapModel>(run: &CapRun<M>) -> serde_json::Map<String, serde_json::Value> {
-    let pts = &run.path.points_with_folds();
-    let obs: Vec<_> = pts.iter().map(|q| run.model.observe(&q.u)).collect();
-    let kpp = run.model.kappa_per_parameter();
-    let start_pivots = pts.first().map_or(0, |q| q.negative_pivots);
-    let mut m = serde_json::Map::new();
-    let mut column = |name: &str, values: serde_json::Value| {
-        m.insert(name.into(), values);
-    };
-    use serde_json::json;
-    column("s", json!(pts.iter().map(|q| q.s).collect::<Vec<_>>()));
-    column(
-        "parameter",
-        json!(pts.iter().map(|q| q.lambda).collect::<Vec<_>>()),
-    );
-    let kappa: Vec<_> = pts.iter().map(|q| kpp.map(|k| k * q.lambda)).collect();
-    column("kappa", json!(kappa));
-    column(
-        "dbeta_out",
-        json!(obs.iter().map(|o| o.dbeta_out).collect::<Vec<_>>()),
-    );
-    column(
-        "dbeta_in",
-        json!(obs.iter().map(|o| o.dbeta_in).collect::<Vec<_>>()),
-    );
-    let apex: Vec<_> = obs.iter().map(|o| o.apex_deflection).collect();
-    column("apex_deflection", json!(apex));
-    let pivots: Vec<_> = pts.iter().map(|q| q.negative_pivots).collect();
-    column(
-        "stable",
-        json!(
-            pivots
-                .iter()
-                .map(|&n| n <= start_pivots)
-                .collect::<Vec<_>>()
-        ),
-    );
-    column("negative_pivots", json!(pivots));
-    column(
-        "fold",
-        json!(pts.iter().map(|q| q.is_fold).collect::<Vec<_>>()),
-    );
-    m
-}
-
-/// The shell's path: the common columns, the energies (N mm) and `lambda_n2..` (the
-/// lowest eigenvalue of each harmonic K_n, as in the path CSV).
-fn shell_columns(run: &CapRun<ShellProblem>, modes: usize) -> serde_json::Value {
-    use serde_json::json;
-    let mut m = common_columns(run);
-    let rows = run.model.path_rows(&run.path, modes);
-    m.insert(
-        "membrane_energy".into(),
-        json!(rows.iter().map(|r| r.membrane_energy).collect::<Vec<_>>()),
-    );
-    m.insert(
-        "bending_energy".into(),
-        json!(rows.iter().map(|r| r.bending_energy).collect::<Vec<_>>()),
-    );
-    let harmonics = rows.first().map_or(0, |r| r.lowest_eigenvalues.len());
-    for k in 0..harmonics {
-        m.insert(
-            format!("lambda_n{}", k + 2),
-            json!(
-                rows.iter()
-                    .map(|r| r.lowest_eigenvalues[k])
-                    .collect::<Vec<_>>()
-            ),
-        );
-    }
-    serde_json::Value::Object(m)
-}
-
-/// The solid's path: the common columns, the energy (N mm) and, with its symmetry check,
-/// `lambda_n2..` (each harmonic's signed eigenvalue of K_n nearest zero up to the first
-/// fold, null past it), as in `snapcap solid --path`.
-fn solid_columns(run: &CapRun<SolidProblem>) -> serde_json::Value {
-    use serde_json::json;
-    let mut m = common_columns(run);
-    let rows = run.model.path_rows(&run.path);
-    m.insert(
-        "energy".into(),
-        json!(rows.iter().map(|r| r.energy).collect::<Vec<_>>()),
-    );
-    let harmonics = rows
-        .iter()
-        .map(|r| r.lowest_eigenvalues.len())
-        .max()
-        .unwrap_or(0);
-    for k in 0..harmonics {
-        m.insert(
-            format!("lambda_n{}", k + 2),
-            json!(
-                rows.iter()
-                    .map(|r| r.lowest_eigenvalues.get(k).copied().filter(|v| !v.is_nan()))
-                    .collect::<Vec<_>>()
-            ),
-        );
-    }
-    serde_json::Value::Object(m)
-}
-
 #[pymodule(name = "_snapcap")]
 mod snapcap_python {
     use super::*;
@@ -304,18 +200,29 @@ mod snapcap_python {
                 "shell" => {
                     let s = harness::solve::<ShellProblem>(&case, &options, &mut |_| {})?;
                     if let Some(d) = dir {
-                        crate::output::shell_vtk::write_shell_vtk(&s.run, d)
+                        let snap = s.run.snap.as_ref().map(|q| (q.value, q.u.as_slice()));
+                        let fields = s.run.model.path_fields(&s.run.path, snap);
+                        crate::output::series::write_shell_series(d, &fields)
                             .map_err(|e| Failure::write(d, e))?;
                     }
-                    Ok(reply(&s, |r| shell_columns(r, options.modes), path))
+                    Ok(reply(
+                        &s,
+                        |r| path_columns(&r.model.path_table(&r.path, options.modes)),
+                        path,
+                    ))
                 }
                 "solid" => {
                     let s = harness::solve::<SolidProblem>(&case, &options, &mut |_| {})?;
                     if let Some(d) = dir {
-                        crate::output::solid_vtk::write_vtk(&s.run, d)
+                        let fields = s.run.model.path_fields(&s.run.path);
+                        crate::output::series::write_solid_series(d, &fields)
                             .map_err(|e| Failure::write(d, e))?;
                     }
-                    Ok(reply(&s, solid_columns, path))
+                    Ok(reply(
+                        &s,
+                        |r| path_columns(&r.model.path_table(&r.path)),
+                        path,
+                    ))
                 }
                 other => Err(Failure::BadInput(format!(
                     "model: \"{other}\" is not a model: use \"shell\" or \"solid\""

@@ -29,6 +29,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("classical", 5),
     ("output", 6),
     ("figures", 6),
+    ("demo", 6),
     ("python", 6),
     // The binary's own modules (src/main.rs mounts them), on top of everything.
     ("cli", 7),
@@ -177,6 +178,7 @@ fn data_and_models_never_name_the_driver_harness_output_or_cli() {
         "classical",
         "output",
         "figures",
+        "demo",
         "python",
     ];
     let mut broken = Vec::new();

@@ -116,6 +116,8 @@ def _arrays(columns: str) -> Dict[str, np.ndarray]:
     """Path columns as numpy arrays (null -> nan in float columns)."""
     out: Dict[str, np.ndarray] = {}
     for name, values in json.loads(columns).items():
+        if isinstance(values, str):
+            continue
         if values and isinstance(values[0], bool):
             out[name] = np.asarray(values, dtype=bool)
         elif name == "negative_pivots":
@@ -141,6 +143,7 @@ def _solve(model: str, case: CaseLike, path: bool, modes: Optional[int],
     result: Dict[str, Any] = json.loads(record)
     if columns is not None:
         result["path"] = _arrays(columns)
+        result["path_parameter"] = json.loads(columns).get("parameter_name")
     if failed is not None:
         err = SolveError(failed)
         err.result = result
@@ -168,9 +171,11 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
 
     path: also return the followed path as numpy arrays under ``"path"``: ``s``
         (arclength), ``parameter`` (the path parameter), ``kappa`` (1/mm; nan on a load
-        path), ``dbeta_out``, ``dbeta_in`` (rad), ``apex_deflection`` (mm),
-        ``negative_pivots``, ``stable``, ``fold`` (bool), ``membrane_energy``,
-        ``bending_energy`` (N mm), ``lambda_n2``.. (lowest eigenvalue of each harmonic).
+        path), ``dbeta_out``, ``dbeta_in`` (rad), ``apex_deflection`` (mm), ``energy``,
+        ``membrane_energy``, ``bending_energy`` (N mm), ``negative_pivots``, ``stable``
+        (no more negative pivots than at the start), ``fold`` (bool), ``lambda_n2``..
+        (lowest eigenvalue of each harmonic): the columns of ``snapcap shell --path``.
+        The result's ``path_parameter`` names the parameter and its unit.
     modes: the symmetry check's highest harmonic (default 16; 0: off).
     error_estimates: estimate kappa_c's discretisation error (two refined runs;
         ``--no-error-estimate`` when False).

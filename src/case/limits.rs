@@ -33,6 +33,246 @@ pub const REGION_MIN: f64 = 1e-3;
 pub const MAX_STEPS_MAX: usize = 1_000_000;
 pub const KAPPA_MAX_R_MAX: f64 = 1e4;
 
+/// One key's range: what validation enforces, what the CLI help and the README's limits
+/// table state (tests/cli/case_keys.rs checks that they agree), and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    /// The case key (dotted), or a derived quantity of keys (`cap.h / cap.R`).
+    pub key: &'static str,
+    /// The smallest and largest value allowed (inclusive; `low_open` excludes the low end).
+    pub low: f64,
+    pub high: f64,
+    pub low_open: bool,
+    pub high_open: bool,
+    /// The unit of the bounds ("-" when none).
+    pub unit: &'static str,
+    /// Why (quoted by the error).
+    pub reason: &'static str,
+}
+
+impl Limit {
+    /// The allowed range as the errors, the help and the README write it: `8..=20000`,
+    /// `0 < x <= 1e4`.
+    pub fn allowed(&self) -> String {
+        let unit = if self.unit == "-" {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        match (self.low_open, self.high_open) {
+            (false, false) => format!("{}..={}{unit}", short(self.low), short(self.high)),
+            (a, b) => format!(
+                "{} {} {} {} {}{unit}",
+                short(self.low),
+                if a { "<" } else { "<=" },
+                self.symbol(),
+                if b { "<" } else { "<=" },
+                short(self.high)
+            ),
+        }
+    }
+
+    const fn open_low(self) -> Limit {
+        Limit {
+            low_open: true,
+            ..self
+        }
+    }
+
+    fn symbol(&self) -> &'static str {
+        self.key.rsplit('.').next().unwrap_or(self.key)
+    }
+
+    /// Whether `v` is allowed.
+    pub fn admits(&self, v: f64) -> bool {
+        let above = if self.low_open {
+            v > self.low
+        } else {
+            v >= self.low
+        };
+        let below = if self.high_open {
+            v < self.high
+        } else {
+            v <= self.high
+        };
+        above && below
+    }
+
+    /// The refusal of `v`: "`v` is out of range: allowed .. (reason)".
+    pub fn refusal(&self, v: f64) -> String {
+        format!(
+            "{} is out of range: allowed {} ({})",
+            short(v),
+            self.allowed(),
+            self.reason
+        )
+    }
+}
+
+const fn limit(
+    key: &'static str,
+    low: f64,
+    high: f64,
+    unit: &'static str,
+    reason: &'static str,
+) -> Limit {
+    Limit {
+        key,
+        low,
+        high,
+        low_open: false,
+        high_open: false,
+        unit,
+        reason,
+    }
+}
+
+/// The table of limits: every bounded numeric key, once.
+pub const LIMITS: &[Limit] = &[
+    Limit {
+        low_open: true,
+        ..limit(
+            "cap.R",
+            0.0,
+            R_MAX,
+            "mm",
+            "energies ~ E R^3 would overflow beyond",
+        )
+    },
+    Limit {
+        high_open: true,
+        ..limit(
+            "cap.h / cap.R",
+            H_OVER_R_MIN,
+            1.0,
+            "-",
+            "thinner is beyond double precision: the membrane stiffness exceeds the bending stiffness by 12 (R/h)^2",
+        )
+    },
+    Limit {
+        high_open: true,
+        ..limit(
+            "cap.theta",
+            0.0,
+            std::f64::consts::PI,
+            "rad",
+            "a cap, not a closed sphere",
+        )
+    }
+    .open_low(),
+    limit(
+        "material.nu",
+        -1.0,
+        0.5,
+        "-",
+        "positive-definite isotropic elasticity; 0.5 incompressible",
+    )
+    .open_low(),
+    limit("material.E_*", E_MIN, E_MAX, "MPa", "1 Pa to 1 TPa"),
+    limit(
+        "material.E_active / E_passive",
+        1.0 / E_RATIO_MAX,
+        E_RATIO_MAX,
+        "-",
+        "the source paper studies 0.005 to 200; beyond 1e4 the tangent's conditioning loses the fold's digits",
+    ),
+    limit(
+        "stimulus.layers",
+        1.0,
+        LAYERS_MAX as f64,
+        "layers",
+        "the gmsh template takes LAYERS_MAX - 1 interfaces",
+    ),
+    limit(
+        "shell.elements",
+        ELEMENTS_MIN as f64,
+        ELEMENTS_MAX as f64,
+        "-",
+        "at least 8: the error estimate halves the mesh; at most one element per h/50 of meridian, 20000 in all: shorter elements only add round-off",
+    ),
+    limit(
+        "shell.gauss_points",
+        GAUSS_MIN as f64,
+        GAUSS_MAX as f64,
+        "-",
+        "fewer under-integrate the cubic Hermite element: zero-energy modes make kappa_c 4 to 100 times too small",
+    ),
+    limit(
+        "shell.grading",
+        0.0,
+        100.0,
+        "-",
+        "grading strength towards the edge and the interface; 0 is uniform",
+    ),
+    limit(
+        "solid.n_thick",
+        1.0,
+        64.0,
+        "-",
+        "elements through the thickness",
+    ),
+    limit(
+        "solid.n_merid",
+        N_MERID_MIN as f64,
+        N_MERID_MAX as f64,
+        "-",
+        "at least 8: the error estimate halves the meridian",
+    ),
+    limit(
+        "solid.grading",
+        0.0,
+        100.0,
+        "-",
+        "grading strength towards the edge and the interface; 0 is uniform",
+    ),
+    limit(
+        "solid.modes",
+        0.0,
+        64.0,
+        "-",
+        "harmonics n = 2..=modes; 0 turns the check off",
+    ),
+    Limit {
+        low_open: true,
+        ..limit(
+            "path.kappa_max_R",
+            0.0,
+            KAPPA_MAX_R_MAX,
+            "-",
+            "kappa_c R is 1 to 10 over the caps studied",
+        )
+    },
+    limit(
+        "path.max_steps",
+        1.0,
+        MAX_STEPS_MAX as f64,
+        "-",
+        "a path's steps",
+    ),
+];
+
+/// The limit of `key` (a key of [`LIMITS`]; a missing one is a programming error).
+pub fn of(key: &str) -> &'static Limit {
+    LIMITS
+        .iter()
+        .find(|l| l.key == key)
+        .unwrap_or_else(|| panic!("no limit for {key}"))
+}
+
+/// The README's limits table (Markdown).
+pub fn markdown() -> String {
+    let mut t = String::from("| key | allowed | why |\n|---|---|---|\n");
+    for l in LIMITS {
+        t.push_str(&format!(
+            "| `{}` | {} | {} |\n",
+            l.key,
+            l.allowed(),
+            l.reason
+        ));
+    }
+    t
+}
+
 /// The highest harmonic of the symmetry check by default (both models): the caps of the
 /// source paper's range lose axisymmetry, where they do, at n = 2 to 11 (docs/VALIDATION.md).
 pub const DEFAULT_MODES: usize = 16;

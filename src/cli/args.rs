@@ -170,20 +170,15 @@ pub(crate) struct CaseArgs {
     /// [material] E_passive (MPa), > 0.
     #[arg(allow_hyphen_values = true, long = "E_passive")]
     pub(crate) e_passive: Option<f64>,
-    /// [shell] elements: meridian elements.
-    #[arg(long)]
+    #[arg(long, help = flag_help("[shell] elements: meridian elements", "shell.elements"))]
     pub(crate) elements: Option<usize>,
-    /// [shell] grading: mesh grading strength, 0 = uniform.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, help = flag_help("[shell] grading: mesh grading strength, 0 = uniform", "shell.grading"))]
     pub(crate) grading: Option<f64>,
-    /// [shell] gauss_points: Gauss points per element, 1..=5.
-    #[arg(long = "gauss_points")]
+    #[arg(long = "gauss_points", help = flag_help("[shell] gauss_points: Gauss points per element", "shell.gauss_points"))]
     pub(crate) gauss_points: Option<usize>,
-    /// [path] max_steps: largest number of continuation steps.
-    #[arg(long = "max_steps")]
+    #[arg(long = "max_steps", help = flag_help("[path] max_steps: largest number of continuation steps", "path.max_steps"))]
     pub(crate) max_steps: Option<usize>,
-    /// [path] kappa_max_R: largest |kappa R| followed.
-    #[arg(allow_hyphen_values = true, long = "kappa_max_R")]
+    #[arg(allow_hyphen_values = true, long = "kappa_max_R", help = flag_help("[path] kappa_max_R: largest |kappa R| followed", "path.kappa_max_R"))]
     pub(crate) kappa_max_r: Option<f64>,
     /// Any case key as a dotted key and a TOML value, e.g. --set load.pressure=0.01
     /// --set edge.support=clamped (repeatable, applied after the named flags).
@@ -194,11 +189,9 @@ pub(crate) struct CaseArgs {
 /// The solid's keys as flags (of `solid` and `compare`).
 #[derive(Args, Clone, Debug, Default)]
 pub(crate) struct SolidFlags {
-    /// [solid] n_thick: elements through the thickness.
-    #[arg(long = "n_thick")]
+    #[arg(long = "n_thick", help = flag_help("[solid] n_thick: elements through the thickness", "solid.n_thick"))]
     pub(crate) n_thick: Option<usize>,
-    /// [solid] n_merid: elements along the meridian.
-    #[arg(long = "n_merid")]
+    #[arg(long = "n_merid", help = flag_help("[solid] n_merid: elements along the meridian", "solid.n_merid"))]
     pub(crate) n_merid: Option<usize>,
     /// [stimulus] kind: gradient | bilayer | layers (a layer list needs a case file).
     #[arg(long)]
@@ -388,4 +381,11 @@ impl SolidFlags {
 /// A model's name on the command line: "shell" or "solid".
 pub(crate) fn parse_model(s: &str) -> Result<Model, String> {
     Model::from_name(s).ok_or_else(|| format!("\"{s}\" is not a model: use \"shell\" or \"solid\""))
+}
+
+/// A flag's help: what it sets and its range from the table of limits
+/// (`snapcap::case::limits::LIMITS`, the one place a range is written).
+fn flag_help(what: &str, key: &str) -> String {
+    let l = snapcap::case::limits::of(key);
+    format!("{what}; allowed {} ({})", l.allowed(), l.reason)
 }

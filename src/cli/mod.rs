@@ -1,5 +1,4 @@
-//! The command line's parts: the flags (`args`) and the demo (`demo`); `main.rs` runs the
-//! commands.
+//! The command line's flags (`args`, clap); `main.rs` runs the commands, the demo is the
+//! library's [`snapcap::demo`].
 
 pub(crate) mod args;
-pub(crate) mod demo;

@@ -220,6 +220,31 @@ impl Path {
         self.folds.first()
     }
 
+    /// The arclength of the first fold (NaN without one): a located fold's place among the
+    /// points ([`Path::points_with_folds`]), an anticipated fold's own point's, and for a
+    /// fold left at its cubic estimate the midpoint of its two bracketing points. Every
+    /// point before the fold has a smaller arclength, every point at or after it one at
+    /// least as large.
+    pub fn first_fold_arclength(&self) -> f64 {
+        let Some(f) = self.first_fold() else {
+            return f64::NAN;
+        };
+        if f.located
+            && let Some(q) = self.points_with_folds().iter().find(|q| q.is_fold)
+        {
+            return q.s;
+        }
+        match (
+            f.after.checked_sub(1).and_then(|i| self.points.get(i)),
+            self.points.get(f.after),
+        ) {
+            (Some(a), Some(b)) => 0.5 * (a.s + b.s),
+            (_, Some(b)) => b.s,
+            (Some(a), None) => a.s,
+            (None, None) => f64::NAN,
+        }
+    }
+
     /// The path's points with every located fold among them, in path order, so that
     /// `is_fold` marks each fold: a fold found by stepping across it lies between two
     /// corrected points and is inserted there, its arclength interpolated by its distance

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::{ActiveConfig, Case, LoadParameter, StimulusKind};
 
+pub mod fields;
 pub mod rows;
 pub use rows::*;
 

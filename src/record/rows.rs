@@ -12,22 +12,38 @@ pub struct CapObservables {
     pub apex_deflection: f64,
 }
 
-/// One point of a shell path with what the path CSV shows (`models::shell::ShellProblem::path_rows`).
+/// A path as every model's path table has it: the path parameter's name and unit, and
+/// one row per point (`models::*::sampling`).
 #[derive(Clone, Debug)]
-pub struct ShellPathRow {
+pub struct PathTable {
+    /// The parameter's symbol and unit: ("kappa", "1/mm"), ("eps", "-"), ("p", "MPa"), ...
+    pub parameter: (&'static str, &'static str),
+    pub rows: Vec<PathRow>,
+}
+
+/// One point of a path (every located fold among them), the same in both models.
+#[derive(Clone, Debug)]
+pub struct PathRow {
     /// Arclength of the path (dimensionless).
     pub s: f64,
-    /// The path parameter (kappa in 1/mm for a stimulus path).
-    pub lambda: f64,
-    /// lambda R.
-    pub lambda_r: f64,
+    /// The path parameter, in the unit of [`PathTable::parameter`].
+    pub parameter: f64,
+    /// The curvature stimulus kappa (1/mm) of the point; `None` on a load path.
+    pub kappa: Option<f64>,
     pub observables: CapObservables,
-    /// Membrane and bending energy (N mm).
-    pub membrane_energy: f64,
-    pub bending_energy: f64,
+    /// Elastic energy (N mm).
+    pub energy: f64,
+    /// Its membrane and bending parts (N mm), where the model separates them (the shell).
+    pub energy_parts: Option<(f64, f64)>,
+    /// Negative pivots of the tangent's LDL^T.
     pub negative_pivots: usize,
+    /// No more negative pivots than at the path's start (the stress-free cap is stable;
+    /// the solid's mixed pressure unknowns add a fixed count of their own).
+    pub stable: bool,
     pub fold: bool,
-    /// The lowest eigenvalue of K_n for n = 2..=modes (unit-free; its sign matters).
+    /// Per harmonic n = 2..=modes the signed eigenvalue of K_n the symmetry check reads
+    /// (negative: lost); NaN where the check did not look (the solid's past its first
+    /// fold); empty without the check.
     pub lowest_eigenvalues: Vec<f64>,
 }
 
@@ -36,8 +52,9 @@ pub struct ShellPathRow {
 pub struct ProfileRow {
     /// "start" or "fold".
     pub state: &'static str,
-    /// The path parameter of the state.
-    pub lambda: f64,
+    /// The path parameter of the state, and its stimulus kappa (1/mm; 0 on a load path).
+    pub parameter: f64,
+    pub kappa: f64,
     /// Reference arclength S (mm) and colatitude psi = S/R (rad).
     pub s: f64,
     pub psi: f64,
@@ -46,24 +63,4 @@ pub struct ProfileRow {
     pub z: f64,
     pub phi: f64,
     pub stretch: f64,
-}
-
-/// One point of a solid path (`models::solid::SolidProblem::path_rows`).
-#[derive(Clone, Debug)]
-pub struct SolidPathRow {
-    /// Arclength of the path (dimensionless).
-    pub s: f64,
-    /// The path parameter (kappa in 1/mm, a laminate's eps, a load).
-    pub lambda: f64,
-    /// The stimulus kappa (1/mm) of the point, where the parameter is one (else NaN).
-    pub kappa: f64,
-    pub observables: CapObservables,
-    /// Elastic energy of the section's revolution (N mm).
-    pub energy: f64,
-    pub negative_pivots: usize,
-    pub fold: bool,
-    /// Per harmonic n = 2..=modes the signed eigenvalue of K_n nearest zero (negative:
-    /// lost), at the points up to the first fold (the symmetry check's range); empty
-    /// beyond it or without the check.
-    pub lowest_eigenvalues: Vec<f64>,
 }

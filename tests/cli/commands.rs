@@ -133,26 +133,61 @@ fn json_contract_and_outputs() {
     assert!((v["depth"].as_f64().unwrap() - 4.0).abs() < 1e-12);
     assert!(v["kappa_c_over_full"].as_f64().unwrap() < 1.0);
     let csv = std::fs::read_to_string(&path).unwrap();
-    let header = csv.lines().next().unwrap();
-    assert!(
-        header.starts_with("s,kappa,kappa_R,dbeta_out,dbeta_in,apex_deflection,membrane_energy,bending_energy,stable,negative_pivots,fold,lambda_n2,"),
-        "{header}"
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..13],
+        [
+            "s",
+            "parameter",
+            "parameter_name",
+            "kappa",
+            "dbeta_out",
+            "dbeta_in",
+            "apex_deflection",
+            "energy",
+            "membrane_energy",
+            "bending_energy",
+            "negative_pivots",
+            "stable",
+            "fold"
+        ],
+        "{header:?}"
     );
-    assert!(header.ends_with(",lambda_n16"), "{header}");
+    assert_eq!(header[13], "lambda_n2");
+    assert_eq!(header.last(), Some(&"lambda_n16"));
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let num = |r: &[&str], name: &str| r[col(name)].parse::<f64>().unwrap();
     // The harmonics' lowest eigenvalues are positive on this stable, axisymmetric path start.
-    let second = csv.lines().nth(1).unwrap();
     assert!(
-        second
-            .split(',')
-            .skip(11)
+        rows[1][13..]
+            .iter()
             .all(|v| v.parse::<f64>().unwrap() > 0.0),
-        "{second}"
+        "{:?}",
+        rows[1]
     );
-    assert!(csv.lines().count() > 10);
-    assert!(
-        csv.lines().any(|l| l.split(',').nth(10) == Some("true")),
-        "the fold is marked in the path"
-    );
+    assert!(rows.len() > 10);
+    let fold = rows
+        .iter()
+        .position(|r| r[col("fold")] == "true")
+        .expect("the fold is marked in the path");
+    for r in &rows {
+        // A stimulus path of the gradient stimulus: the parameter is kappa (1/mm).
+        assert_eq!(r[col("parameter_name")], "kappa [1/mm]");
+        assert_eq!(num(r, "kappa"), num(r, "parameter"));
+        let (e, m, b) = (
+            num(r, "energy"),
+            num(r, "membrane_energy"),
+            num(r, "bending_energy"),
+        );
+        assert!((e - (m + b)).abs() <= 1e-12 * e.abs().max(1e-300));
+    }
+    // The fold row's kappa is the record's kappa_c.
+    assert!((num(&rows[fold], "kappa") - kc).abs() < 1e-12 * kc);
     let prof = std::fs::read_to_string(&profile).unwrap();
     assert!(
         prof.lines().any(|l| l.starts_with("start,"))
@@ -218,6 +253,46 @@ fn demo_runs_and_writes_results() {
     ] {
         assert!(d.join("vtk").join(f).exists(), "{f}");
     }
+    // Redrawn from the run's written files alone, with no model in hand: the report's
+    // tables and figures from demo.jsonl, the shell's revolved surfaces (VTK series)
+    // from its written meridians. Both must be the demo's own files, byte for byte.
+    let again = d.join("again");
+    let (code, _, err) = snapcap(&[
+        "report",
+        d.join("demo.jsonl").to_str().unwrap(),
+        "--out",
+        again.join("figures").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for f in [
+        "cases.csv",
+        "cases.md",
+        "a_ratio_vs_fraction.svg",
+        "e_thin_shell_map.svg",
+        "f_paths.svg",
+        "f_paths.png",
+    ] {
+        let (a, b) = (d.join("figures").join(f), again.join("figures").join(f));
+        assert!(
+            std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+            "{f} redrawn from demo.jsonl differs"
+        );
+    }
+    snapcap::output::series::redraw_shell_surfaces(&d.join("vtk"), &again.join("vtk")).unwrap();
+    let mut surfaces = 0;
+    for e in std::fs::read_dir(d.join("vtk")).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        if name.starts_with("shell_surface") {
+            let (a, b) = (d.join("vtk").join(&name), again.join("vtk").join(&name));
+            assert!(
+                std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+                "{name} redrawn from the meridians differs"
+            );
+            surfaces += 1;
+        }
+    }
+    // The reference, the fold, at least two path states and the two series.
+    assert!(surfaces >= 6, "{surfaces} surface files");
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -568,13 +643,15 @@ fn the_solids_path_csv_carries_each_harmonics_eigenvalue_up_to_the_fold() {
         &header[..],
         &[
             "s",
-            "lambda",
+            "parameter",
+            "parameter_name",
             "kappa",
             "dbeta_out",
             "dbeta_in",
             "apex_deflection",
             "energy",
             "negative_pivots",
+            "stable",
             "fold",
             "lambda_n2",
             "lambda_n3",
@@ -583,7 +660,7 @@ fn the_solids_path_csv_carries_each_harmonics_eigenvalue_up_to_the_fold() {
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (lambda, fold, n3) = (col("lambda"), col("fold"), col("lambda_n3"));
+    let (lambda, fold, n3) = (col("parameter"), col("fold"), col("lambda_n3"));
     let fold_row = rows
         .iter()
         .position(|r| r[fold] == "true")

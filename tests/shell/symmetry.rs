@@ -187,12 +187,8 @@ fn the_bifurcation_mode_is_a_null_vector_and_is_written() {
     );
     assert!(rq.abs() < 1e-6 * diag);
     let file = std::env::temp_dir().join(format!("snapcap-mode-{}.vtu", std::process::id()));
-    let tag = snapcap::output::shell_vtk::StateTag {
-        kappa: b.value,
-        parameter: b.value,
-        arclength: f64::NAN,
-    };
-    snapcap::output::shell_vtk::write_mode(&file, m, &b.state, tag, b.n, &local).unwrap();
+    let frame = run.model.mode_frame(&b.state, b.value, b.n, &local);
+    snapcap::output::series::write_mode(&file, &frame, false).unwrap();
     let vtk = vtkio::Vtk::import(&file).unwrap();
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         panic!()

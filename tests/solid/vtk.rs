@@ -2,7 +2,7 @@
 //! projected stresses are right: Lame's hoop stress at the inner surface of a thick sphere.
 
 use snapcap::models::solid::default_settings;
-use snapcap::output::solid_vtk::write_vtk;
+use snapcap::output::series::write_solid_series;
 use snapcap::run::run_solid;
 use solid2d::cap::SolidCapParams;
 use vtkio::model::DataSet;
@@ -17,7 +17,7 @@ fn vtu_and_pvd_read_back() {
     s.stop_at_first_fold = true;
     let run = run_solid(p, &s, &mut |_| {}).unwrap();
     let dir = std::env::temp_dir().join(format!("snapcap-vtk-{}", std::process::id()));
-    write_vtk(&run, &dir).unwrap();
+    write_solid_series(&dir, &run.model.path_fields(&run.path)).unwrap();
     let m = &run.model.cap.model;
     for name in ["reference.vtu", "fold.vtu", "path_0000.vtu"] {
         let vtk = vtkio::Vtk::import(dir.join(name)).unwrap();
@@ -67,7 +67,7 @@ fn series_run_in_path_order_and_von_mises_is_never_negative() {
         "the path goes past its fold"
     );
     let dir = crate::common::tmp("vtk-series");
-    write_vtk(&run, &dir).unwrap();
+    write_solid_series(&dir, &run.model.path_fields(&run.path)).unwrap();
     let times = crate::common::pvd_times(&dir.join("path.pvd"));
     assert_eq!(times.len(), run.path.points.len());
     assert!(

@@ -3,24 +3,14 @@
 use super::super::Case;
 use super::super::error::{CaseError, invalid};
 use super::super::limits::{self, short};
-use super::{modulus, positive};
+use super::{modulus, positive, within};
 
 impl Case {
     /// `[cap]` and theta_a: R, h (and h/R), theta, the active region.
     pub(super) fn validate_cap(&self) -> Result<(), CaseError> {
         let c = &self.cap;
-        use limits::*;
         positive("cap.R", c.radius, "mm")?;
-        if c.radius > R_MAX {
-            return Err(invalid(
-                "cap.R",
-                format!(
-                    "{} is out of range: allowed R <= {} mm (energies ~ E R^3 would overflow)",
-                    short(c.radius),
-                    short(R_MAX)
-                ),
-            ));
-        }
+        within("cap.R", "cap.R", c.radius)?;
         positive("cap.h", c.h, "mm")?;
         if c.h >= c.radius {
             return Err(invalid(
@@ -32,50 +22,31 @@ impl Case {
                 ),
             ));
         }
-        if c.h / c.radius < H_OVER_R_MIN {
+        if !limits::of("cap.h / cap.R").admits(c.h / c.radius) {
             return Err(invalid(
                 "cap.h",
                 format!(
-                    "{} is out of range: allowed h/R >= {} (thinner is beyond double precision: the membrane stiffness exceeds the bending stiffness by 12 (R/h)^2)",
-                    short(c.h),
-                    short(H_OVER_R_MIN)
+                    "h/R = {}",
+                    limits::of("cap.h / cap.R").refusal(c.h / c.radius)
                 ),
             ));
         }
-        if !(c.theta > 0.0 && c.theta < std::f64::consts::PI) {
-            return Err(invalid(
-                "cap.theta",
-                format!(
-                    "{} is out of range: allowed 0 < theta < pi (rad)",
-                    short(c.theta)
-                ),
-            ));
-        }
+        within("cap.theta", "cap.theta", c.theta)?;
         self.theta_a()?;
         Ok(())
     }
     /// `[material]`: nu in (-1, 1/2], the moduli and their ratio.
     pub(super) fn validate_material(&self) -> Result<(), CaseError> {
-        use limits::*;
         let m = &self.material;
-        if !(m.nu > -1.0 && m.nu <= 0.5) {
-            return Err(invalid(
-                "material.nu",
-                format!("{} is out of range: allowed -1 < nu <= 0.5", short(m.nu)),
-            ));
-        }
+        within("material.nu", "material.nu", m.nu)?;
         modulus("material.E_active", m.e_active)?;
         modulus("material.E_passive", m.e_passive)?;
         let ratio = m.e_active / m.e_passive;
-        if !(1.0 / E_RATIO_MAX..=E_RATIO_MAX).contains(&ratio) {
+        let l = limits::of("material.E_active / E_passive");
+        if !l.admits(ratio) {
             return Err(invalid(
                 "material.E_active",
-                format!(
-                    "E_active / E_passive = {} is out of range: allowed {} to {} (beyond, the tangent's conditioning loses the fold's digits)",
-                    short(ratio),
-                    short(1.0 / E_RATIO_MAX),
-                    short(E_RATIO_MAX)
-                ),
+                format!("E_active / E_passive = {}", l.refusal(ratio)),
             ));
         }
         Ok(())

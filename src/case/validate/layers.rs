@@ -61,13 +61,15 @@ impl Case {
             ("stimulus.passive_layers", &st.passive_layers, false),
         ] {
             let Some(list) = list else { continue };
-            if list.is_empty() || list.len() > LAYERS_MAX {
+            let layers = limits::of("stimulus.layers");
+            if !layers.admits(list.len() as f64) {
                 return Err(invalid(
                     key,
                     format!(
-                        "{} layers: allowed 1..={LAYERS_MAX} (the gmsh template takes {} interfaces)",
+                        "{} layers: allowed {} ({})",
                         list.len(),
-                        LAYERS_MAX - 1
+                        layers.allowed(),
+                        layers.reason
                     ),
                 ));
             }
@@ -93,17 +95,7 @@ impl Case {
                         ),
                     ));
                 }
-                if !(E_MIN..=E_MAX).contains(&l.e) {
-                    return Err(invalid(
-                        &at("E"),
-                        format!(
-                            "{} is out of range: allowed {} <= E <= {} MPa",
-                            short(l.e),
-                            short(E_MIN),
-                            short(E_MAX)
-                        ),
-                    ));
-                }
+                super::within(&at("E"), "material.E_*", l.e)?;
                 if let Some(nu) = l.nu
                     && !(nu > -1.0 && nu <= 0.5)
                 {

@@ -10,7 +10,7 @@ mod mesh;
 
 use super::Case;
 use super::error::{CaseError, invalid};
-use super::limits::{E_MAX, E_MIN, short};
+use super::limits::short;
 
 /// `field` = `v` must be positive and finite (`unit` for the message).
 pub(super) fn positive(field: &str, v: f64, unit: &str) -> Result<(), CaseError> {
@@ -28,22 +28,21 @@ pub(super) fn positive(field: &str, v: f64, unit: &str) -> Result<(), CaseError>
     }
 }
 
-/// A Young's modulus `field` = `v` (MPa) within [E_MIN, E_MAX].
-pub(super) fn modulus(field: &str, v: f64) -> Result<(), CaseError> {
-    positive(field, v, "MPa")?;
-    if (E_MIN..=E_MAX).contains(&v) {
+/// `field` = `v` within the range of `key` in the table of limits
+/// ([`super::limits::LIMITS`]), refused with the table's range and reason.
+pub(super) fn within(field: &str, key: &str, v: f64) -> Result<(), CaseError> {
+    let l = super::limits::of(key);
+    if l.admits(v) {
         Ok(())
     } else {
-        Err(invalid(
-            field,
-            format!(
-                "{} is out of range: allowed {} <= E <= {} MPa (1 Pa to 1 TPa)",
-                short(v),
-                short(E_MIN),
-                short(E_MAX)
-            ),
-        ))
+        Err(invalid(field, l.refusal(v)))
     }
+}
+
+/// A Young's modulus `field` = `v` (MPa) within the table's `material.E_*`.
+pub(super) fn modulus(field: &str, v: f64) -> Result<(), CaseError> {
+    positive(field, v, "MPa")?;
+    within(field, "material.E_*", v)
 }
 
 impl Case {

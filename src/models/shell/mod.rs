@@ -3,6 +3,7 @@
 //! record fields (every fold, the load at the fold, the symmetry check), and its path and
 //! profile sampled into record rows.
 
+pub mod sampling;
 pub mod symmetry;
 
 use shell1d::{Assembly, Config, LoadParameter, Loads, ShellModel, ShellParams};
@@ -13,7 +14,7 @@ use crate::exit::Failure;
 use crate::model::{
     CapModel, CapObservables, ModelSize, Refinement, STIMULUS_SCALE, Symmetry, preload_failure,
 };
-use crate::record::{ModelExtras, ProfileRow, ShellExtras, ShellPathRow};
+use crate::record::{ModelExtras, ShellExtras};
 
 /// The cap as an [`Equilibrium`]: lambda is kappa (1/mm), a pressure (MPa) or an edge
 /// moment (N mm/mm), as `[load] parameter` says. The path ends by the cap's rule
@@ -431,71 +432,5 @@ pub fn default_settings(params: &ShellParams) -> Settings {
         lambda_max: max,
         lambda_min: -max,
         ..Settings::default()
-    }
-}
-
-/// The shell's path and profile as record rows.
-impl ShellProblem {
-    /// The path of a run as rows (every located fold among them, [`Path::points_with_folds`]):
-    /// observables, energies, the tangent's inertia, and with `modes` >= 2 the lowest
-    /// eigenvalue of each harmonic K_n, n = 2..=modes.
-    ///
-    /// [`Path::points_with_folds`]: crate::continuation::Path::points_with_folds
-    pub fn path_rows(&self, path: &Path, modes: usize) -> Vec<ShellPathRow> {
-        let p = self;
-        let m = &p.model;
-        let mut check = (modes >= 2).then(|| symmetry::HarmonicCheck::new(p, modes));
-        path.points_with_folds()
-            .iter()
-            .map(|q| {
-                let kappa = p.loads_at(q.lambda).0;
-                let e = m.assemble(
-                    &q.u,
-                    kappa,
-                    Assembly {
-                        residual: None,
-                        tangent: None,
-                        residual_kappa: None,
-                    },
-                );
-                ShellPathRow {
-                    s: q.s,
-                    lambda: q.lambda,
-                    lambda_r: q.lambda * m.params.radius,
-                    observables: p.observe(&q.u),
-                    membrane_energy: e.membrane,
-                    bending_energy: e.bending,
-                    negative_pivots: q.negative_pivots,
-                    fold: q.is_fold,
-                    lowest_eigenvalues: check
-                        .as_mut()
-                        .map(|c| symmetry::lowest_eigenvalues(p, c, &q.u, q.lambda))
-                        .unwrap_or_default(),
-                }
-            })
-            .collect()
-    }
-
-    /// The deformed meridian at the start and at the fold, 8 points per element.
-    pub fn profile_rows(&self, snap: Option<(f64, &[f64])>) -> Vec<ProfileRow> {
-        let m = &self.model;
-        let mut states = vec![("start", 0.0, m.reference_state())];
-        if let Some((value, u)) = snap {
-            states.push(("fold", value, u.to_vec()));
-        }
-        let mut rows = Vec::new();
-        for (state, lambda, u) in states {
-            rows.extend(m.meridian(&u, 8).into_iter().map(|p| ProfileRow {
-                state,
-                lambda,
-                s: p.s,
-                psi: p.s / m.params.radius,
-                r: p.r,
-                z: p.z,
-                phi: p.phi,
-                stretch: p.lambda,
-            }));
-        }
-        rows
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod body_problem;
 pub mod params;
+pub mod sampling;
 pub mod symmetry;
 
 pub use body_problem::{BodyProblem, StopRule};
@@ -21,7 +22,7 @@ use crate::linalg::{LinalgError, SkylineLdlt, SparseLdlt, SymmetricSolver};
 use crate::model::{
     CapModel, CapObservables, ModelSize, Refinement, STIMULUS_SCALE, Symmetry, preload_failure,
 };
-use crate::record::{ModelExtras, SolidExtras, SolidPathRow};
+use crate::record::{ModelExtras, SolidExtras};
 
 /// The solid cap as an [`Equilibrium`]; lambda is the growth parameter (kappa for the
 /// gradient stimulus, eps for the bilayer), a pressure (MPa) or an edge moment (N mm/mm),
@@ -534,41 +535,6 @@ pub fn default_settings(params: &SolidCapParams) -> Settings {
         lambda_max: lmax,
         lambda_min: -lmax,
         ..Settings::default()
-    }
-}
-
-/// The solid's path as record rows.
-impl SolidProblem {
-    /// The path of a solid run as rows (every located fold among them): observables, energy,
-    /// the tangent's inertia and, where the run's symmetry check is on, each harmonic's
-    /// eigenvalue nearest zero up to the first fold.
-    pub fn path_rows(&self, path: &Path) -> Vec<SolidPathRow> {
-        let p = self;
-        let mut check = (p.modes >= 2)
-            .then(|| symmetry::SolidHarmonicCheck::of(p, (2..=p.modes).collect()).ok())
-            .flatten();
-        let kappa_per = p.kappa_per_parameter();
-        let mut before_fold = true;
-        path.points_with_folds()
-            .iter()
-            .map(|q| {
-                let lowest = match (&mut check, before_fold) {
-                    (Some(c), true) => c.lowest_eigenvalues(p, &q.u, q.lambda),
-                    _ => Vec::new(),
-                };
-                before_fold &= !q.is_fold;
-                SolidPathRow {
-                    s: q.s,
-                    lambda: q.lambda,
-                    kappa: kappa_per.map_or(f64::NAN, |k| k * q.lambda),
-                    observables: p.observe(&q.u),
-                    energy: p.cap.model.energy(&q.u, q.lambda),
-                    negative_pivots: q.negative_pivots,
-                    fold: q.is_fold,
-                    lowest_eigenvalues: lowest,
-                }
-            })
-            .collect()
     }
 }
 

@@ -1,22 +1,23 @@
 //! `snapcap demo`: the embedded default run, five caps of the source paper by both models,
-//! the shell's kappa_c/kappa_c^full curves, figures, VTK and ParaView's pictures.
+//! the shell's kappa_c/kappa_c^full curves, figures, VTK and ParaView's pictures; the
+//! binary's `demo` command calls [`demo`].
 
-use super::super::*;
-use snapcap::case::Case;
-use snapcap::exit::Failure;
-use snapcap::harness::{self};
-use snapcap::models::shell::ShellProblem;
-use snapcap::models::solid::SolidProblem;
-use snapcap::output;
-use snapcap::record::Model;
-use snapcap::run::RunOptions;
 use std::path::Path;
+
+use crate::case::Case;
+use crate::exit::Failure;
+use crate::harness;
+use crate::models::shell::ShellProblem;
+use crate::models::solid::SolidProblem;
+use crate::output;
+use crate::record::Model;
+use crate::run::RunOptions;
 
 /// The demo's caps: (name, case) solved by both models, then the shell alone over
 /// theta_a/theta for the source paper's curves.
-pub(crate) fn demo_caps() -> (Vec<(&'static str, Case)>, Vec<Case>) {
+pub fn demo_caps() -> (Vec<(&'static str, Case)>, Vec<Case>) {
     let cap = |radius: f64, h: f64, theta: f64, config: &str, fraction: Option<f64>| {
-        let mut o: Overrides = vec![
+        let mut o: Vec<(String, toml::Value)> = vec![
             ("cap.R".into(), toml::Value::Float(radius)),
             ("cap.h".into(), toml::Value::Float(h)),
             ("cap.theta".into(), toml::Value::Float(theta)),
@@ -60,7 +61,13 @@ pub(crate) fn demo_caps() -> (Vec<(&'static str, Case)>, Vec<Case>) {
     (both, shell_only)
 }
 
-pub(crate) fn demo(out: &Path) -> Result<(), Failure> {
+/// Runs the demo into `out`: solves its caps (both models on five, the shell alone on the
+/// kappa_c/kappa_c^full curves; in parallel), prints the summary table, writes
+/// `demo.jsonl`, the report's figures and tables in `figures/` (drawn from the records),
+/// the reference cap's ParaView series in `vtk/` (from its field records), its path table
+/// and ParaView's pictures when ParaView is installed. `show_progress` shows a spinner on
+/// stderr.
+pub fn demo(out: &Path, show_progress: bool) -> Result<(), Failure> {
     use rayon::prelude::*;
     let t0 = std::time::Instant::now();
     let (both, shell_only) = demo_caps();
@@ -77,7 +84,15 @@ pub(crate) fn demo(out: &Path) -> Result<(), Failure> {
         error_estimates: false,
         ..RunOptions::single()
     };
-    let pb = spinner();
+    let pb = if show_progress {
+        let pb = indicatif::ProgressBar::new_spinner();
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} [{elapsed}]") {
+            pb.set_style(style);
+        }
+        pb
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     pb.set_message("demo: solving");
     pb.enable_steady_tick(std::time::Duration::from_millis(200));
     // The reference cap is solved once, its runs kept for ParaView.
@@ -90,10 +105,10 @@ pub(crate) fn demo(out: &Path) -> Result<(), Failure> {
     let mut records = vec![harness::record(
         reference,
         &[Model::Shell, Model::Solid],
-        Some(snapcap::record::ModelOutcome::Solved(Box::new(
+        Some(crate::record::ModelOutcome::Solved(Box::new(
             ref_shell.result.clone(),
         ))),
-        Some(snapcap::record::ModelOutcome::Solved(Box::new(
+        Some(crate::record::ModelOutcome::Solved(Box::new(
             ref_solid.result.clone(),
         ))),
     )];
@@ -120,14 +135,17 @@ pub(crate) fn demo(out: &Path) -> Result<(), Failure> {
     let jsonl = out.join("demo.jsonl");
     std::fs::write(&jsonl, lines).map_err(|e| Failure::write(&jsonl, e))?;
     let figures = out.join("figures");
-    snapcap::figures::report(&records, &figures).map_err(|e| Failure::write(&figures, e))?;
+    crate::figures::report(&records, &figures).map_err(|e| Failure::write(&figures, e))?;
     let vtk = out.join("vtk");
-    output::shell_vtk::write_shell_vtk(&ref_shell.run, &vtk)
+    let (shell, solid) = (&ref_shell.run, &ref_solid.run);
+    let snap = shell.snap.as_ref().map(|s| (s.value, s.u.as_slice()));
+    output::series::write_shell_series(&vtk, &shell.model.path_fields(&shell.path, snap))
         .map_err(|e| Failure::write(&vtk, e))?;
     let csv = out.join("reference_shell_path.csv");
-    output::csv::write_path(&ref_shell.run.model.path_rows(&ref_shell.run.path, 0), &csv)
+    output::csv::write_path(&shell.model.path_table(&shell.path, 0), &csv)
         .map_err(|e| Failure::write(&csv, e))?;
-    output::solid_vtk::write_vtk(&ref_solid.run, &vtk).map_err(|e| Failure::write(&vtk, e))?;
+    output::series::write_solid_series(&vtk, &solid.model.path_fields(&solid.path))
+        .map_err(|e| Failure::write(&vtk, e))?;
     let solved = t0.elapsed().as_secs_f64();
     let pictures = match output::render::render(&vtk, &figures) {
         Ok(r) => format!(
