@@ -294,6 +294,10 @@ fn main() -> ExitCode {
         Command::Shell(a) => shell(*a),
         Command::Solid(a) => solid(*a),
         Command::Demo { out } => snapcap::demo::demo(&out, std::io::stderr().is_terminal()),
+        Command::Limits => {
+            print!("{}", snapcap::case::limits::markdown());
+            Ok(())
+        }
         Command::Render { vtk, out, json } => render_cmd(&vtk, out.as_deref(), json),
         Command::Compare {
             case,

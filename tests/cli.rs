@@ -15,6 +15,8 @@ mod commands;
 mod hostile;
 #[path = "cli/json_keys.rs"]
 mod json_keys;
+#[path = "cli/limits.rs"]
+mod limits;
 #[path = "cli/render.rs"]
 mod render;
 #[path = "cli/sweeps.rs"]

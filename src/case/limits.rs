@@ -59,6 +59,13 @@ impl Limit {
         } else {
             format!(" {}", self.unit)
         };
+        let short = |v: f64| {
+            if v == std::f64::consts::PI {
+                "pi".to_string()
+            } else {
+                short(v)
+            }
+        };
         match (self.low_open, self.high_open) {
             (false, false) => format!("{}..={}{unit}", short(self.low), short(self.high)),
             (a, b) => format!(
@@ -79,8 +86,13 @@ impl Limit {
         }
     }
 
-    fn symbol(&self) -> &'static str {
-        self.key.rsplit('.').next().unwrap_or(self.key)
+    /// The quantity's symbol: the key's last part (`h/R` for `cap.h / cap.R`).
+    fn symbol(&self) -> String {
+        self.key
+            .split(" / ")
+            .map(|k| k.rsplit('.').next().unwrap_or(k))
+            .collect::<Vec<_>>()
+            .join("/")
     }
 
     /// Whether `v` is allowed.
@@ -146,7 +158,7 @@ pub const LIMITS: &[Limit] = &[
             H_OVER_R_MIN,
             1.0,
             "-",
-            "thinner is beyond double precision: the membrane stiffness exceeds the bending stiffness by 12 (R/h)^2",
+            "a shell, thinner than its radius; below 1e-6 beyond double precision: the membrane stiffness exceeds the bending stiffness by 12 (R/h)^2",
         )
     },
     Limit {
@@ -181,7 +193,7 @@ pub const LIMITS: &[Limit] = &[
         1.0,
         LAYERS_MAX as f64,
         "layers",
-        "the gmsh template takes LAYERS_MAX - 1 interfaces",
+        "the gmsh template takes up to 8 interfaces",
     ),
     limit(
         "shell.elements",

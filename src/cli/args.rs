@@ -105,6 +105,9 @@ pub(crate) enum Command {
         #[arg(long, default_value = "results")]
         out: PathBuf,
     },
+    /// The table of limits: every bounded case key's range, unit and reason (Markdown, as
+    /// in the README).
+    Limits,
     /// ParaView pictures (PNG) of a directory written by --vtk or the demo: the revolved
     /// cap at its reference state and at the fold (needs pvbatch, and xvfb-run without a
     /// display).

@@ -8,7 +8,7 @@ fn bad_flags_exit_2_naming_the_field_and_range() {
     let cases: &[(&[&str], &str, &str)] = &[
         (&["--h", "0"], "cap.h", "h > 0"),
         (&["--h", "-1"], "cap.h", "h > 0"),
-        (&["--R", "-3"], "cap.R", "R > 0"),
+        (&["--R", "-3"], "cap.R", "0 < R"),
         (&["--theta", "0"], "cap.theta", "0 < theta < pi"),
         (&["--theta", "3.2"], "cap.theta", "0 < theta < pi"),
         (

@@ -82,7 +82,7 @@ fn each_finding_is_refused_with_its_reason() {
             2,
             vec!["solid.solver", "expected a string"],
         ),
-        (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "h/R >="]),
+        (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "1e-6 <= h/R < 1"]),
         // Held loads panicked (an empty path indexed) or failed with "initial state": they
         // are now preloaded, and a held load beyond the cap's own fold is refused.
         (
@@ -149,7 +149,7 @@ fn each_finding_is_refused_with_its_reason() {
         (
             args(&["shell", "--R", "-inf"]),
             2,
-            vec!["cap.R", "-inf", "R > 0"],
+            vec!["cap.R", "-inf", "0 < R"],
         ),
         // An active edge of 0.99999999999 theta left a sliver element: "no physical fold".
         (

@@ -9,19 +9,8 @@ impl Case {
     /// `[cap]` and theta_a: R, h (and h/R), theta, the active region.
     pub(super) fn validate_cap(&self) -> Result<(), CaseError> {
         let c = &self.cap;
-        positive("cap.R", c.radius, "mm")?;
         within("cap.R", "cap.R", c.radius)?;
         positive("cap.h", c.h, "mm")?;
-        if c.h >= c.radius {
-            return Err(invalid(
-                "cap.h",
-                format!(
-                    "{} is out of range: allowed h < R = {} (mm)",
-                    short(c.h),
-                    short(c.radius)
-                ),
-            ));
-        }
         if !limits::of("cap.h / cap.R").admits(c.h / c.radius) {
             return Err(invalid(
                 "cap.h",
