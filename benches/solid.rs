@@ -157,7 +157,6 @@ fn bench_symmetry_check(c: &mut Criterion) {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes: 0,
     };
     let mut group = c.benchmark_group("solid_symmetry");
     group.sample_size(10);

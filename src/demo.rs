@@ -142,7 +142,7 @@ pub fn demo(out: &Path, show_progress: bool) -> Result<(), Failure> {
     output::series::write_shell_series(&vtk, &shell.model.path_fields(&shell.path, snap))
         .map_err(|e| Failure::write(&vtk, e))?;
     let csv = out.join("reference_shell_path.csv");
-    output::csv::write_path(&shell.model.path_table(&shell.path, 0), &csv)
+    output::csv::write_path(&shell.model.path_table(&shell.path), &csv)
         .map_err(|e| Failure::write(&csv, e))?;
     output::series::write_solid_series(&vtk, &solid.model.path_fields(&solid.path))
         .map_err(|e| Failure::write(&vtk, e))?;

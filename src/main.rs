@@ -74,11 +74,11 @@ fn finish<M: snapcap::model::CapModel>(
 }
 
 fn shell(args: ShellArgs) -> Result<(), Failure> {
-    let case = args.case.load(Vec::new())?;
-    let options = args.run.options(RunOptions {
-        modes: args.modes,
-        ..RunOptions::single()
-    });
+    let modes = args
+        .modes
+        .map(|m| ("shell.modes".to_string(), cli::args::integer(m)));
+    let case = args.case.load(modes.into_iter().collect())?;
+    let options = args.run.options(RunOptions::single());
     let solved = solve_with_progress::<ShellProblem>(&case, &options)?;
     let run = &solved.run;
     // The record's bifurcation is the run's symmetry loss without its state.
@@ -92,7 +92,7 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
     }
     let snap = run.snap.as_ref().map(|s| (s.value, s.u.as_slice()));
     if let Some(p) = &args.path {
-        output::csv::write_path(&run.model.path_table(&run.path, args.modes), p)
+        output::csv::write_path(&run.model.path_table(&run.path), p)
             .map_err(|e| Failure::write(p, e))?;
     }
     if let Some(d) = &args.vtk {
@@ -131,7 +131,12 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
 }
 
 fn compare(args: CaseArgs, solid: SolidFlags, run: RunFlags, json: bool) -> Result<(), Failure> {
-    let case = args.load(solid.overrides())?;
+    // `--modes` is both models' check here: shell.modes beside solid.modes.
+    let mut o = solid.overrides();
+    if let Some(m) = solid.modes {
+        o.push(("shell.modes".into(), cli::args::integer(m)));
+    }
+    let case = args.load(o)?;
     let pb = spinner();
     pb.set_message("compare: shell and solid, with refinement pairs");
     pb.enable_steady_tick(std::time::Duration::from_millis(200));

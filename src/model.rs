@@ -8,7 +8,7 @@
 //! symmetry check, the snap point, kappa_c, its error estimate, the fully active twin and
 //! the record are the driver's.
 
-use crate::case::{Case, short};
+use crate::case::{Case, LoadParameter, short};
 use crate::continuation::preload::PreloadError;
 use crate::continuation::scan::ModeLoss;
 use crate::continuation::{Equilibrium, Path, Settings, Verdict};
@@ -26,6 +26,33 @@ pub const EVERSION_MARGIN: f64 = 0.25;
 /// displacements (over R) weigh alike. Weighting kappa more makes the fold a sharp corner
 /// of the scaled path and costs 2-3 times the steps, for the same kappa_c.
 pub const STIMULUS_SCALE: f64 = 10.0;
+
+pub use crate::case::derived::classical_pressure;
+
+/// The scale of an edge moment path in the arclength (N mm/mm): D (1 + nu) STIMULUS_SCALE / R,
+/// the edge moment equivalent of the stimulus scale, with D = E h^3 / (12 (1 - nu^2)) of
+/// the stiffer modulus `e`.
+pub fn edge_moment_scale(e: f64, h: f64, radius: f64, nu: f64) -> f64 {
+    let d = e * h.powi(3) / (12.0 * (1.0 - nu * nu));
+    d * (1.0 + nu) * STIMULUS_SCALE / radius
+}
+
+/// The scale in the arclength of a case's mechanical load parameter: [`classical_pressure`]
+/// with the passive modulus for a pressure, [`edge_moment_scale`] with the stiffer modulus
+/// for an edge moment; `None` on a stimulus path (each model scales its own stimulus).
+pub fn load_scale(case: &Case) -> Option<f64> {
+    let (c, m) = (&case.cap, &case.material);
+    match case.load.parameter {
+        LoadParameter::Kappa => None,
+        LoadParameter::Pressure => Some(classical_pressure(m.e_passive, c.h, c.radius, m.nu)),
+        LoadParameter::EdgeMoment => Some(edge_moment_scale(
+            m.e_passive.max(m.e_active),
+            c.h,
+            c.radius,
+            m.nu,
+        )),
+    }
+}
 
 /// What a model's symmetry check found along a path.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -113,9 +140,9 @@ pub trait CapModel: Equilibrium + Sized {
         Verdict::Continue
     }
 
-    /// The symmetry check along `path` (followed with `settings`), harmonics 2..=`modes`
-    /// where the model takes the request (docs/MODEL.md §5). By default: none.
-    fn symmetry(&self, _path: &Path, _settings: &Settings, _modes: usize) -> Symmetry {
+    /// The model's symmetry check along `path` (followed with `settings`), harmonics
+    /// 2..=the case's `shell.modes` or `solid.modes` (docs/MODEL.md §5). By default: none.
+    fn symmetry(&self, _path: &Path, _settings: &Settings) -> Symmetry {
         Symmetry::default()
     }
 

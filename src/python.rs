@@ -167,8 +167,8 @@ mod snapcap_python {
     }
 
     /// One model ("shell" or "solid") on one case: (record JSON, failure reason or None,
-    /// path columns JSON when `path`). `modes` is the shell's symmetry check (None: the
-    /// default); `vtk` a directory for the model's ParaView files; `stop_at_fold` ends the
+    /// path columns JSON when `path`). `modes` is the model's symmetry check, its case key
+    /// `shell.modes` or `solid.modes` (None: the case's); `vtk` a directory for the model's ParaView files; `stop_at_fold` ends the
     /// path at the first fold.
     #[pyfunction]
     #[pyo3(signature = (model, case_file=None, case_table=None, overrides=Vec::new(),
@@ -188,9 +188,12 @@ mod snapcap_python {
         stop_at_fold: bool,
     ) -> PyResult<Reply> {
         let run = || -> Result<Reply, Failure> {
+            let mut overrides = overrides;
+            if let Some(m) = modes {
+                overrides.push((format!("{model}.modes"), m.to_string()));
+            }
             let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
             let options = RunOptions {
-                modes: modes.unwrap_or(crate::case::limits::DEFAULT_MODES),
                 error_estimates,
                 after_fold: !stop_at_fold,
                 ..RunOptions::single()
@@ -207,7 +210,7 @@ mod snapcap_python {
                     }
                     Ok(reply(
                         &s,
-                        |r| path_columns(&r.model.path_table(&r.path, options.modes)),
+                        |r| path_columns(&r.model.path_table(&r.path)),
                         path,
                     ))
                 }

@@ -23,8 +23,6 @@ pub struct RunOptions {
     /// Follow the path past the first fold (the inverted branch); else stop once the first
     /// fold is located.
     pub after_fold: bool,
-    /// Highest harmonic of the symmetry check (0: none; models without one ignore it).
-    pub modes: usize,
 }
 
 impl RunOptions {
@@ -34,7 +32,6 @@ impl RunOptions {
             error_estimates: true,
             keep_path: false,
             after_fold: true,
-            modes: crate::case::limits::DEFAULT_MODES,
         }
     }
 }
@@ -149,7 +146,7 @@ impl<M: CapModel> CapRun<M> {
         let mut run = Self::follow(model, s, progress);
         run.seconds = t0.elapsed().as_secs_f64();
         if !run.path.points.is_empty() {
-            run.symmetry = run.model.symmetry(&run.path, &run.settings, options.modes);
+            run.symmetry = run.model.symmetry(&run.path, &run.settings);
         }
         Ok(run)
     }

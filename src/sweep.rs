@@ -11,7 +11,8 @@
 //! error_estimates = false       # kappa_c error estimates (2-3 extra runs per model)
 //! keep_path = false             # a decimated path (kappa, dbeta_out) per model
 //! after_fold = false            # follow the path past the first fold (the inverted branch)
-//! modes = 16                    # the shell's symmetry check up to this harmonic (0: off)
+//! modes = 16                    # the symmetry check up to this harmonic (0: off), for every
+//!                               # model run: shell.modes and solid.modes of each case
 //! ```
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -114,8 +115,8 @@ impl SweepSpec {
             error_estimates: false,
             keep_path: false,
             after_fold: false,
-            modes: crate::case::limits::DEFAULT_MODES,
         };
+        let mut modes = None;
         for (k, v) in sweep {
             match (k.as_str(), v) {
                 ("models", toml::Value::Array(a)) => {
@@ -131,12 +132,17 @@ impl SweepSpec {
                 ("error_estimates", toml::Value::Boolean(b)) => options.error_estimates = b,
                 ("keep_path", toml::Value::Boolean(b)) => options.keep_path = b,
                 ("after_fold", toml::Value::Boolean(b)) => options.after_fold = b,
-                ("modes", toml::Value::Integer(n)) if (0..=64).contains(&n) => {
-                    options.modes = n as usize
+                ("modes", toml::Value::Integer(n))
+                    if crate::case::limits::of("shell.modes").admits(n as f64) =>
+                {
+                    modes = Some(n)
                 }
                 ("modes", other) => {
+                    let l = crate::case::limits::of("shell.modes");
                     return Err(bad(format!(
-                        "sweep.modes = {other}: allowed an integer 0..=64 (the highest harmonic of the shell's symmetry check; 0 = off)"
+                        "sweep.modes = {other}: allowed an integer {} ({}; the symmetry check's highest harmonic)",
+                        l.allowed(),
+                        l.reason
                     )));
                 }
                 ("models" | "zip" | "error_estimates" | "keep_path" | "after_fold", other) => {
@@ -166,6 +172,18 @@ impl SweepSpec {
             return Err(bad(
                 "the [sweep] table names no case key: nothing to sweep".into()
             ));
+        }
+        // `modes` is the case keys `shell.modes` and `solid.modes` of the models run (one
+        // meaning of modes everywhere), validated with each case.
+        if let Some(n) = modes {
+            let key = |m: &Model| match m {
+                Model::Shell => "shell.modes",
+                Model::Solid => "solid.modes",
+            };
+            for m in &models {
+                set_dotted(&mut base, key(m), toml::Value::Integer(n))
+                    .map_err(|e| bad(format!("sweep.modes: {e}")))?;
+            }
         }
         if zip && axes.iter().any(|(_, v)| v.len() != axes[0].1.len()) {
             return Err(bad("zip = true needs lists of equal length".into()));

@@ -320,3 +320,63 @@ fn the_import_reader_sees_use_groups_and_skips_comments() {
     let got: Vec<String> = imports(text).into_iter().collect();
     assert_eq!(got, ["case", "linalg", "record"]);
 }
+
+/// The models of layer 3 stand side by side: neither the shell's adapter nor the solid's
+/// names the other (what both need, such as the load scale, is the contract's, L2).
+#[test]
+fn no_model_names_another() {
+    let (root, files) = root_sources();
+    let mut broken = Vec::new();
+    for f in &files {
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let Some(own) = ["models/shell", "models/solid"]
+            .iter()
+            .find(|m| rel.starts_with(*m))
+        else {
+            continue;
+        };
+        let other = if own.ends_with("shell") {
+            "solid"
+        } else {
+            "shell"
+        };
+        let text = code(&std::fs::read_to_string(f).unwrap());
+        for name in [format!("super::{other}"), format!("models::{other}")] {
+            if text.contains(&name) {
+                broken.push(format!("{rel}: names {name}"));
+            }
+        }
+    }
+    assert!(broken.is_empty(), "{}", broken.join("\n"));
+}
+
+/// Output and figures are drawn from records: nothing under `output/` or `figures/` names
+/// a model crate, a model adapter or the driver (a table, figure or VTK file that needed a
+/// model in hand could not be redrawn from a run's written files).
+#[test]
+fn output_and_figures_name_no_model() {
+    let (root, files) = root_sources();
+    let mut broken = Vec::new();
+    for f in &files {
+        let m = module_of(&root, f);
+        if !["output", "figures"].contains(&m.as_str()) {
+            continue;
+        }
+        let text = code(&std::fs::read_to_string(f).unwrap());
+        for dep in imports(&text) {
+            if ["models", "model", "run", "harness"].contains(&dep.as_str()) {
+                broken.push(format!("{}: crate::{dep}", f.display()));
+            }
+        }
+        for word in ["shell1d::", "solid2d::"] {
+            if text.contains(word) {
+                broken.push(format!("{}: names `{word}`", f.display()));
+            }
+        }
+    }
+    assert!(broken.is_empty(), "{}", broken.join("\n"));
+}

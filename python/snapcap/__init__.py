@@ -176,7 +176,8 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
         (no more negative pivots than at the start), ``fold`` (bool), ``lambda_n2``..
         (lowest eigenvalue of each harmonic): the columns of ``snapcap shell --path``.
         The result's ``path_parameter`` names the parameter and its unit.
-    modes: the symmetry check's highest harmonic (default 16; 0: off).
+    modes: the symmetry check's highest harmonic, ``shell.modes`` (default 16; 0: off);
+        for :func:`solid` it is ``solid.modes``.
     error_estimates: estimate kappa_c's discretisation error (two refined runs;
         ``--no-error-estimate`` when False).
     stop_at_fold: end the path at the first fold (``--stop-at-fold``); kappa_c is the same.
@@ -185,9 +186,9 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
     return _solve("shell", case, path, modes, error_estimates, stop_at_fold, vtk, keys)
 
 
-def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = True,
-          stop_at_fold: bool = False, vtk: Union[None, str, "os.PathLike[str]"] = None,
-          **keys: Any) -> Dict[str, Any]:
+def solid(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = None,
+          error_estimates: bool = True, stop_at_fold: bool = False,
+          vtk: Union[None, str, "os.PathLike[str]"] = None, **keys: Any) -> Dict[str, Any]:
     """The 2D axisymmetric finite-strain solid's snap-through: ``snapcap solid --json``.
 
     As :func:`shell`, plus ``stimulus``, ``eps_c`` (a laminate's stimulus at the fold),
@@ -196,7 +197,7 @@ def solid(case: CaseLike = None, *, path: bool = False, error_estimates: bool = 
     check (``solid.modes``; on by default), ``lambda_n2``... (each harmonic's signed
     eigenvalue of K_n nearest zero up to the first fold, nan past it).
     """
-    return _solve("solid", case, path, None, error_estimates, stop_at_fold, vtk, keys)
+    return _solve("solid", case, path, modes, error_estimates, stop_at_fold, vtk, keys)
 
 
 def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:

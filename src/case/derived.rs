@@ -19,6 +19,12 @@ impl Case {
         }
     }
 
+    /// The shell's symmetry check's highest harmonic: `shell.modes` where set, else
+    /// [`super::limits::DEFAULT_MODES`].
+    pub fn shell_modes(&self) -> usize {
+        self.shell.modes.unwrap_or(super::limits::DEFAULT_MODES)
+    }
+
     /// Whether a load has a second variation of its own (a follower pressure, an edge
     /// moment): the solid's harmonic check has none of it. Dead pressures and tractions
     /// are linear in the displacement in 3D too.
@@ -202,5 +208,21 @@ impl Case {
     /// Whether the case is a general body (`[[solid.regions]]` given).
     pub fn is_body(&self) -> bool {
         !self.solid.regions.is_empty()
+    }
+}
+
+/// The classical buckling pressure of a complete sphere of radius `radius` (mm), thickness
+/// `h` (mm), modulus `e` (MPa) and Poisson ratio `nu`: p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2))
+/// (MPa; Zoelly 1915), the scale of a pressure path in the arclength and of the pressures
+/// the reports quote.
+pub fn classical_pressure(e: f64, h: f64, radius: f64, nu: f64) -> f64 {
+    2.0 * e * (h / radius).powi(2) / (3.0 * (1.0 - nu * nu)).sqrt()
+}
+
+impl Case {
+    /// The cap's [`classical_pressure`] with the passive modulus (MPa).
+    pub fn classical_pressure(&self) -> f64 {
+        let (c, m) = (&self.cap, &self.material);
+        classical_pressure(m.e_passive, c.h, c.radius, m.nu)
     }
 }

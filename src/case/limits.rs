@@ -210,6 +210,13 @@ pub const LIMITS: &[Limit] = &[
         "fewer under-integrate the cubic Hermite element: zero-energy modes make kappa_c 4 to 100 times too small",
     ),
     limit(
+        "shell.modes",
+        0.0,
+        64.0,
+        "-",
+        "harmonics n = 2..=modes; 0 turns the check off",
+    ),
+    limit(
         "shell.grading",
         0.0,
         100.0,

@@ -164,6 +164,11 @@ pub struct ShellSection {
     pub grading: f64,
     /// Gauss points per element, 3..=5.
     pub gauss_points: usize,
+    /// The shell's symmetry check up to harmonic `modes` (K_n of shell1d::fourier,
+    /// n = 2..=modes; 0: off). Unset: [`super::limits::DEFAULT_MODES`]. `--modes` sets
+    /// it (and `solid.modes` on the commands that run the solid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<usize>,
 }
 
 impl Default for ShellSection {
@@ -172,6 +177,7 @@ impl Default for ShellSection {
             elements: None,
             grading: shell1d::DEFAULT_GRADING,
             gauss_points: 4,
+            modes: None,
         }
     }
 }

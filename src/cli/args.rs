@@ -208,8 +208,9 @@ pub(crate) struct SolidFlags {
     /// [solid] solver: auto | skyline | sparse (the tangent's factorisation).
     #[arg(long)]
     pub(crate) solver: Option<String>,
-    /// [solid] modes: the solid's symmetry check, harmonics n = 2..=MODES (0: off; unset: 16
-    /// where it applies, off under a follower pressure or an edge moment).
+    /// [solid] modes: the symmetry check, harmonics n = 2..=MODES along the path (0: off;
+    /// unset: 16 where it applies, off under a follower pressure or an edge moment; on
+    /// `compare`, [shell] modes too).
     #[arg(long = "modes")]
     pub(crate) modes: Option<usize>,
 }
@@ -247,9 +248,10 @@ pub(crate) struct ShellArgs {
     /// Write the first bifurcation's mode on the revolved surface (VTU), if there is one.
     #[arg(long)]
     pub(crate) mode: Option<PathBuf>,
-    /// Check the harmonics n = 2..=MODES for symmetry breaking up to the fold (0: off).
-    #[arg(long, default_value_t = snapcap::case::limits::DEFAULT_MODES)]
-    pub(crate) modes: usize,
+    /// [shell] modes: the symmetry check, harmonics n = 2..=MODES along the path (0: off;
+    /// unset: 16).
+    #[arg(long)]
+    pub(crate) modes: Option<usize>,
 }
 
 #[derive(Args)]

@@ -10,11 +10,6 @@ fn fmt(v: Option<f64>, prec: usize) -> String {
 
 /// The classical buckling pressure of the case's cap, p_cl = 2 E_p (h/R)^2 /
 /// sqrt(3 (1 - nu^2)) (MPa).
-fn classical_pressure(case: &Case) -> f64 {
-    let (c, m) = (&case.cap, &case.material);
-    2.0 * m.e_passive * (c.h / c.radius).powi(2) / (3.0 * (1.0 - m.nu * m.nu)).sqrt()
-}
-
 /// The discretisation error, when estimated.
 fn error_note(r: &CapResult) -> String {
     r.kappa_c_error
@@ -139,7 +134,7 @@ pub fn single(case: &Case, r: &CapResult) -> String {
         LoadParameter::Pressure if case.is_body() => format!("{name} = {v:.6e}"),
         LoadParameter::Pressure => format!(
             "{name} = {v:.6e} {unit}, p/p_cl = {:.5}",
-            v / classical_pressure(case)
+            v / case.classical_pressure()
         ),
         LoadParameter::EdgeMoment => format!("{name} = {v:.6e} {unit}"),
     };

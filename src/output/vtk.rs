@@ -263,9 +263,9 @@ fn linear_pieces(shape: CellShape, c: &[usize]) -> Vec<Vec<usize>> {
 /// sweeps a quadrilateral, a quadrilateral a hexahedron, a triangle a wedge (degenerate at
 /// the axis). With `warp`, the points are first moved by the frame's `displacement`
 /// (a section drawn in its deformed place). Vectors (v_r, 0, v_z) turn with the azimuth;
-/// a mode frame's amplitudes (a, b, c) become the 3D mode a cos(n t) e_r + b sin(n t) e_t
-/// + c cos(n t) e_z, scaled to a largest magnitude of 1; scalars repeat; the cell data of
-/// a revolved cell is its meridian cell's.
+/// a mode frame's amplitudes (a, b, c) become the 3D mode
+/// a cos(n t) e_r + b sin(n t) e_t + c cos(n t) e_z, scaled to a largest magnitude of 1;
+/// scalars repeat; the cell data of a revolved cell is its meridian cell's.
 pub fn revolve(frame: &FieldFrame, copies: usize, warp: bool) -> FieldFrame {
     let np = frame.points.len();
     let moved: Vec<[f64; 3]> = match (warp, frame.point_array("displacement")) {
@@ -433,7 +433,8 @@ pub fn write_series(
     for (i, frame) in fields.points.iter().enumerate() {
         // A point lies before the first fold while its arclength is below the fold's
         // (`continuation::Path::first_fold_arclength`).
-        before_fold &= !(frame.tag.arclength >= fold_s);
+        before_fold &= frame.tag.arclength.partial_cmp(&fold_s) == Some(std::cmp::Ordering::Less)
+            || fold_s.is_nan();
         if !(keep(i) || i == last) {
             continue;
         }

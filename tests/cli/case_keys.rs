@@ -177,6 +177,14 @@ const ROWS: &[Row] = &[
         Changes,
         Unchanged,
     ),
+    // The shell's symmetry check adds its verdict (bifurcation, modes_checked).
+    (
+        "shell.modes",
+        &[],
+        &[("shell.modes", "4")],
+        Changes,
+        Unchanged,
+    ),
     ("solid.mesher", &[], GMSH, Unchanged, Changes),
     (
         "solid.gmsh_elements",
@@ -297,7 +305,7 @@ fn case_keys() -> BTreeSet<String> {
                [stimulus]\nkind = \"bilayer\"\nouter_fraction = 0.5\nE_outer = 1.0\nE_inner = 1.0\n\
                calibration = { quantity = \"B\", unit = \"T\", slope = 0.1 }\n\
                passive_layers = [{ fraction = 1.0, E = 1.0 }]\n\
-               [shell]\nelements = 32\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\nmodes = 4\n";
+               [shell]\nelements = 32\nmodes = 4\n[solid]\nmesh = \"m.msh\"\nn_thick = 2\nn_merid = 20\nmodes = 4\n";
     let mut t = Case::from_toml(all, "all keys").unwrap().to_table();
     // fraction is the other way of giving theta_a.
     t["active"]
@@ -333,7 +341,6 @@ fn result_of(model: Model, case: &Case) -> Result<serde_json::Value, String> {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes: 0,
     };
     match outcome_of(model, case, &options) {
         ModelOutcome::Solved(r) => {

@@ -463,7 +463,6 @@ fn calibrated_stimulus_round_trips_to_kappa_c() {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes: 0,
     };
     let with = |sets: &[(&str, &str)]| {
         let o: Vec<(String, toml::Value)> = sets

@@ -82,7 +82,11 @@ fn each_finding_is_refused_with_its_reason() {
             2,
             vec!["solid.solver", "expected a string"],
         ),
-        (args(&["shell", "--h", "1e-12"]), 2, vec!["cap.h", "1e-6 <= h/R < 1"]),
+        (
+            args(&["shell", "--h", "1e-12"]),
+            2,
+            vec!["cap.h", "1e-6 <= h/R < 1"],
+        ),
         // Held loads panicked (an empty path indexed) or failed with "initial state": they
         // are now preloaded, and a held load beyond the cap's own fold is refused.
         (

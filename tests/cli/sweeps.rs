@@ -512,8 +512,8 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
 
 /// A sweep whose solid runs its symmetry check (solid.modes): each record carries both
 /// models' first loss of axisymmetry, and the report's figure (h) and summary.json's
-/// `bifurcation_map` give kappa_b(solid) / kappa_b(shell) with both n (the deep cap
-/// R = 20, h = 0.5, theta = 1, nu = 0.3: n = 3 in both, tests/solid/symmetry.rs).
+/// `bifurcation_map` give kappa_b(solid) / kappa_b(shell) with both n, the records' own
+/// (the deep cap R = 20, h = 0.5, theta = 1, nu = 0.3, where the two models agree).
 #[test]
 fn report_maps_the_symmetry_check_of_both_models() {
     let d = dir("bifurcation-map");
@@ -532,8 +532,27 @@ fn report_maps_the_symmetry_check_of_both_models() {
         serde_json::from_str(&std::fs::read_to_string(rep.join("summary.json")).unwrap()).unwrap();
     let row = &sum["bifurcation_map"][0];
     println!("{row}");
-    assert_eq!(row["n_shell"], 3);
-    assert_eq!(row["n_solid"], 3);
+    // The two models agree on the harmonic, and the map carries the records' own.
+    use snapcap::record::Model;
+    assert_eq!(row["n_shell"], row["n_solid"]);
+    let rec: snapcap::record::CaseRecord = serde_json::from_str(
+        std::fs::read_to_string(&results)
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    let n_of = |m: Model| {
+        let r = rec.result(m).unwrap();
+        let b = match m {
+            Model::Shell => r.shell().unwrap().bifurcation.clone(),
+            Model::Solid => r.solid().unwrap().bifurcation.clone(),
+        };
+        b.expect("a loss of symmetry").n
+    };
+    assert_eq!(row["n_shell"], n_of(Model::Shell));
+    assert_eq!(row["n_solid"], n_of(Model::Solid));
     let ratio = row["ratio"].as_f64().unwrap();
     assert!((ratio - 1.0).abs() < 1e-2, "{ratio}");
 }

@@ -212,6 +212,28 @@ fn partially_active_caps_bifurcate_with_fourth_order_convergence() {
     // converged too, but to a limit off by 3.3e-5 for this bulk cap.)
     let mut p = ShellParams::reference_cap().with_active(shell1d::Config::Bulk, 0.8);
     p.h = 0.25;
+    // The harmonic is the other model's: the solid (h/R = 0.01, its own K_n on the
+    // section) checked to n = 8 on the same cap, before its fold. (Both give n = 6.)
+    let mut case = snapcap::case::Case::default();
+    case.cap.h = 0.25;
+    case.active.config = snapcap::case::ActiveConfig::Bulk;
+    case.active.fraction = Some(0.8);
+    case.solid.modes = Some(8);
+    let options = snapcap::run::RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+    };
+    let solid = snapcap::harness::outcome_of(snapcap::record::Model::Solid, &case, &options);
+    let solid = solid
+        .result()
+        .expect("solved")
+        .solid()
+        .unwrap()
+        .bifurcation
+        .clone();
+    let solid = solid.expect("the solid loses symmetry");
+    assert!(solid.before_fold);
     let values: Vec<f64> = [24, 48, 96, 192]
         .iter()
         .map(|&e| {
@@ -219,10 +241,16 @@ fn partially_active_caps_bifurcate_with_fourth_order_convergence() {
             q.elements = e;
             let (b, kc) = bifurcation(q, 0.4);
             let b = b.expect("a bifurcation");
-            assert!(b.before_fold && b.n == 6 && b.value < kc);
+            assert!(b.before_fold && b.value < kc);
+            assert_eq!(
+                b.n, solid.n,
+                "the shell's harmonic on {e} elements against the solid's"
+            );
             b.value
         })
         .collect();
+    // And at the solid's kappa_b within the thin-shell reduction's difference at h/R = 0.01.
+    assert!((solid.value / values[3] - 1.0).abs() < 1e-2);
     let d: Vec<f64> = values.windows(2).map(|w| (w[0] - w[1]).abs()).collect();
     let orders = [(d[0] / d[1]).log2(), (d[1] / d[2]).log2()];
     println!(
@@ -243,13 +271,13 @@ fn a_shallow_cap_without_a_fold_ovalises_after_its_eversion() {
         let mut c = snapcap::case::Case::default();
         c.cap.theta = 0.3;
         c.shell.elements = Some(elements);
+        c.shell.modes = Some(8);
         c
     };
     let options = snapcap::run::RunOptions {
         error_estimates: false,
         keep_path: true,
         after_fold: false,
-        modes: 8,
     };
     let mut values = Vec::new();
     for elements in [24, 48, 96, 192] {

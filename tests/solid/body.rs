@@ -19,7 +19,6 @@ const TO_FOLD: RunOptions = RunOptions {
     error_estimates: false,
     keep_path: false,
     after_fold: false,
-    modes: 0,
 };
 
 fn root() -> std::path::PathBuf {
@@ -476,7 +475,8 @@ fn a_deep_cap_as_a_body_breaks_symmetry_as_the_built_in_cap() {
         kc_body * 20.0,
         kb_body / kb_cap - 1.0
     );
-    assert_eq!((n_body, n_cap), (3, 3));
+    // The same harmonic (the built-in cap's n is the shell's, tests/solid/symmetry.rs).
+    assert_eq!(n_body, n_cap);
     assert!((kb_body / kb_cap - 1.0).abs() < 2e-4);
     assert!((kc_body / kc_cap - 1.0).abs() < 2e-4);
 }

@@ -33,7 +33,6 @@ const TO_FOLD: RunOptions = RunOptions {
     error_estimates: false,
     keep_path: false,
     after_fold: false,
-    modes: 0,
 };
 
 /// The load at the first fold (the path parameter's value).

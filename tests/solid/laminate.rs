@@ -109,7 +109,6 @@ fn eps_c(model: Model, c: &Case) -> f64 {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes: 0,
     };
     match outcome_of(model, c, &o) {
         ModelOutcome::Solved(r) => r.eps_c().expect("a laminate reports eps_c"),
@@ -290,7 +289,6 @@ fn bad_laminates_are_refused_naming_the_key() {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes: 0,
     };
     match outcome_of(Model::Solid, &thin, &o) {
         ModelOutcome::Failed { error } => {

@@ -11,22 +11,23 @@ use snapcap::harness::outcome_of;
 use snapcap::record::Model;
 use snapcap::run::RunOptions;
 
-fn options(modes: usize) -> RunOptions {
+/// A run to the first fold; the checks' harmonics are the case's (shell.modes, solid.modes).
+fn options() -> RunOptions {
     RunOptions {
         error_estimates: false,
         keep_path: false,
         after_fold: false,
-        modes,
     }
 }
 
-/// The cap (R, h, theta, nu), both models' checks to n = 6.
+/// The cap (R, h, theta, nu), both models' checks to n = 6 (shell.modes, solid.modes).
 fn checked_cap(r: f64, h: f64, theta: f64, nu: f64) -> Case {
     let mut c = Case::default();
     c.cap.radius = r;
     c.cap.h = h;
     c.cap.theta = theta;
     c.material.nu = nu;
+    c.shell.modes = Some(6);
     c.solid.modes = Some(6);
     c
 }
@@ -49,7 +50,7 @@ fn verdict(
 /// A model's (value, n) of its first loss of symmetry (before its fold), checked to
 /// n = 6, and its kappa_c.
 fn verdict_of(model: Model, c: &Case) -> (Option<(f64, usize)>, Option<f64>) {
-    let o = outcome_of(model, c, &options(6));
+    let o = outcome_of(model, c, &options());
     let res = o.result().expect("solved");
     let b = match model {
         Model::Shell => res.shell().unwrap().bifurcation.clone(),
@@ -176,9 +177,10 @@ fn the_shallow_cap_ovalises_after_its_eversion_in_the_solid_too() {
         let mut c = Case::default();
         c.cap.h = h;
         c.cap.theta = theta;
+        c.shell.modes = Some(4);
         c.solid.modes = Some(4);
         c.solid.n_merid = n_merid;
-        let o = outcome_of(model, &c, &options(4));
+        let o = outcome_of(model, &c, &options());
         let r = o.result().expect("solved");
         assert!(!r.fold && r.kappa_c.is_none(), "{model:?} h {h}: no fold");
         assert!(r.outcome.contains("past the eversion"), "{}", r.outcome);
@@ -225,8 +227,9 @@ fn a_deep_bilayer_breaks_symmetry_as_its_layered_shell() {
         c.cap.h = h;
         c.cap.theta = theta;
         c.stimulus.kind = snapcap::case::StimulusKind::Bilayer;
+        c.shell.modes = Some(6);
         c.solid.modes = Some(6);
-        let o = outcome_of(model, &c, &options(6));
+        let o = outcome_of(model, &c, &options());
         let r = o.result().expect("solved");
         let b = match model {
             Model::Shell => r.shell().unwrap().bifurcation.clone(),

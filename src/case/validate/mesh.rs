@@ -8,6 +8,9 @@ use super::within;
 impl Case {
     /// `solid.modes`: bounded, and only where the solid's K_n covers the loads.
     pub(super) fn validate_modes(&self) -> Result<(), CaseError> {
+        if let Some(modes) = self.shell.modes {
+            within("shell.modes", "shell.modes", modes as f64)?;
+        }
         if let Some(modes) = self.solid.modes {
             within("solid.modes", "solid.modes", modes as f64)?;
             if modes >= 2 && self.has_stiff_loads() {

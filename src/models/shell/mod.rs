@@ -32,6 +32,8 @@ pub struct ShellProblem {
     /// +1 for a pressure on the outer face, -1 on the inner (`load.surface`): the shell
     /// carries either on its midsurface, pushing into the cap.
     pub pressure_sign: f64,
+    /// The symmetry check's highest harmonic (`shell.modes`; 0: off).
+    pub modes: usize,
 }
 
 impl Equilibrium for ShellProblem {
@@ -126,6 +128,7 @@ impl ShellProblem {
             start: None,
             ramp: false,
             pressure_sign: 1.0,
+            modes: case::limits::DEFAULT_MODES,
         })
     }
 
@@ -193,6 +196,7 @@ impl CapModel for ShellProblem {
             start: None,
             ramp: false,
             pressure_sign: pressure_sign(case),
+            modes: case.shell_modes(),
         };
         let held = problem.model.loads;
         if held.pressure != 0.0 || held.edge_moment != 0.0 {
@@ -255,8 +259,9 @@ impl CapModel for ShellProblem {
         }
     }
 
-    /// The harmonics 2..=modes of shell1d::fourier along the path ([`symmetry`]).
-    fn symmetry(&self, path: &Path, settings: &Settings, modes: usize) -> Symmetry {
+    /// The harmonics 2..=`shell.modes` of shell1d::fourier along the path ([`symmetry`]).
+    fn symmetry(&self, path: &Path, settings: &Settings) -> Symmetry {
+        let modes = self.modes;
         if modes < 2 {
             return Symmetry::default();
         }
@@ -298,6 +303,7 @@ fn preload(problem: &ShellProblem, case: &Case) -> Result<Vec<f64>, Failure> {
         start: None,
         modulus_note: None,
         model: problem.model.clone(),
+        modes: 0,
         pressure_sign: problem.pressure_sign,
     };
     crate::continuation::preload::preload(&ramp, case.path.max_steps)
@@ -394,8 +400,7 @@ pub fn parameter_scale(p: &ShellParams) -> f64 {
         LoadParameter::Kappa => STIMULUS_SCALE / p.radius / p.kappa_per_stimulus(),
         LoadParameter::Pressure => classical_pressure(p),
         LoadParameter::EdgeMoment => {
-            let d = p.e_passive.max(p.e_active) * p.h.powi(3) / (12.0 * (1.0 - p.nu * p.nu));
-            d * (1.0 + p.nu) * STIMULUS_SCALE / p.radius
+            crate::model::edge_moment_scale(p.e_passive.max(p.e_active), p.h, p.radius, p.nu)
         }
     }
 }
@@ -403,7 +408,7 @@ pub fn parameter_scale(p: &ShellParams) -> f64 {
 /// The classical buckling pressure of a complete sphere, p_cl = 2 E (h/R)^2 / sqrt(3 (1 - nu^2))
 /// (MPa), with the passive modulus.
 pub fn classical_pressure(p: &ShellParams) -> f64 {
-    2.0 * p.e_passive * (p.h / p.radius).powi(2) / (3.0 * (1.0 - p.nu * p.nu)).sqrt()
+    crate::model::classical_pressure(p.e_passive, p.h, p.radius, p.nu)
 }
 
 /// The path parameter's symbol and units: kappa (1/mm), p (MPa), M (N mm/mm).

@@ -35,9 +35,11 @@ impl ShellProblem {
 
     /// The path of a run as a table (every located fold among its rows,
     /// [`Path::points_with_folds`]): observables, energies, the tangent's inertia, and with
-    /// `modes` >= 2 the lowest eigenvalue of each harmonic K_n, n = 2..=modes.
-    pub fn path_table(&self, path: &Path, modes: usize) -> PathTable {
+    /// the symmetry check on (`shell.modes` >= 2) the lowest eigenvalue of each harmonic
+    /// K_n, n = 2..=modes.
+    pub fn path_table(&self, path: &Path) -> PathTable {
         let m = &self.model;
+        let modes = self.modes;
         let mut check = (modes >= 2).then(|| symmetry::HarmonicCheck::new(self, modes));
         let points = path.points_with_folds();
         let start_pivots = points.first().map_or(0, |q| q.negative_pivots);

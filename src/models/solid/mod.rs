@@ -34,8 +34,8 @@ pub struct SolidProblem {
     pub solver: case::SolverChoice,
     /// What lambda is.
     pub parameter: case::LoadParameter,
-    /// The scale of a load parameter in the arclength, as the shell's
-    /// ([`super::shell::parameter_scale`]); unused for the stimulus.
+    /// The scale of a load parameter in the arclength ([`crate::model::load_scale`]), the
+    /// shell's too; unused for the stimulus.
     pub load_scale: f64,
     /// The state the path starts from: the stress-free cap, or the equilibrium under the
     /// held loads ([`crate::continuation::preload`]).
@@ -354,7 +354,8 @@ impl CapModel for SolidProblem {
             cap,
             solver,
             parameter: case.load.parameter,
-            load_scale: super::shell::parameter_scale(&super::shell::shell_params(case)),
+            // Unused on a stimulus path (the solid scales its own stimulus).
+            load_scale: crate::model::load_scale(case).unwrap_or(1.0),
             start: None,
             body: None,
             body_kappa: false,
@@ -485,7 +486,7 @@ impl CapModel for SolidProblem {
 
     /// The solid's own check, harmonics 2..=solid.modes (the case's key: the run's
     /// `modes` is the shell's), where its K_n can be built.
-    fn symmetry(&self, path: &Path, settings: &Settings, _modes: usize) -> Symmetry {
+    fn symmetry(&self, path: &Path, settings: &Settings) -> Symmetry {
         let check = (self.modes >= 2)
             .then(|| symmetry::SolidHarmonicCheck::of(self, (2..=self.modes).collect()).ok())
             .flatten();
