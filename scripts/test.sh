@@ -25,4 +25,6 @@ venv=target/python-venv
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/pip" install -q --disable-pip-version-check ".[test]"
-SNAPCAP_BIN="$PWD/target/release/snapcap" "$venv/bin/python" -m pytest -q tests/python
+# The binary cargo built: in CARGO_TARGET_DIR when that is set (a shared build cache).
+target=${CARGO_TARGET_DIR:-$PWD/target}
+SNAPCAP_BIN="$target/release/snapcap" "$venv/bin/python" -m pytest -q tests/python

@@ -96,9 +96,15 @@ pub fn fill_twins(cases: &[&Case], models: &[Model], twins: &Twins) {
             }
         }
     }
-    let found: Vec<(String, Option<f64>)> = todo
+    let found: Vec<(String, crate::run::Twin)> = todo
         .into_par_iter()
-        .map(|(key, m, twin)| (key, kappa_c(m, &twin)))
+        .map(|(key, m, case)| {
+            let twin = match m {
+                Model::Shell => CapRun::<ShellProblem>::twin(&case),
+                Model::Solid => CapRun::<SolidProblem>::twin(&case),
+            };
+            (key, twin)
+        })
         .collect();
     for (key, k) in found {
         twins.insert(key, k);
@@ -132,6 +138,15 @@ pub fn kappa_c(model: Model, case: &Case) -> Option<f64> {
     match model {
         Model::Shell => CapRun::<ShellProblem>::kappa_c(case).ok().flatten(),
         Model::Solid => CapRun::<SolidProblem>::kappa_c(case).ok().flatten(),
+    }
+}
+
+/// The global snap-through's kappa (1/mm) of `case` by `model` (docs/MODEL.md §2), from
+/// the whole path; None without one, or when the case cannot be solved.
+pub fn kappa_global(model: Model, case: &Case) -> Option<f64> {
+    match model {
+        Model::Shell => CapRun::<ShellProblem>::snaps(case).kappa_global,
+        Model::Solid => CapRun::<SolidProblem>::snaps(case).kappa_global,
     }
 }
 

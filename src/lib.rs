@@ -13,7 +13,7 @@
 //! | L1 | [`record`] | the result records (the JSON contract), read back by every command |
 //! | L2 | [`model`] | the contract between a cap model and the driver ([`model::CapModel`]) |
 //! | L3 | [`models`] | the shell, the solid and general bodies behind the contract |
-//! | L4 | [`run`] | the one driver: follows, runs the symmetry check, fills the record |
+//! | L4 | [`run`], [`snaps`] | the one driver: follows, runs the symmetry check, classifies the folds, fills the record |
 //! | L5 | [`harness`], [`sweep`], [`optimize`], [`classical`] | cases solved into records |
 //! | L6 | [`output`], [`figures`], [`demo`], `python` | writers and figures from records; the demo; Python |
 //!
@@ -39,4 +39,5 @@ pub mod output;
 pub mod python;
 pub mod record;
 pub mod run;
+pub mod snaps;
 pub mod sweep;

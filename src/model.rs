@@ -113,6 +113,20 @@ pub trait CapModel: Equilibrium + Sized {
         false
     }
 
+    /// The stored elastic energy of state `u` at path parameter `lambda` (N mm): the
+    /// shell's membrane and bending energy, the solid's strain energy of the revolved
+    /// section (the stimulus enters both as a natural state, so on a stimulus path this
+    /// is the whole potential).
+    fn energy(&self, u: &[f64], lambda: f64) -> f64;
+
+    /// Whether the cap at `o` has landed inverted (docs/MODEL.md §2): its rim turned past
+    /// the flat state (dbeta_out > theta) and its apex moved past the plane of the rim at
+    /// the start (apex deflection > the cap height R (1 - cos theta)); both halfway to the
+    /// mirrored shape at which the eversion rule of [`CapModel::end_of_path`] ends a path.
+    fn is_inverted(&self, o: &CapObservables, radius: f64, theta: f64) -> bool {
+        o.dbeta_out > theta && o.apex_deflection > radius * (1.0 - theta.cos())
+    }
+
     /// The end-of-path rule of every cap model (docs/MODEL.md §7.4): a self-contacting
     /// meridian is inadmissible (nothing from it is reported); a cap whose apex has moved
     /// past (2 + margin) times the cap height R (1 - cos theta), or whose edge has rotated

@@ -1,6 +1,8 @@
-//! `snapcap optimize`: for the active edge, theta_a* (the minimiser of kappa_c over
-//! theta_a) and the smallest theta_a whose kappa_c stays within a tolerance of
-//! kappa_c^full, each bracketed to a stated precision in theta_a / theta.
+//! `snapcap optimize`: for the active edge, theta_a* (the minimiser of the global
+//! snap-through's kappa over theta_a) and the smallest theta_a whose global snap stays
+//! within a tolerance of the fully active cap's, each bracketed to a stated precision in
+//! theta_a / theta. kappa_c here is the global snap's kappa (docs/MODEL.md §2), which for an
+//! active edge is its first fold.
 
 use serde::Serialize;
 
@@ -202,10 +204,12 @@ pub fn optimize_case(
     progress: &dyn Fn(f64),
 ) -> Result<Optimum, crate::exit::Failure> {
     s.validate()?;
-    let kc = |c: &crate::case::Case| crate::harness::kappa_c(s.model, c);
+    // The snap optimised is the global one (docs/MODEL.md §2); an active edge's first
+    // fold is its global snap over the source paper's range (tests/shell/snaps.rs).
+    let kc = |c: &crate::case::Case| crate::harness::kappa_global(s.model, c);
     let Some(k_full) = kc(&case.fully_active()) else {
         return Err(crate::exit::Failure::Solve(
-            "the fully active cap has no fold: there is no kappa_c^full to compare with".into(),
+            "the fully active cap has no global snap-through: there is no kappa_c^full to compare with".into(),
         ));
     };
     let ratio = |f: f64| {

@@ -10,6 +10,7 @@ use crate::model::{CapModel, CapObservables, Symmetry};
 use crate::models::shell::ShellProblem;
 use crate::models::solid::SolidProblem;
 use crate::record::{CapResult, Derived, PathSummary};
+use crate::snaps::FoldAnalysis;
 use shell1d::ShellParams;
 use solid2d::cap::{CapError, SolidCap, SolidCapParams};
 
@@ -36,12 +37,19 @@ impl RunOptions {
     }
 }
 
-/// kappa_c of fully active twins, computed once per distinct twin and model and shared by
-/// the cases that need it (a sweep over theta_a has one twin per cap geometry and
-/// material).
+/// What a case needs of its fully active twin: its kappa_c (the first fold) and its
+/// global snap's kappa (1/mm; None without one).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Twin {
+    pub kappa_c: Option<f64>,
+    pub kappa_global: Option<f64>,
+}
+
+/// The fully active twins, computed once per distinct twin and model and shared by the
+/// cases that need them (a sweep over theta_a has one twin per cap geometry and material).
 #[derive(Debug, Default)]
 pub struct Twins {
-    map: std::sync::RwLock<std::collections::HashMap<String, Option<f64>>>,
+    map: std::sync::RwLock<std::collections::HashMap<String, Twin>>,
 }
 
 impl Twins {
@@ -53,14 +61,14 @@ impl Twins {
         )
     }
 
-    /// The twin's kappa_c, if known.
-    pub fn get(&self, key: &str) -> Option<Option<f64>> {
+    /// The twin, if known.
+    pub fn get(&self, key: &str) -> Option<Twin> {
         self.map.read().ok()?.get(key).copied()
     }
 
-    pub fn insert(&self, key: String, kappa_c: Option<f64>) {
+    pub fn insert(&self, key: String, twin: Twin) {
         if let Ok(mut m) = self.map.write() {
-            m.insert(key, kappa_c);
+            m.insert(key, twin);
         }
     }
 
@@ -107,6 +115,8 @@ pub fn settings<M: CapModel>(model: &M, case: &Case, stop_at_first_fold: bool) -
         max_steps: case.path.max_steps,
         stop_at_first_fold,
         past_soft_end: model.follows_past_eversion(),
+        // Which fold is the snap needs each fold's landing on the path (src/snaps.rs).
+        regain_fold_parameter: model.kappa_per_parameter().is_some() && !model.is_body(),
         ..Settings::default()
     }
 }
@@ -168,21 +178,51 @@ impl<M: CapModel> CapRun<M> {
         }
     }
 
-    /// kappa_c^full: this run's kappa_c for a fully active cap, else the fully active
-    /// twin's (None when the twin has no fold or fails).
-    pub fn kappa_c_full(&self, case: &Case) -> Option<f64> {
-        self.kappa_c_full_with(case, None)
+    /// The fully active twin of `case`: its kappa_c and global snap, from its whole path
+    /// (kappa_c is the first fold's, the same bit for bit as a path stopped there). A
+    /// twin that cannot be solved has neither.
+    pub fn twin(case: &Case) -> Twin {
+        Self::snaps(&case.fully_active())
     }
 
-    /// As [`CapRun::kappa_c_full`], taking the twin from `twins` when it is there.
-    pub fn kappa_c_full_with(&self, case: &Case, twins: Option<&Twins>) -> Option<f64> {
+    /// kappa_c and the global snap's kappa of `case` itself, from its whole path.
+    pub fn snaps(case: &Case) -> Twin {
+        let Ok(model) = M::from_case(case) else {
+            return Twin::default();
+        };
+        let s = settings(&model, case, false);
+        let run = Self::follow(model, s, &mut |_| {});
+        let analysis = run.fold_analysis(case);
+        Twin {
+            kappa_c: run.snap.as_ref().and_then(|s| s.kappa_c),
+            kappa_global: analysis.global.map(|g| g.kappa),
+        }
+    }
+
+    /// The fully active twin's kappa_c and global snap: this run's own for a fully active
+    /// cap, else taken from `twins` when it is there, else computed ([`CapRun::twin`]).
+    pub fn twin_of(&self, case: &Case, twins: Option<&Twins>, own: &FoldAnalysis) -> Twin {
         if case.active.config == ActiveConfig::Full {
-            return self.snap.as_ref().and_then(|s| s.kappa_c);
+            return Twin {
+                kappa_c: self.snap.as_ref().and_then(|s| s.kappa_c),
+                kappa_global: own.global.map(|g| g.kappa),
+            };
         }
-        if let Some(k) = twins.and_then(|t| t.get(&Twins::key(M::NAME, case))) {
-            return k;
+        if let Some(t) = twins.and_then(|t| t.get(&Twins::key(M::NAME, case))) {
+            return t;
         }
-        Self::kappa_c(&case.fully_active()).ok().flatten()
+        Self::twin(case)
+    }
+
+    /// The analysis of this run's folds (every fold's kind and the global snap, docs/MODEL.md §2).
+    pub fn fold_analysis(&self, case: &Case) -> FoldAnalysis {
+        crate::snaps::analyse(
+            &self.model,
+            &self.path,
+            &self.settings,
+            case.cap.radius,
+            case.cap.theta,
+        )
     }
 
     /// The estimated discretisation error of kappa_c (1/mm): the sum over the model's
@@ -290,10 +330,16 @@ impl<M: CapModel> CapRun<M> {
         twins: Option<&Twins>,
     ) -> CapResult {
         let kappa_c = self.snap.as_ref().and_then(|s| s.kappa_c);
-        let kappa_c_full = if self.model.kappa_per_parameter().is_some() {
-            self.kappa_c_full_with(case, twins)
+        let analysis = self.fold_analysis(case);
+        let twin = if self.model.kappa_per_parameter().is_some() {
+            self.twin_of(case, twins, &analysis)
         } else {
-            None
+            Twin::default()
+        };
+        let kappa_c_full = twin.kappa_c;
+        let global_over_full = match (&analysis.global, twin.kappa_global) {
+            (Some(g), Some(full)) if !self.model.is_body() => Some(g.kappa / full),
+            _ => None,
         };
         let mut d = Derived::of_case(case, kappa_c, kappa_c_full);
         if self.model.is_body() {
@@ -334,6 +380,13 @@ impl<M: CapModel> CapRun<M> {
             elements: size.elements,
             path_points: self.path.points.len(),
             seconds: self.seconds,
+            folds: {
+                let kpp = self.model.kappa_per_parameter().unwrap_or(1.0);
+                self.path.folds.iter().map(|f| kpp * f.lambda).collect()
+            },
+            fold_kinds: analysis.kinds,
+            global_snap: analysis.global,
+            global_over_full,
             path: options.keep_path.then(|| self.path_summary()),
             stimulus_c: case.stimulus.calibration.as_ref().and_then(|c| {
                 use crate::case::calibration::Calibrated;

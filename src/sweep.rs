@@ -10,7 +10,9 @@
 //! zip = false                   # true: the lists are zipped into a list of cases
 //! error_estimates = false       # kappa_c error estimates (2-3 extra runs per model)
 //! keep_path = false             # a decimated path (kappa, dbeta_out) per model
-//! after_fold = false            # follow the path past the first fold (the inverted branch)
+//! after_fold = true             # follow the path past the first fold: which fold is the
+//!                               # global snap needs it (false: kappa_c only, fold kinds
+//!                               # unresolved)
 //! modes = 16                    # the symmetry check up to this harmonic (0: off), for every
 //!                               # model run: shell.modes and solid.modes of each case
 //! ```
@@ -114,7 +116,7 @@ impl SweepSpec {
         let mut options = RunOptions {
             error_estimates: false,
             keep_path: false,
-            after_fold: false,
+            after_fold: true,
         };
         let mut modes = None;
         for (k, v) in sweep {

@@ -19,5 +19,7 @@ mod loads;
 mod path;
 #[path = "shell/preload.rs"]
 mod preload;
+#[path = "shell/snaps.rs"]
+mod snaps;
 #[path = "shell/symmetry.rs"]
 mod symmetry;

@@ -14,6 +14,8 @@ mod classical;
 mod gmsh;
 #[path = "solid/laminate.rs"]
 mod laminate;
+#[path = "solid/snaps.rs"]
+mod snaps;
 #[path = "solid/solvers.rs"]
 mod solvers;
 #[path = "solid/sphere.rs"]

@@ -23,6 +23,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("model", 2),
     ("models", 3),
     ("run", 4),
+    ("snaps", 4),
     ("harness", 5),
     ("sweep", 5),
     ("optimize", 5),

@@ -30,6 +30,7 @@
 mod corrector;
 pub mod fold;
 pub mod illinois;
+pub mod landing;
 pub mod preload;
 #[cfg(test)]
 mod samples;
@@ -114,8 +115,13 @@ pub struct Settings {
     /// A path without a fold goes on past its soft end ([`Verdict::SoftEnd`]) to the end
     /// of its range (a model's auxiliary check may still see something further along); a
     /// limit point past the soft end then ends it ([`Termination::LimitPastSoftEnd`]).
-    /// With a fold behind it, the soft end ends the path.
+    /// With a fold behind it, the soft end ends the path (but see
+    /// [`Settings::regain_fold_parameter`]).
     pub past_soft_end: bool,
+    /// A path with folds behind it goes on past its soft end until its parameter regains
+    /// the largest value it had at a fold, so that the stable state it lands in at that
+    /// value is on the path ([`landing`]); a limit point past the soft end still ends it.
+    pub regain_fold_parameter: bool,
 }
 
 impl Default for Settings {
@@ -133,6 +139,7 @@ impl Default for Settings {
             lambda_max: f64::INFINITY,
             stop_at_first_fold: false,
             past_soft_end: false,
+            regain_fold_parameter: false,
         }
     }
 }
@@ -279,6 +286,14 @@ impl Path {
         }
         out
     }
+}
+
+/// Whether the path goes on past its soft end at parameter `lambda`: without a fold behind
+/// it where [`Settings::past_soft_end`], and below the largest parameter of a fold behind
+/// it where [`Settings::regain_fold_parameter`].
+fn goes_past_soft_end(settings: &Settings, path: &Path, lambda: f64) -> bool {
+    (settings.past_soft_end && path.folds.is_empty())
+        || (settings.regain_fold_parameter && path.folds.iter().any(|f| lambda < f.lambda))
 }
 
 /// Follows the equilibrium path of `p` from (initial_state, 0); `progress` sees each point.
@@ -436,7 +451,7 @@ pub fn follow<P: Equilibrium>(
                 );
                 return finish(path, ws, Termination::Finished(why));
             }
-            Verdict::SoftEnd(why) if !(settings.past_soft_end && path.folds.is_empty()) => {
+            Verdict::SoftEnd(why) if !goes_past_soft_end(settings, &path, lambda) => {
                 push_point(
                     &mut path, &prev, ds, lambda, u, tl_new, negative, iterations, progress,
                 );

@@ -1,6 +1,8 @@
-//! Figures (a) to (d): kappa_c / kappa_c^full of the shell records against the active
-//! region's size, per configuration and depth, and the edge rotation at the fold; the
-//! summary's per-depth minimum of the active edge and the bulk's ratios.
+//! Figures (a) to (d): the global snap-through's kappa_global / kappa_global^full of the
+//! shell records against the active region's size, per configuration and depth (a first
+//! fold that is only a local inversion drawn apart, at its own kappa_c / kappa_c^full), and
+//! the edge rotation at the fold; the summary's per-depth minimum of the active edge and
+//! the bulk's ratios (docs/MODEL.md §2: which fold is the snap).
 
 use std::collections::BTreeMap;
 
@@ -11,8 +13,10 @@ use super::{depth_key, geometry};
 use crate::case::ActiveConfig;
 use crate::record::{CaseRecord, Model};
 
-/// (theta_a/theta, theta_a/sqrt(h/R), kappa_c/kappa_c^full, dbeta_out at the fold).
-type CurvePoint = (f64, f64, f64, f64);
+/// (theta_a/theta, theta_a/sqrt(h/R), kappa_global/kappa_global^full (NaN without a global
+/// snap), dbeta_out at the fold, kappa_c/kappa_c^full where the first fold is a local
+/// inversion (else NaN)).
+type CurvePoint = (f64, f64, f64, f64, f64);
 
 /// Figures (a) to (d) and the summary's `depths` from the shell records.
 pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json::Value) {
@@ -23,9 +27,20 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
         let Some(s) = r.result(Model::Shell) else {
             continue;
         };
-        let Some(ratio) = s.kappa_c_over_full else {
+        // A record whose path stopped at its first fold cannot tell the global snap.
+        if s.fold_kinds.is_empty()
+            || s.fold_kinds.first() == Some(&crate::record::FoldKind::Unresolved)
+        {
             continue;
+        }
+        let ratio = s.global_over_full.unwrap_or(f64::NAN);
+        let local = match (s.fold_kinds.first(), s.kappa_c_over_full) {
+            (Some(crate::record::FoldKind::Local), Some(r)) => r,
+            _ => f64::NAN,
         };
+        if ratio.is_nan() && local.is_nan() {
+            continue;
+        }
         let sq = (h / radius).sqrt();
         let db = s.dbeta_out.unwrap_or(f64::NAN);
         let cfgs: Vec<String> = if config == ActiveConfig::Full {
@@ -39,7 +54,7 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
             by_cfg_depth
                 .entry((c, depth_key(radius, h, theta)))
                 .or_default()
-                .push((round(ta / theta), round(ta / sq), ratio, db));
+                .push((round(ta / theta), round(ta / sq), ratio, db, local));
         }
     }
     for v in by_cfg_depth.values_mut() {
@@ -54,7 +69,7 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
             .map(|((c, d), v)| {
                 let pts: Vec<(f64, f64)> = v
                     .iter()
-                    .map(|p| ([p.0, p.1, p.2, p.3][x], [p.0, p.1, p.2, p.3][y]))
+                    .map(|p| ([p.0, p.1, p.2, p.3, p.4][x], [p.0, p.1, p.2, p.3, p.4][y]))
                     .filter(|p| p.1.is_finite())
                     .collect();
                 let marks = if mark_min {
@@ -79,15 +94,30 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
             })
             .collect()
     };
+    // First folds that are only local inversions: markers, apart from the snap curves.
+    let local_of = |cfg: &str, x: usize| -> Vec<Series> {
+        series_of(cfg, x, 4, false)
+            .into_iter()
+            .filter(|s| !s.points.is_empty())
+            .map(|s| Series {
+                name: format!("{}: first fold a local inversion (kappa_c)", s.name),
+                line: false,
+                ..s
+            })
+            .collect()
+    };
     let figs = vec![
         Figure {
             file: "a_ratio_vs_fraction",
-            title: "(a) kappa_c / kappa_c^full against theta_a / theta".into(),
+            title: "(a) global snap: kappa_global / kappa_global^full against theta_a / theta"
+                .into(),
             x_label: "theta_a / theta".into(),
-            y_label: "kappa_c / kappa_c^full".into(),
+            y_label: "kappa_global / kappa_global^full".into(),
             series: [
                 series_of("edge", 0, 2, false),
                 series_of("bulk", 0, 2, false),
+                local_of("edge", 0),
+                local_of("bulk", 0),
             ]
             .concat(),
             markers: 3,
@@ -95,20 +125,22 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
         Figure {
             file: "b_edge_ratio_vs_theta_a_over_sqrt",
             title:
-                "(b) active edge: kappa_c / kappa_c^full against theta_a / sqrt(h/R) (x: theta_a*)"
+                "(b) active edge: kappa_global / kappa_global^full against theta_a / sqrt(h/R) (x: theta_a*)"
                     .into(),
             x_label: "theta_a / sqrt(h/R)".into(),
-            y_label: "kappa_c / kappa_c^full".into(),
-            series: series_of("edge", 1, 2, true),
+            y_label: "kappa_global / kappa_global^full".into(),
+            series: [series_of("edge", 1, 2, true), local_of("edge", 1)].concat(),
             markers: 3,
         },
         Figure {
             file: "c_bulk_ratio_vs_theta_over_theta_a",
-            title: "(c) active bulk: kappa_c / kappa_c^full against theta / theta_a".into(),
+            title: "(c) active bulk: kappa_global / kappa_global^full against theta / theta_a"
+                .into(),
             x_label: "theta / theta_a".into(),
-            y_label: "kappa_c^bulk / kappa_c^full".into(),
+            y_label: "kappa_global^bulk / kappa_global^full".into(),
             series: {
-                let mut s: Vec<Series> = series_of("bulk", 0, 2, false)
+                let mut s: Vec<Series> = [series_of("bulk", 0, 2, false), local_of("bulk", 0)]
+                    .concat()
                     .into_iter()
                     .map(|mut s| {
                         s.points = s.points.into_iter().map(|(f, r)| (1.0 / f, r)).collect();
@@ -141,12 +173,12 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
     ];
     for ((cfg, d), v) in &by_cfg_depth {
         if cfg == "edge" && v.len() > 2 {
-            let (f, sq, m, _) = v
-                .iter()
-                .copied()
-                .fold((0.0, 0.0, f64::INFINITY, 0.0), |a, p| {
+            let (f, sq, m, _, _) = v.iter().copied().filter(|p| p.2.is_finite()).fold(
+                (0.0, 0.0, f64::INFINITY, 0.0, 0.0),
+                |a, p| {
                     if p.2 < a.2 { p } else { a }
-                });
+                },
+            );
             let below: Vec<f64> = v.iter().filter(|p| p.2 <= 1.0).map(|p| p.0).collect();
             summary[d]["edge"] = json!({
                 "min_ratio": m, "fraction_at_min": f, "theta_a_star_over_sqrt_h_R": sq,
@@ -157,7 +189,11 @@ pub(super) fn ratio_figures(records: &[CaseRecord]) -> (Vec<Figure>, serde_json:
             summary[d]["bulk"] = json!(
                 v.iter()
                     .filter(|p| p.0 < 1.0)
-                    .map(|p| json!({"fraction": p.0, "ratio": p.2}))
+                    .map(|p| json!({
+                        "fraction": p.0,
+                        "global_ratio": p.2.is_finite().then_some(p.2),
+                        "first_fold_local": p.4.is_finite(),
+                    }))
                     .collect::<Vec<_>>()
             );
         }

@@ -21,6 +21,12 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
         "ratio_solid_shell",
         "ratio_uncertainty",
         "kappa_c_over_full_shell",
+        "first_fold_shell",
+        "first_fold_solid",
+        "kappa_global_shell",
+        "kappa_global_solid",
+        "global_over_full_shell",
+        "ratio_global_solid_shell",
         "prefactor_shell",
         "depth",
         "dbeta_out_shell",
@@ -47,6 +53,20 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
                         ""
                     }
                 )
+            })
+            .unwrap_or_default()
+    };
+    // The first fold's kind: global (the snap-through) or local (an inversion of the
+    // active centre alone); empty where not classified.
+    let first_fold = |x: Option<&crate::record::CapResult>| {
+        x.and_then(|x| x.fold_kinds.first())
+            .map(|k| {
+                match k {
+                    crate::record::FoldKind::Global => "global",
+                    crate::record::FoldKind::Local => "local",
+                    crate::record::FoldKind::Unresolved => "unresolved",
+                }
+                .to_string()
             })
             .unwrap_or_default()
     };
@@ -78,6 +98,12 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
             f(r.ratio_solid_shell()),
             f(r.ratio.and_then(|x| x.ratio_uncertainty)),
             f(sh.and_then(|x| x.kappa_c_over_full)),
+            first_fold(sh),
+            first_fold(so),
+            f(sh.and_then(|x| x.global_snap.map(|g| g.kappa))),
+            f(so.and_then(|x| x.global_snap.map(|g| g.kappa))),
+            f(sh.and_then(|x| x.global_over_full)),
+            f(r.ratio.and_then(|x| x.ratio_global)),
             f(sh.and_then(|x| x.prefactor)),
             f(sh.map(|x| x.depth)),
             f(sh.and_then(|x| x.dbeta_out)),

@@ -1,7 +1,7 @@
 //! The text reports of the commands: what a record holds, formatted for a terminal.
 
 use crate::case::{Case, LoadParameter};
-use crate::record::{CapResult, CompareRecord, ModelOutcome};
+use crate::record::{CapResult, CompareRecord, FoldKind, ModelOutcome};
 
 fn fmt(v: Option<f64>, prec: usize) -> String {
     v.map(|x| format!("{x:.prec$}"))
@@ -206,19 +206,38 @@ pub fn single(case: &Case, r: &CapResult) -> String {
             });
         }
     }
-    if let Some(s) = r.shell()
-        && s.folds.len() > 1
-    {
-        let list: Vec<String> = s
+    if r.folds.len() > 1 {
+        // kappa R on a stimulus path (the folds are kappa there), the load otherwise.
+        let stimulus = parameter == LoadParameter::Kappa;
+        let list: Vec<String> = r
             .folds
             .iter()
-            .map(|k| format!("{:.5}", k * radius))
+            .enumerate()
+            .map(|(i, &k)| {
+                let v = if stimulus {
+                    format!("{:.5}", k * radius)
+                } else {
+                    format!("{k:.6e}")
+                };
+                match r.fold_kinds.get(i) {
+                    Some(kind) => format!("{v} ({})", fold_kind(*kind)),
+                    None => v,
+                }
+            })
             .collect();
+        let label = if stimulus {
+            "kappa R".to_string()
+        } else if unit == "-" {
+            name.to_string()
+        } else {
+            format!("{name}, {unit}")
+        };
         out.push(format!(
-            "  folds along the path (kappa R): {}",
+            "  folds along the path ({label}): {}",
             list.join(", ")
         ));
     }
+    snap_lines(r, radius, &mut out);
     out.join("\n")
 }
 
@@ -285,6 +304,24 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
             v.dofs,
             format!("{:.3}", v.seconds)
         ));
+        // Which fold is the snap: said where the first fold is not the global snap.
+        let first_is_global = v.global_snap.as_ref().is_some_and(|g| g.index == 0);
+        if !first_is_global && !v.fold_kinds.is_empty() {
+            out.push(match &v.global_snap {
+                Some(g) => format!(
+                    "{:<26} the first fold is {}; global snap-through at kappa R = {:.5} ({} of the fully active cap's)",
+                    "",
+                    v.fold_kinds.first().map_or("", |k| fold_kind(*k)),
+                    g.kappa_r,
+                    fmt(v.global_over_full, 4)
+                ),
+                None => format!(
+                    "{:<26} the first fold is {}; no global snap-through on the followed path",
+                    "",
+                    v.fold_kinds.first().map_or("", |k| fold_kind(*k))
+                ),
+            });
+        }
     }
     if let Some(sym) = &r.symmetry {
         let n = |v: Option<usize>| v.map_or("none".into(), |n| format!("n = {n}"));
@@ -311,6 +348,11 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
         "{critical}(solid) / {critical}(shell) = {}",
         show(r.ratio.ratio_solid_shell, r.ratio.ratio_uncertainty)
     ));
+    if let Some(g) = r.ratio.ratio_global {
+        out.push(format!(
+            "kappa_global(solid) / kappa_global(shell) = {g:.5}"
+        ));
+    }
     if let Some(b) = &r.bilayer {
         out.push(format!(
             "eps_c(solid bilayer) / eps_c(layered shell) = {}",
@@ -417,4 +459,55 @@ pub fn demo(names: &[&str], records: &[crate::record::CaseRecord]) -> String {
         ));
     }
     out.join("\n")
+}
+
+fn fold_kind(k: FoldKind) -> &'static str {
+    match k {
+        FoldKind::Global => "global",
+        FoldKind::Local => "local",
+        FoldKind::Unresolved => "unresolved",
+    }
+}
+
+/// Which fold is the snap-through (docs/MODEL.md §2): the global snap, with where the cap
+/// lands and the energy it releases, and a first fold that is only a local inversion.
+fn snap_lines(r: &CapResult, radius: f64, out: &mut Vec<String>) {
+    if r.fold_kinds.is_empty() {
+        return;
+    }
+    if r.fold_kinds.first() == Some(&FoldKind::Local) {
+        out.push(
+            "  the first fold is a local inversion: the active centre everts, the rim stays (kappa_c is this fold)"
+                .into(),
+        );
+    }
+    match &r.global_snap {
+        Some(g) => {
+            let l = &g.landing;
+            let over = r
+                .global_over_full
+                .map(|v| format!(", {v:.5} of the fully active cap's"))
+                .unwrap_or_default();
+            out.push(format!(
+                "  {:<20} kappa = {:.6e} 1/mm, kappa R = {:.5} (fold {} of {}){over}",
+                "global snap-through",
+                g.kappa,
+                g.kappa * radius,
+                g.index + 1,
+                r.folds.len()
+            ));
+            out.push(format!(
+                "  {:<20} inverted: dbeta_out = {:.5} rad, apex deflection {:.5} mm; energy released {:.6e} N mm",
+                "it lands",
+                l.dbeta_out,
+                l.apex_deflection,
+                g.energy_released
+            ));
+        }
+        None if r.fold => out.push(
+            "  no global snap-through on the followed path: no fold met under a rising stimulus lands the cap inverted"
+                .into(),
+        ),
+        None => {}
+    }
 }

@@ -103,6 +103,42 @@ pub struct PathSummary {
     pub stable: Vec<bool>,
 }
 
+/// What a fold along a stimulus path is, by where the cap lands (docs/MODEL.md §2).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum FoldKind {
+    /// The cap lands inverted: a snap-through of the whole cap.
+    Global,
+    /// The cap lands with its rim unflipped: the active centre everts alone.
+    Local,
+    /// The path ends before it holds a stable state at the fold's stimulus again.
+    Unresolved,
+}
+
+/// The stable state a cap lands in after a fold, at the fold's stimulus (rad, rad, mm).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct LandingState {
+    pub dbeta_out: f64,
+    pub dbeta_in: Option<f64>,
+    pub apex_deflection: f64,
+}
+
+/// The global snap-through (the JSON key `global_snap`): the first fold met under a rising
+/// stimulus, from the start and from each local landing, whose cap lands inverted.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct GlobalSnap {
+    /// The stimulus there (1/mm) and kappa R.
+    pub kappa: f64,
+    #[serde(rename = "kappa_R")]
+    pub kappa_r: f64,
+    /// Its entry in `folds` and `fold_kinds`.
+    pub index: usize,
+    /// Stored elastic energy at the fold minus at the landing state, at the same
+    /// stimulus (N mm): what the snap releases.
+    pub energy_released: f64,
+    pub landing: LandingState,
+}
+
 /// One model's result for one cap: the JSON object of `snapcap shell --json` and
 /// `snapcap solid --json` (the README's JSON contract).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -140,6 +176,20 @@ pub struct CapResult {
     pub elements: usize,
     pub path_points: usize,
     pub seconds: f64,
+    /// Every fold along the path in path order: kappa (1/mm) on a stimulus path, the
+    /// load's value in its units on a load path.
+    #[serde(default)]
+    pub folds: Vec<f64>,
+    /// One per entry of `folds` on a stimulus path (empty on a load path and for a body).
+    #[serde(default)]
+    pub fold_kinds: Vec<FoldKind>,
+    /// The global snap-through; null when no fold met under a rising stimulus inverts
+    /// the cap (or the path stops at its first fold before it could tell).
+    #[serde(default)]
+    pub global_snap: Option<GlobalSnap>,
+    /// The global snap's kappa over the fully active twin's.
+    #[serde(default)]
+    pub global_over_full: Option<f64>,
     /// The decimated path, when asked for (`keep_path`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<PathSummary>,
@@ -154,15 +204,15 @@ pub struct CapResult {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum ModelExtras {
-    Shell(ShellExtras),
+    // The solid first: its required keys (`stimulus`, `pressure_dofs`) tell it apart,
+    // while every key of the shell's is one a solid record has too.
     Solid(SolidExtras),
+    Shell(ShellExtras),
 }
 
 /// The shell's own fields.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ShellExtras {
-    /// Every fold along the path (the path parameter's value, in its units).
-    pub folds: Vec<f64>,
     /// What the path followed: "kappa", "pressure" (MPa) or "edge_moment" (N mm/mm).
     pub load_parameter: LoadParameter,
     /// The parameter's value at the first fold, in its units.
@@ -326,6 +376,8 @@ impl Model {
 pub struct Ratio {
     pub value: Option<f64>,
     pub uncertainty: Option<f64>,
+    /// The global snaps' kappa(a) / kappa(b), where both have one.
+    pub global: Option<f64>,
 }
 
 impl Ratio {
@@ -336,14 +388,22 @@ impl Ratio {
         let (Some(ra), Some(rb)) = (a.result(), b.result()) else {
             return Ratio::default();
         };
+        let global = match (&ra.global_snap, &rb.global_snap) {
+            (Some(ga), Some(gb)) => Some(ga.kappa / gb.kappa),
+            _ => None,
+        };
         let ((pa, Some(ka)), (pb, Some(kb))) = (ra.critical(), rb.critical()) else {
-            return Ratio::default();
+            return Ratio {
+                global,
+                ..Ratio::default()
+            };
         };
         if pa != pb {
             return Ratio::default();
         }
         let r = ka / kb;
         Ratio {
+            global,
             value: Some(r),
             uncertainty: match (ra.kappa_c_error, rb.kappa_c_error) {
                 (Some(ea), Some(eb)) => Some(r * ((ea / ka).powi(2) + (eb / kb).powi(2)).sqrt()),
@@ -366,6 +426,9 @@ pub struct SolidShellRatio {
     pub ratio_solid_shell: Option<f64>,
     #[serde(deserialize_with = "present")]
     pub ratio_uncertainty: Option<f64>,
+    /// The global snaps' kappa(solid) / kappa(shell) (docs/MODEL.md §2).
+    #[serde(default)]
+    pub ratio_global: Option<f64>,
 }
 
 impl From<Ratio> for SolidShellRatio {
@@ -373,6 +436,7 @@ impl From<Ratio> for SolidShellRatio {
         SolidShellRatio {
             ratio_solid_shell: r.value,
             ratio_uncertainty: r.uncertainty,
+            ratio_global: r.global,
         }
     }
 }

@@ -100,3 +100,23 @@ fn compare_and_sweep_keys_are_the_contract() {
     let line = std::fs::read_to_string(&results).unwrap();
     check("sweep_line", line.lines().next().unwrap());
 }
+
+/// GOAL: a record read back is the model's that wrote it: each model's `--json` parses
+/// into a `CapResult` whose own fields are that model's (the untagged extras once read a
+/// solid record as a shell's, every shell key being one a solid record has too).
+#[test]
+fn each_models_record_reads_back_as_its_own() {
+    let (code, out, err) = run(&["shell", "--json", "--no-error-estimate", "--modes", "0"]);
+    assert_eq!(code, 0, "{err}");
+    let shell: snapcap::record::CapResult = serde_json::from_str(out.trim()).unwrap();
+    assert!(shell.shell().is_some() && shell.solid().is_none());
+    let (code, out, err) = run(&["solid", "--json", "--no-error-estimate", "--n_merid", "16"]);
+    assert_eq!(code, 0, "{err}");
+    let solid: snapcap::record::CapResult = serde_json::from_str(out.trim()).unwrap();
+    assert!(solid.solid().is_some() && solid.shell().is_none());
+    // And what it wrote comes back unchanged.
+    assert_eq!(
+        serde_json::to_value(&solid).unwrap(),
+        serde_json::from_str::<serde_json::Value>(out.trim()).unwrap()
+    );
+}

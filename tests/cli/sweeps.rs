@@ -242,7 +242,7 @@ fn report_findings_thin_shell_map_and_optimize() {
     for b in sum["depths"]["4.0"]["bulk"].as_array().unwrap() {
         if b["fraction"].as_f64().unwrap() >= 0.9 {
             assert!(
-                b["ratio"].as_f64().unwrap() > 1.0,
+                b["global_ratio"].as_f64().unwrap() > 1.0,
                 "the active bulk raises kappa_c"
             );
         }
@@ -450,9 +450,9 @@ fn bad_sweeps_and_results() {
     assert_eq!(code, 2, "{err}");
 }
 
-/// GOAL: a sweep shares each fully active twin among the cases that need it and stops
-/// every path at its first fold, and still gives every case exactly the kappa_c and
-/// kappa_c^full of a single run of that case (issue 10: to 1e-12).
+/// GOAL: a sweep shares each fully active twin among the cases that need it and gives every
+/// case exactly the kappa_c and kappa_c^full of a single run of that case (issue 10: to
+/// 1e-12).
 #[test]
 fn a_sweep_gives_each_case_its_single_run_kappa_c() {
     use crate::common::run_sweep;
@@ -478,29 +478,32 @@ fn a_sweep_gives_each_case_its_single_run_kappa_c() {
         }
         assert_eq!(got.shell().unwrap().modes_checked, 0, "modes = 0 honoured");
     }
-    // after_fold = true follows the inverted branch: more points, and every fold.
+    // By default a sweep follows the inverted branch (which fold is the global snap needs
+    // it): every fold, each classified; after_fold = false stops at the first fold, whose
+    // kind it cannot tell.
     let (code, err, out2) = run_sweep(
         &d,
-        "after",
-        "[sweep]\n\"cap.h\" = [1.0]\nmodes = 0\nafter_fold = true\n",
+        "first",
+        "[sweep]\n\"cap.h\" = [1.0]\nmodes = 0\nafter_fold = false\n",
     );
     assert_eq!(code, 0, "{err}");
-    let full = &snapcap::sweep::read_results(&out2).unwrap().records[0];
-    let full = full.result(Model::Shell).unwrap();
+    let stopped = &snapcap::sweep::read_results(&out2).unwrap().records[0];
+    let stopped = stopped.result(Model::Shell).unwrap();
     let first = recs
         .iter()
         .find(|r| r.case.active.config == snapcap::case::ActiveConfig::Edge)
+        .unwrap()
+        .result(Model::Shell)
         .unwrap();
-    assert!(full.shell().unwrap().folds.len() > 1, "past the first fold");
+    assert!(first.folds.len() > 1, "past the first fold");
+    assert_eq!(first.fold_kinds.len(), first.folds.len());
+    assert!(stopped.folds.len() <= 1);
     assert!(
-        first
-            .result(Model::Shell)
-            .unwrap()
-            .shell()
-            .unwrap()
-            .folds
-            .len()
-            <= 1
+        stopped
+            .fold_kinds
+            .iter()
+            .all(|k| *k == snapcap::record::FoldKind::Unresolved)
+            && stopped.global_snap.is_none()
     );
     let (code, err, _) = run_sweep(&d, "bad", "[sweep]\n\"cap.h\" = [1.0]\nmodes = 100\n");
     assert_eq!(code, 2, "{err}");

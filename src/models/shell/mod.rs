@@ -205,6 +205,19 @@ impl CapModel for ShellProblem {
         Ok(problem)
     }
 
+    fn energy(&self, u: &[f64], lambda: f64) -> f64 {
+        let e = self.model.assemble(
+            u,
+            self.loads_at(lambda).0,
+            Assembly {
+                residual: None,
+                tangent: None,
+                residual_kappa: None,
+            },
+        );
+        e.membrane + e.bending
+    }
+
     fn observe(&self, u: &[f64]) -> CapObservables {
         let o = self.model.observe(u);
         CapObservables {
@@ -273,7 +286,6 @@ impl CapModel for ShellProblem {
 
     fn extras(&self, _case: &Case, path: &Path, symmetry: &Symmetry) -> ModelExtras {
         ModelExtras::Shell(ShellExtras {
-            folds: path.folds.iter().map(|f| f.lambda).collect(),
             load_parameter: match self.model.params.parameter {
                 LoadParameter::Kappa => case::LoadParameter::Kappa,
                 LoadParameter::Pressure => case::LoadParameter::Pressure,

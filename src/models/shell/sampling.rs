@@ -55,6 +55,7 @@ impl ShellProblem {
                         residual_kappa: None,
                     },
                 );
+                // energy = CapModel::energy, split into its parts.
                 PathRow {
                     s: q.s,
                     parameter: q.lambda,

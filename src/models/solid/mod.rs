@@ -382,6 +382,10 @@ impl CapModel for SolidProblem {
         Ok(problem)
     }
 
+    fn energy(&self, u: &[f64], lambda: f64) -> f64 {
+        self.cap.model.energy(u, lambda)
+    }
+
     fn observe(&self, u: &[f64]) -> CapObservables {
         if let Some(b) = &self.body {
             return b.observe(&self.cap.model, u);
