@@ -73,6 +73,23 @@ fn finish<M: snapcap::model::CapModel>(
     }
 }
 
+/// Says on stderr why `--mode FILE` wrote nothing, when it did not: the symmetry check was
+/// off, or no harmonic lost stability.
+fn say_no_mode(file: &Path, symmetry: &snapcap::model::Symmetry) {
+    if symmetry.loss.is_some() {
+        return;
+    }
+    let why = if symmetry.modes_checked < 2 {
+        "the symmetry check is off (modes = 0)".to_string()
+    } else {
+        format!(
+            "no harmonic n = 2..{} lost stability along the path: there is no bifurcation mode",
+            symmetry.modes_checked
+        )
+    };
+    eprintln!("--mode {}: no file written: {why}", file.display());
+}
+
 fn shell(args: ShellArgs) -> Result<(), Failure> {
     let modes = args
         .modes
@@ -89,6 +106,9 @@ fn shell(args: ShellArgs) -> Result<(), Failure> {
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         let frame = run.model.mode_frame(&b.state, b.value, b.n, &local);
         output::series::write_mode(file, &frame, false).map_err(|e| Failure::write(file, e))?;
+    }
+    if let Some(file) = &args.mode {
+        say_no_mode(file, &run.symmetry);
     }
     let snap = run.snap.as_ref().map(|s| (s.value, s.u.as_slice()));
     if let Some(p) = &args.path {
@@ -126,6 +146,9 @@ fn solid(args: SolidArgs) -> Result<(), Failure> {
             .ok_or_else(|| Failure::Solve("the mode's inverse iteration failed".into()))?;
         let frame = run.model.mode_frame(&b.state, b.value, b.n, &abc);
         output::series::write_mode(file, &frame, true).map_err(|e| Failure::write(file, e))?;
+    }
+    if let Some(file) = &args.outputs.mode {
+        say_no_mode(file, &run.symmetry);
     }
     finish(&case, &solved, args.json)
 }
@@ -246,7 +269,19 @@ fn optimize_cmd(
     settings: snapcap::optimize::OptimizeSettings,
     json: bool,
 ) -> Result<(), Failure> {
+    // The search sets theta_a itself, on an active edge: flags that would set them are
+    // refused rather than ignored.
+    if args.theta_a.is_some() || args.fraction.is_some() {
+        return Err(Failure::BadInput(
+            "active.theta_a: optimize searches theta_a itself (over an active edge): drop --theta_a/--fraction".into(),
+        ));
+    }
     let case = args.load(Vec::new())?;
+    if case.active.config == snapcap::case::ActiveConfig::Bulk {
+        return Err(Failure::BadInput(
+            "active.config: optimize searches an active edge's theta_a; a bulk is not searched (use a sweep over active.fraction): give config = \"edge\" or \"full\"".into(),
+        ));
+    }
     settings.validate()?;
     let pb = spinner();
     let model = settings.model.name();

@@ -236,18 +236,34 @@ mod snapcap_python {
     }
 
     /// Both models on one case and their ratios: (record JSON, failure reason or None).
+    /// `modes` is both models' symmetry check (`shell.modes`, `solid.modes`; None: the
+    /// case's); `error_estimates` and `stop_at_fold` as for `solve`.
     #[pyfunction]
-    #[pyo3(signature = (case_file=None, case_table=None, overrides=Vec::new()))]
+    #[pyo3(signature = (case_file=None, case_table=None, overrides=Vec::new(), modes=None,
+                        error_estimates=true, stop_at_fold=false))]
     fn compare(
         py: Python<'_>,
         case_file: Option<String>,
         case_table: Option<String>,
         overrides: Vec<(String, String)>,
+        modes: Option<usize>,
+        error_estimates: bool,
+        stop_at_fold: bool,
     ) -> PyResult<(String, Option<String>)> {
         let run = || -> Result<(String, Option<String>), Failure> {
+            let mut overrides = overrides;
+            if let Some(m) = modes {
+                overrides.push(("shell.modes".into(), m.to_string()));
+                overrides.push(("solid.modes".into(), m.to_string()));
+            }
             let case = load_case(case_file.as_deref(), case_table.as_deref(), &overrides)?;
             harness::comparable(&case)?;
-            let r = harness::compare(&case, RunOptions::single());
+            let options = RunOptions {
+                error_estimates,
+                after_fold: !stop_at_fold,
+                ..RunOptions::single()
+            };
+            let r = harness::compare(&case, options);
             let failed = [&r.shell, &r.solid]
                 .iter()
                 .find_map(|o| o.error())

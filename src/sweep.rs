@@ -244,6 +244,7 @@ impl SweepSpec {
             c
         };
         let mut out = Vec::with_capacity(combos.len());
+        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for (index, combo) in combos.into_iter().enumerate() {
             let mut t = self.base.clone();
             let mut shown = Vec::new();
@@ -261,6 +262,20 @@ impl SweepSpec {
                     message: e.to_string(),
                 })?;
             let id = case_id(&case, &self.models);
+            // The same case twice, however its values were spelt (1 and 1.0): found by the
+            // case itself, not by the text.
+            if let Some(&twin) = seen.get(&id) {
+                let twin: &SweepCase = &out[twin];
+                return Err(SweepError::BadCase {
+                    index,
+                    values: values.clone(),
+                    message: format!(
+                        "the same case as case {} ({}): the grid would hold it twice; give each value once",
+                        twin.index, twin.values
+                    ),
+                });
+            }
+            seen.insert(id.clone(), out.len());
             out.push(SweepCase {
                 index,
                 case,

@@ -200,12 +200,16 @@ def solid(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
     return _solve("solid", case, path, modes, error_estimates, stop_at_fold, vtk, keys)
 
 
-def compare(case: CaseLike = None, **keys: Any) -> Dict[str, Any]:
+def compare(case: CaseLike = None, *, modes: Optional[int] = None,
+            error_estimates: bool = True, stop_at_fold: bool = False,
+            **keys: Any) -> Dict[str, Any]:
     """Both models on one cap: ``snapcap compare --json`` (``shell``, ``solid``, the
     ratio kappa_c(solid)/kappa_c(shell) with its uncertainty; for a laminate (a bilayer or
     ``stimulus.layers``) also ``shell_laminate``, ``shell_bilayer_equivalent``, ``solid_bilayer`` and both bilayer
-    ratios)."""
-    record, failed = _snapcap.compare(**_case_args(case, keys))
+    ratios). ``modes`` is both models' symmetry check (``--modes``), ``error_estimates``
+    and ``stop_at_fold`` as for :func:`shell`."""
+    record, failed = _snapcap.compare(modes=modes, error_estimates=error_estimates,
+                                      stop_at_fold=stop_at_fold, **_case_args(case, keys))
     result: Dict[str, Any] = json.loads(record)
     if failed is not None:
         err = SolveError(failed)

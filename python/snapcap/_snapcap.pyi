@@ -34,6 +34,9 @@ def compare(
     case_file: Optional[str] = None,
     case_table: Optional[str] = None,
     overrides: Overrides = ...,
+    modes: Optional[int] = None,
+    error_estimates: bool = True,
+    stop_at_fold: bool = False,
 ) -> Tuple[str, Optional[str]]: ...
 def sweep(
     out: str,

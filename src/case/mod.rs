@@ -156,6 +156,28 @@ mod tests {
         assert_eq!(Case::from_table(c.to_table(), "table").unwrap(), c);
     }
 
+    /// A list of the wrong length is refused whatever its length (a traction of three
+    /// numbers once ran as its first two).
+    #[test]
+    fn a_traction_takes_exactly_two_numbers() {
+        let body = |t: &str| {
+            format!(
+                "[solid]\nmesh = \"m.msh\"\n[[solid.regions]]\ngroup = \"body\"\n[[solid.boundaries]]\ngroup = \"top\"\nkind = \"traction\"\ntraction = {t}\n"
+            )
+        };
+        for t in ["[0.0, 1e-9, 5.0]", "[1.0]", "[]"] {
+            let e = Case::from_toml(&body(t), "t").unwrap_err().to_string();
+            assert!(
+                e.contains("exactly 2") && e.contains("traction"),
+                "{t}: {e}"
+            );
+        }
+        // Two numbers read (what fails next, if anything, is not the list's length).
+        if let Err(e) = Case::from_toml(&body("[0.0, 1e-9]"), "t") {
+            assert!(!e.to_string().contains("exactly 2"), "{e}");
+        }
+    }
+
     #[test]
     fn errors_name_the_field() {
         let cases = [

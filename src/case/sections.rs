@@ -266,8 +266,26 @@ pub struct BoundarySection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_kind: Option<PressureKind>,
     /// traction: (t_r, t_z) in MPa.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "exactly_two"
+    )]
     pub traction: Option<[f64; 2]>,
+}
+
+/// A pair read from a list of exactly two numbers: a list of another length is refused,
+/// never cut to two.
+fn exactly_two<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    let v: Option<Vec<f64>> = Option::deserialize(d)?;
+    match v {
+        None => Ok(None),
+        Some(v) if v.len() == 2 => Ok(Some([v[0], v[1]])),
+        Some(v) => Err(serde::de::Error::custom(format!(
+            "a list of {} numbers: allowed exactly 2, (t_r, t_z) in MPa",
+            v.len()
+        ))),
+    }
 }
 
 /// `[solid.observe]`: what a body reports along its path and at its first fold.

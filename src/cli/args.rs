@@ -326,6 +326,14 @@ impl CaseArgs {
     pub(crate) fn load(&self, extra: Overrides) -> Result<Case, Failure> {
         let mut o = self.overrides()?;
         o.extend(extra);
+        // A key given twice (a flag and --set, or two --set) would silently lose one.
+        for (i, (k, _)) in o.iter().enumerate() {
+            if o[..i].iter().any(|(j, _)| j == k) {
+                return Err(Failure::BadInput(format!(
+                    "{k}: given twice on the command line (by its flag and by --set, or by two --set): give it once"
+                )));
+            }
+        }
         let file = self.case.as_ref().map(|p| p.display().to_string());
         Ok(Case::load(file.as_deref(), &o)?)
     }

@@ -288,6 +288,38 @@ impl Path {
     }
 }
 
+/// Moves the path's last point, which stepped out of [lambda_min, lambda_max], back onto the
+/// range's end it crossed: the equilibrium there by Newton's method at that parameter,
+/// from the chord between the last two points, its arclength interpolated along the chord.
+/// Left as it is when Newton does not converge there (a fold right at the end).
+fn land_on_range_end<P: Equilibrium>(p: &P, path: &mut Path, settings: &Settings) {
+    let n = path.points.len();
+    if n < 2 {
+        return;
+    }
+    let (a, b) = (&path.points[n - 2], &path.points[n - 1]);
+    let end = if b.lambda > settings.lambda_max {
+        settings.lambda_max
+    } else {
+        settings.lambda_min
+    };
+    if !end.is_finite() || b.lambda == a.lambda {
+        return;
+    }
+    let t = (end - a.lambda) / (b.lambda - a.lambda);
+    if !(0.0..=1.0).contains(&t) {
+        return;
+    }
+    let guess: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x + t * (y - x)).collect();
+    if let Some(u) = solve_at(p, &guess, end, settings) {
+        let s = a.s + t * (b.s - a.s);
+        let last = &mut path.points[n - 1];
+        last.u = u;
+        last.lambda = end;
+        last.s = s;
+    }
+}
+
 /// Whether the path goes on past its soft end at parameter `lambda`: without a fold behind
 /// it where [`Settings::past_soft_end`], and below the largest parameter of a fold behind
 /// it where [`Settings::regain_fold_parameter`].
@@ -496,6 +528,7 @@ pub fn follow<P: Equilibrium>(
         tu = tu_new;
         tl = tl_new;
         if !(lambda >= settings.lambda_min && lambda <= settings.lambda_max) {
+            land_on_range_end(p, &mut path, settings);
             return finish(path, ws, Termination::LambdaRange);
         }
         let factor = (settings.target_newton as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);

@@ -276,4 +276,24 @@ mod tests {
         assert!(path.points.len() > 3);
         assert!(path.points.last().unwrap().lambda < 0.5);
     }
+
+    /// A path that leaves its range ends on the range's end, not past it (issue 23 #7:
+    /// a body's load factor range of 1 ended at 1.0615): R = x + x^3 - lambda to
+    /// lambda_max = 1.3, whose state there is x^3 + x = 1.3.
+    #[test]
+    fn a_path_ends_on_its_range_end() {
+        let p = Scalar::new(|x| x + x * x * x, |x| 1.0 + 3.0 * x * x, 100.0);
+        let settings = Settings {
+            lambda_max: 1.3,
+            ..Settings::default()
+        };
+        let path = follow(&p, &settings, &mut |_| {});
+        assert!(matches!(path.termination, Termination::LambdaRange));
+        let last = path.points.last().unwrap();
+        let before = &path.points[path.points.len() - 2];
+        assert_eq!(last.lambda, 1.3);
+        let x = last.u[0];
+        assert!((x + x * x * x - 1.3).abs() < 1e-10, "{x}");
+        assert!(before.lambda < 1.3 && before.s < last.s);
+    }
 }

@@ -194,6 +194,12 @@ fn hostile_sweeps_and_results_are_refused() {
         p
     };
     let ok = write("ok.toml", "[sweep]\n\"cap.h\" = [1.0]\n");
+    // The same value twice in another spelling ran the case twice and then failed its
+    // own merge (issue 23 #5): duplicates are found by the case, not the text.
+    let twice = write("twice.toml", "[sweep]\n\"cap.h\" = [1, 1.0]\n");
+    let (c, _, err) = run(&["sweep", s(&twice), "--out", s(&d.join("t.jsonl"))]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("the same case as case 0"), "{err}");
     // --jobs 100000 started thousands of threads and wrote nothing.
     let (c, _, err) = run(&[
         "sweep",
@@ -408,4 +414,71 @@ fn with_duplicated_surface_block(text: &str) -> String {
         i += 1 + h[3];
     }
     lines.join("\n") + "\n"
+}
+
+/// GOAL: the second campaign's inputs that did nothing (issue 23 #6) are refused or said,
+/// and `--modes` is bounded (#8): each row a regression test with what it now says.
+#[test]
+fn inputs_that_would_do_nothing_are_refused_or_said() {
+    let findings: Vec<Finding> = vec![
+        // --h silently lost to --set cap.h (in either order).
+        (
+            args(&["shell", "--h", "0.5", "--set", "cap.h=0.6"]),
+            2,
+            vec!["cap.h", "given twice"],
+        ),
+        (
+            args(&["shell", "--set", "cap.h=0.6", "--h", "0.5"]),
+            2,
+            vec!["cap.h", "given twice"],
+        ),
+        // optimize ignored --fraction and --theta_a: it searches theta_a itself.
+        (
+            args(&["optimize", "--fraction", "0.5"]),
+            2,
+            vec!["active.theta_a", "searches theta_a itself"],
+        ),
+        // --modes had no bound: 100 000 harmonics ran for minutes.
+        (
+            args(&["shell", "--modes", "100000"]),
+            2,
+            vec!["shell.modes", "0..=64"],
+        ),
+        (
+            args(&["solid", "--modes", "65"]),
+            2,
+            vec!["solid.modes", "0..=64"],
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (a, code, says) in &findings {
+        let refs: Vec<&str> = a.iter().map(|x| x.as_str()).collect();
+        let (c, _, err) = run(&refs);
+        if c != *code || !says.iter().all(|w| err.contains(w)) {
+            failures.push(format!("{a:?}: exit {c}, {err}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // --mode FILE with the check off, or without a bifurcation: no file, and it says why.
+    let d = tmp("no-mode");
+    let file = d.join("mode.vtu");
+    for (modes, why) in [
+        ("0", "the symmetry check is off"),
+        ("4", "no harmonic n = 2..4 lost stability"),
+    ] {
+        let (c, _, err) = run(&[
+            "shell",
+            "--modes",
+            modes,
+            "--mode",
+            s(&file),
+            "--no-error-estimate",
+        ]);
+        assert_eq!(c, 0, "{err}");
+        assert!(
+            err.contains("no file written") && err.contains(why),
+            "{err}"
+        );
+        assert!(!file.exists());
+    }
 }

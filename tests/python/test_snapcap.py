@@ -165,6 +165,15 @@ def test_solid_and_compare_are_the_cli_s():
     assert c["ratio_solid_shell"] == pytest.approx(
         c["solid"]["kappa_c"] / c["shell"]["kappa_c"], rel=1e-15
     )
+    # The keywords the README gives them (issue 23 #10), as the CLI's flags.
+    quick = ("--modes", "0", "--no-error-estimate", "--stop-at-fold")
+    same_record(snapcap.solid(n_merid=12, n_thick=1, modes=0, error_estimates=False,
+                              stop_at_fold=True), cli("solid", *keys, *quick))
+    c0 = snapcap.compare(n_merid=12, n_thick=1, modes=0, error_estimates=False,
+                         stop_at_fold=True)
+    same_record(c0, cli("compare", *keys, *quick))
+    assert c0["shell"]["modes_checked"] == 0 and c0["solid"]["modes_checked"] == 0
+    assert c0["solid"]["kappa_c"] == c["solid"]["kappa_c"]
 
 
 @pytest.mark.parametrize(
