@@ -159,5 +159,44 @@ fn bench_parts(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_kappa_c, bench_symmetry_check, bench_parts);
+/// Which fold is the snap (docs/MODEL.md §2): the whole path and its fold analysis (every
+/// fold's landing by Newton at fixed kappa, the global snap), against kappa_c alone (the
+/// path stopped at its first fold), for the fully active reference cap and an active bulk
+/// of 0.5 (a local first fold, the global snap third).
+fn bench_fold_analysis(c: &mut Criterion) {
+    use snapcap::models::shell::ShellProblem;
+    use snapcap::run::CapRun;
+    let case = |config: &str, fraction: Option<f64>| {
+        let mut o = vec![
+            (
+                "active.config".to_string(),
+                toml::Value::String(config.into()),
+            ),
+            ("shell.modes".to_string(), toml::Value::Integer(0)),
+        ];
+        if let Some(f) = fraction {
+            o.push(("active.fraction".into(), toml::Value::Float(f)));
+        }
+        snapcap::case::Case::default().with_overrides(&o).unwrap()
+    };
+    for (name, cs) in [
+        ("full", case("full", None)),
+        ("bulk_0.5", case("bulk", Some(0.5))),
+    ] {
+        c.bench_function(&format!("global_snap/{name}"), |b| {
+            b.iter(|| black_box(CapRun::<ShellProblem>::snaps(&cs)))
+        });
+        c.bench_function(&format!("kappa_c_alone/{name}"), |b| {
+            b.iter(|| black_box(CapRun::<ShellProblem>::kappa_c(&cs)))
+        });
+    }
+}
+
+criterion_group!(
+    benches,
+    bench_kappa_c,
+    bench_symmetry_check,
+    bench_parts,
+    bench_fold_analysis
+);
 criterion_main!(benches);

@@ -154,8 +154,10 @@ pub struct CapResult {
     #[serde(rename = "kappa_c_R")]
     pub kappa_c_r: Option<f64>,
     pub prefactor: Option<f64>,
+    /// NaN for a general body (no cap depth), written as null and read back as NaN.
+    #[serde(deserialize_with = "nan_if_null")]
     pub depth: f64,
-    #[serde(rename = "theta_a_over_sqrt_h_R")]
+    #[serde(rename = "theta_a_over_sqrt_h_R", deserialize_with = "nan_if_null")]
     pub theta_a_over_sqrt_h_r: f64,
     /// kappa_c of the same cap fully active (1/mm).
     pub kappa_c_full: Option<f64>,
@@ -411,6 +413,12 @@ impl Ratio {
             },
         }
     }
+}
+
+/// An f64 that JSON holds as null when it is not a number (serde_json writes NaN as null):
+/// a general body's record, whose depth is NaN, once failed to read back (issue 23 #2).
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// `Option<f64>` that must be present (possibly null): a flattened group whose key is

@@ -120,3 +120,18 @@ fn each_models_record_reads_back_as_its_own() {
         serde_json::from_str::<serde_json::Value>(out.trim()).unwrap()
     );
 }
+
+/// GOAL: a record whose depth is NaN (a general body's: no cap depth) is written with null
+/// there and reads back, NaN again (issue 23 #2: body records did not read back, so resume
+/// re-ran them, merge and report refused them and Python's sweep returned nothing).
+#[test]
+fn a_record_with_nan_depth_reads_back() {
+    let (code, out, err) = run(&["shell", "--json", "--no-error-estimate", "--modes", "0"]);
+    assert_eq!(code, 0, "{err}");
+    let mut v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    v["depth"] = serde_json::Value::Null;
+    v["theta_a_over_sqrt_h_R"] = serde_json::Value::Null;
+    let r: snapcap::record::CapResult = serde_json::from_value(v.clone()).unwrap();
+    assert!(r.depth.is_nan() && r.theta_a_over_sqrt_h_r.is_nan());
+    assert_eq!(serde_json::to_value(&r).unwrap(), v);
+}

@@ -480,3 +480,38 @@ fn a_deep_cap_as_a_body_breaks_symmetry_as_the_built_in_cap() {
     assert!((kb_body / kb_cap - 1.0).abs() < 2e-4);
     assert!((kc_body / kc_cap - 1.0).abs() < 2e-4);
 }
+
+/// GOAL: a general body's record reads back (issue 23 #2: its NaN depth was written as
+/// null and refused, so a body sweep's `--resume` re-ran finished cases, `merge` called
+/// every line invalid, `report` found no record and Python's `sweep` returned nothing):
+/// the record of the bilayer disc, written as a results line, reads back whole, as the
+/// solid's, with the same JSON.
+#[test]
+fn a_body_record_reads_back_from_a_results_file() {
+    let dir = tmp("body-record");
+    let m = mesh(
+        &dir,
+        "bilayer_disc",
+        &[("outer_fraction", 0.5), ("n_pink", 2.0), ("n_green", 2.0)],
+        "disc",
+    );
+    let c = body_case("bilayer_disc", &m, &[("solid.modes", "0")]);
+    let options = RunOptions {
+        error_estimates: false,
+        keep_path: false,
+        after_fold: false,
+    };
+    let rec = snapcap::harness::evaluate_case(&c, &[snapcap::record::Model::Solid], options);
+    let line = serde_json::to_string(&rec).unwrap();
+    let file = dir.join("results.jsonl");
+    std::fs::write(&file, format!("{line}\n")).unwrap();
+    let back = snapcap::sweep::read_results(&file).unwrap();
+    assert!(back.bad_lines.is_empty(), "{:?}", back.bad_lines);
+    assert_eq!(back.records.len(), 1);
+    let r = &back.records[0];
+    let solid = r
+        .result(snapcap::record::Model::Solid)
+        .expect("the solid's result");
+    assert!(solid.solid().is_some() && solid.depth.is_nan());
+    assert_eq!(serde_json::to_string(r).unwrap(), line);
+}
