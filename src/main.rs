@@ -310,6 +310,17 @@ fn render_cmd(vtk: &Path, out: Option<&Path>, json: bool) -> Result<(), Failure>
             vtk.display()
         )));
     }
+    // The pictures are of the series a run wrote: without one there is nothing to draw.
+    let has_series = std::fs::read_dir(vtk)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", vtk.display())))?
+        .filter_map(|e| e.ok())
+        .any(|e| e.path().extension().is_some_and(|x| x == "pvd"));
+    if !has_series {
+        return Err(Failure::BadInput(format!(
+            "{} holds no .pvd series: give the directory `--vtk` or the demo wrote (path.pvd, shell_surface.pvd)",
+            vtk.display()
+        )));
+    }
     let out = out.unwrap_or(vtk);
     let r = output::render::render(vtk, out).map_err(|e| match e {
         output::render::RenderError::NotInstalled(_) => Failure::BadInput(e.to_string()),

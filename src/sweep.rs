@@ -261,6 +261,14 @@ impl SweepSpec {
                     values: values.clone(),
                     message: e.to_string(),
                 })?;
+            // A general body is the solid's alone: refused before anything runs.
+            if case.is_body() && self.models.contains(&Model::Shell) {
+                return Err(SweepError::BadCase {
+                    index,
+                    values: values.clone(),
+                    message: "sweep.models: a general body (solid.regions) is the solid's alone; the shell cannot solve it: set models = [\"solid\"]".into(),
+                });
+            }
             let id = case_id(&case, &self.models);
             // The same case twice, however its values were spelt (1 and 1.0): found by the
             // case itself, not by the text.

@@ -459,6 +459,13 @@ fn inputs_that_would_do_nothing_are_refused_or_said() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // render on a directory without a series: exit 2 naming what is missing (it was exit 3
+    // with nothing after "exit status 1:").
+    let empty = tmp("render-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (c, _, err) = run(&["render", s(&empty)]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("holds no .pvd series"), "{err}");
     // --mode FILE with the check off, or without a bifurcation: no file, and it says why.
     let d = tmp("no-mode");
     let file = d.join("mode.vtu");

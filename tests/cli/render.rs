@@ -26,6 +26,9 @@ fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
 #[test]
 fn render_refuses_without_paraview_saying_how_to_get_it() {
     let d = tmp("render-missing");
+    // A directory with a series (an empty directory is refused before ParaView is sought).
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("path.pvd"), "<VTKFile/>").unwrap();
     let (code, _, err) = crate::common::bin_with_path("/nonexistent", &["render", s(&d)]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("pvbatch was not found"), "{err}");

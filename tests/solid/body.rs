@@ -514,4 +514,21 @@ fn a_body_record_reads_back_from_a_results_file() {
         .expect("the solid's result");
     assert!(solid.solid().is_some() && solid.depth.is_nan());
     assert_eq!(serde_json::to_string(r).unwrap(), line);
+    // A body sweep with the shell in its models is refused before it runs (issue 23 #10).
+    let example = std::fs::read_to_string(root().join("examples/bodies/bilayer_disc.toml"))
+        .unwrap()
+        .replace("mesh = \"bilayer_disc.msh\"", &format!("mesh = {m:?}"));
+    let sweep = dir.join("body_sweep.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "{example}\n[sweep]\n\"path.max_steps\" = [500]\nmodels = [\"shell\", \"solid\"]\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.join("never.jsonl");
+    let (code, _, err) = run(&["sweep", s(&sweep), "--out", s(&out)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("the solid's alone"), "{err}");
+    assert!(!out.exists() || std::fs::read_to_string(&out).unwrap().is_empty());
 }
