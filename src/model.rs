@@ -106,6 +106,21 @@ pub trait CapModel: Equilibrium + Sized {
     /// follows a mechanical load (then there is no kappa_c).
     fn kappa_per_parameter(&self) -> Option<f64>;
 
+    /// kappa (1/mm) at path parameter `lambda`: kappa_per_parameter lambda on a stimulus
+    /// path (a laminate's free curvature per unit eps), 0 on a load path.
+    fn kappa_at(&self, lambda: f64) -> f64 {
+        self.kappa_per_parameter().map_or(0.0, |k| k * lambda)
+    }
+
+    /// Where state (lambda, s) lies on its path, for its field frame.
+    fn tag(&self, lambda: f64, arclength: f64) -> crate::record::fields::StateTag {
+        crate::record::fields::StateTag {
+            kappa: self.kappa_at(lambda),
+            parameter: lambda,
+            arclength,
+        }
+    }
+
     /// Whether a path without a fold goes on past the cap's eversion to the end of its
     /// range ([`crate::continuation::Settings::past_soft_end`]), so that the symmetry
     /// check sees the everted cap too.

@@ -60,14 +60,7 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
     // active centre alone); empty where not classified.
     let first_fold = |x: Option<&crate::record::CapResult>| {
         x.and_then(|x| x.fold_kinds.first())
-            .map(|k| {
-                match k {
-                    crate::record::FoldKind::Global => "global",
-                    crate::record::FoldKind::Local => "local",
-                    crate::record::FoldKind::Unresolved => "unresolved",
-                }
-                .to_string()
-            })
+            .map(|k| k.name().to_string())
             .unwrap_or_default()
     };
     let mut rows = Vec::new();

@@ -41,14 +41,18 @@ const SECTION: SeriesFiles<'static> = SeriesFiles {
 /// last).
 fn write_surfaces(dir: &Path, fields: &PathFields) -> Result<(), String> {
     let every = fields.points.len().div_ceil(SURFACES).max(1);
-    write_series(dir, fields, &SURFACE, &|i| i % every == 0, &|f| {
-        revolve(f, AZIMUTH, false)
-    })
+    write_series(
+        dir,
+        fields,
+        &SURFACE,
+        &|i| i % every == 0,
+        Some(&|f| revolve(f, AZIMUTH, false)),
+    )
 }
 
 /// Writes a shell run's meridian and surface series into `dir`.
 pub fn write_shell_series(dir: &Path, fields: &PathFields) -> Result<(), String> {
-    write_series(dir, fields, &MERIDIAN, &|_| true, &|f| f.clone())?;
+    write_series(dir, fields, &MERIDIAN, &|_| true, None)?;
     write_surfaces(dir, fields)
 }
 
@@ -60,7 +64,7 @@ pub fn redraw_shell_surfaces(from: &Path, to: &Path) -> Result<(), String> {
 
 /// Writes a solid run's section series into `dir`.
 pub fn write_solid_series(dir: &Path, fields: &PathFields) -> Result<(), String> {
-    write_series(dir, fields, &SECTION, &|_| true, &|f| f.clone())
+    write_series(dir, fields, &SECTION, &|_| true, None)
 }
 
 /// Writes a bifurcation mode's frame revolved around the axis: the shell's meridian

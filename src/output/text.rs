@@ -220,7 +220,7 @@ pub fn single(case: &Case, r: &CapResult) -> String {
                     format!("{k:.6e}")
                 };
                 match r.fold_kinds.get(i) {
-                    Some(kind) => format!("{v} ({})", fold_kind(*kind)),
+                    Some(kind) => format!("{v} ({})", kind.name()),
                     None => v,
                 }
             })
@@ -311,14 +311,14 @@ pub fn compare(case: &Case, r: &CompareRecord) -> String {
                 Some(g) => format!(
                     "{:<26} the first fold is {}; global snap-through at kappa R = {:.5} ({} of the fully active cap's)",
                     "",
-                    v.fold_kinds.first().map_or("", |k| fold_kind(*k)),
+                    v.fold_kinds.first().map_or("", |k| k.name()),
                     g.kappa_r,
                     fmt(v.global_over_full, 4)
                 ),
                 None => format!(
                     "{:<26} the first fold is {}; no global snap-through on the followed path",
                     "",
-                    v.fold_kinds.first().map_or("", |k| fold_kind(*k))
+                    v.fold_kinds.first().map_or("", |k| k.name())
                 ),
             });
         }
@@ -459,14 +459,6 @@ pub fn demo(names: &[&str], records: &[crate::record::CaseRecord]) -> String {
         ));
     }
     out.join("\n")
-}
-
-fn fold_kind(k: FoldKind) -> &'static str {
-    match k {
-        FoldKind::Global => "global",
-        FoldKind::Local => "local",
-        FoldKind::Unresolved => "unresolved",
-    }
 }
 
 /// Which fold is the snap-through (docs/MODEL.md §2): the global snap, with where the cap

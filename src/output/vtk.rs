@@ -402,7 +402,8 @@ impl SeriesFiles<'_> {
 }
 
 /// Writes a drawing of a path's frames into `dir`: `draw` of the reference, the fold and
-/// each path point `i` for which `keep(i)` holds (and always the last), and the series
+/// each path point `i` for which `keep(i)` holds (and always the last; the frames as they
+/// are without `draw`), and the series
 /// `{stem}.pvd` (time = the path's arclength, strictly increasing in file order: ParaView
 /// sorts times, and kappa rises to the fold and falls after it) and `{stem}_to_fold.pvd`
 /// (time = kappa on a stimulus path, else the parameter, for the states before the first
@@ -412,18 +413,22 @@ pub fn write_series(
     fields: &PathFields,
     files: &SeriesFiles,
     keep: &dyn Fn(usize) -> bool,
-    draw: &dyn Fn(&FieldFrame) -> FieldFrame,
+    draw: Option<&dyn Fn(&FieldFrame) -> FieldFrame>,
 ) -> Result<(), String> {
+    let write = |path: &Path, f: &FieldFrame| match draw {
+        Some(d) => write_frame(path, &d(f)),
+        None => write_frame(path, f),
+    };
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let reference = files
         .reference
         .map_or_else(|| format!("{}_reference.vtu", files.stem), str::to_string);
-    write_frame(&dir.join(reference), &draw(&fields.reference))?;
+    write(&dir.join(reference), &fields.reference)?;
     if let Some(f) = &fields.fold {
         let fold = files
             .fold
             .map_or_else(|| format!("{}_fold.vtu", files.stem), str::to_string);
-        write_frame(&dir.join(fold), &draw(f))?;
+        write(&dir.join(fold), f)?;
     }
     let last = fields.points.len().saturating_sub(1);
     let time_is_kappa = fields.points.iter().any(|f| f.tag.kappa != 0.0);
@@ -439,7 +444,7 @@ pub fn write_series(
             continue;
         }
         let name = files.point(i);
-        write_frame(&dir.join(&name), &draw(frame))?;
+        write(&dir.join(&name), frame)?;
         let t = &frame.tag;
         let time = if time_is_kappa { t.kappa } else { t.parameter };
         if before_fold && to_fold.last().is_none_or(|(k, _)| time > *k) {
@@ -455,7 +460,7 @@ pub fn write_series(
     pvd("_to_fold", &to_fold)
 }
 
-/// Reads back a path series written by [`write_series`] with the identity drawing: the
+/// Reads back a path series written by [`write_series`] without a drawing: the
 /// frames of `{stem}.pvd`'s files, the reference and the fold (when written). Point `i`
 /// of the result is the i-th file of the series.
 pub fn read_series(dir: &Path, files: &SeriesFiles) -> Result<PathFields, String> {

@@ -115,6 +115,17 @@ pub enum FoldKind {
     Unresolved,
 }
 
+impl FoldKind {
+    /// Its JSON name: "global", "local" or "unresolved".
+    pub fn name(self) -> &'static str {
+        match self {
+            FoldKind::Global => "global",
+            FoldKind::Local => "local",
+            FoldKind::Unresolved => "unresolved",
+        }
+    }
+}
+
 /// The stable state a cap lands in after a fold, at the fold's stimulus (rad, rad, mm).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LandingState {

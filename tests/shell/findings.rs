@@ -154,8 +154,9 @@ fn prefactor_follows_the_pezzulla_scaling() {
     assert!(c.iter().all(|&v| v > 0.75 && v < 1.25), "{c:?}");
 }
 
-/// The mirrored cap: z -> 2R - z about the plane of the held pole.
-fn mirrored(m: &ShellModel, u: &[f64]) -> Vec<f64> {
+/// The mirrored cap: z -> 2R - z about the plane of the held pole (tests/shell/snaps.rs
+/// checks the landing state against it too).
+pub(crate) fn mirrored(m: &ShellModel, u: &[f64]) -> Vec<f64> {
     let mut v = u.to_vec();
     let rad = m.params.radius;
     for nd in &m.node_dofs {

@@ -12,7 +12,9 @@
 //! REFERENCES: Stein-Montalvo et al. (the source paper): the global snap of small active
 //! bulks diverges; the mirror symmetry of the fully active cap.
 
-use shell1d::{NodeDofs, ShellModel, ShellParams};
+use shell1d::ShellParams;
+
+use crate::findings::mirrored;
 use snapcap::case::Case;
 use snapcap::harness::outcome_of;
 use snapcap::record::{CapResult, FoldKind, Model};
@@ -97,26 +99,6 @@ fn small_active_bulks_invert_their_centre_first_and_snap_later_or_never() {
     assert!(r40.global_snap.is_none() && r40.global_over_full.is_none());
     // The first fold (kappa_c) falls back as theta_a falls: it is a local inversion.
     assert!(r40.kappa_c_over_full.unwrap() < r50.kappa_c_over_full.unwrap());
-}
-
-/// The mirrored cap: z -> 2R - z about the plane of the held pole.
-fn mirrored(m: &ShellModel, u: &[f64]) -> Vec<f64> {
-    let mut v = u.to_vec();
-    let rad = m.params.radius;
-    for nd in &m.node_dofs {
-        match *nd {
-            NodeDofs::Hermite { z, dz, .. } => {
-                v[z] = 2.0 * rad - u[z];
-                v[dz] = -u[dz];
-            }
-            NodeDofs::Interface { z, phi, .. } => {
-                v[z] = 2.0 * rad - u[z];
-                v[phi] = -u[phi];
-            }
-            _ => {}
-        }
-    }
-    v
 }
 
 #[test]

@@ -18,21 +18,6 @@ use crate::record::{PathRow, PathTable, ProfileRow};
 pub const PER_ELEMENT: usize = 8;
 
 impl ShellProblem {
-    /// kappa (1/mm) at path parameter `lambda`: kappa_per_parameter lambda on a stimulus
-    /// path (the laminate's free curvature per unit eps for a bilayer), 0 on a load path.
-    pub fn kappa_at(&self, lambda: f64) -> f64 {
-        self.kappa_per_parameter().map_or(0.0, |k| k * lambda)
-    }
-
-    /// Where state (lambda, s) lies on its path, for its field frame.
-    pub fn tag(&self, lambda: f64, arclength: f64) -> StateTag {
-        StateTag {
-            kappa: self.kappa_at(lambda),
-            parameter: lambda,
-            arclength,
-        }
-    }
-
     /// The path of a run as a table (every located fold among its rows,
     /// [`Path::points_with_folds`]): observables, energies, the tangent's inertia, and with
     /// the symmetry check on (`shell.modes` >= 2) the lowest eigenvalue of each harmonic

@@ -16,16 +16,6 @@ use crate::record::fields::{
 use crate::record::{PathRow, PathTable};
 
 impl SolidProblem {
-    /// Where state (lambda, s) lies on its path: kappa (1/mm) is kappa_per_parameter
-    /// lambda on a stimulus path, 0 on a load path.
-    pub fn tag(&self, lambda: f64, arclength: f64) -> StateTag {
-        StateTag {
-            kappa: self.kappa_per_parameter().map_or(0.0, |k| k * lambda),
-            parameter: lambda,
-            arclength,
-        }
-    }
-
     /// The path of a solid run as a table (every located fold among its rows): observables,
     /// energy, the tangent's inertia and, where the run's symmetry check is on, each
     /// harmonic's eigenvalue nearest zero up to the first fold (NaN past it).
