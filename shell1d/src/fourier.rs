@@ -41,7 +41,7 @@ use crate::params::Support;
 pub use crate::density2d::{density_2d, density_2d_hessian, volume_density};
 
 /// Local perturbation dofs of an element: (a, a', b, b', c, c') at both ends.
-const NL: usize = 12;
+pub(crate) const NL: usize = 12;
 
 /// One term of a local dof's global image: unknown, constant coefficient, and the index
 /// of a state-dependent factor in [`InterfaceFactors`] (0: the factor 1).
@@ -277,6 +277,21 @@ impl Harmonic {
             tp_omega: self.stream_index(i, tp, omega),
             shear,
         }
+    }
+
+    /// The transpose of [`Harmonic::local_values`]: per-element vectors over the local
+    /// dofs (a, a', b, b', c, c' at both ends; the derivatives of an energy with respect
+    /// to them) summed into this harmonic's unknowns through their images.
+    pub fn assemble_local(&self, local: &[[f64; NL]], factors: &InterfaceFactors) -> Vec<f64> {
+        let mut x = vec![0.0; self.ndof];
+        for ((img, _), le) in self.maps.iter().zip(local) {
+            for (terms, &v) in img.iter().zip(le) {
+                for l in terms.iter().flatten() {
+                    x[l.dof] += l.coeff * factors.0[l.factor] * v;
+                }
+            }
+        }
+        x
     }
 
     /// The local element dofs (a, a', b, b', c, c' at both ends) of a vector of this
@@ -760,7 +775,7 @@ impl InterfaceTerm {
 }
 
 /// Number of field values phi = (a, a', a'', b, b', b'', c, c', c'') at a point.
-const NF: usize = 9;
+pub(crate) const NF: usize = 9;
 const A0: usize = 0;
 const A1: usize = 1;
 const A2: usize = 2;
@@ -772,11 +787,11 @@ const C1: usize = 7;
 const C2: usize = 8;
 
 /// One entry of T(n): component `row` of dg gets `coeff n^power` times field value `col`.
-struct Term {
-    row: usize,
-    col: usize,
-    power: usize,
-    coeff: f64,
+pub(crate) struct Term {
+    pub(crate) row: usize,
+    pub(crate) col: usize,
+    pub(crate) power: usize,
+    pub(crate) coeff: f64,
 }
 
 const fn t(row: usize, col: usize, power: usize, coeff: f64) -> Term {
@@ -790,7 +805,7 @@ const fn t(row: usize, col: usize, power: usize, coeff: f64) -> Term {
 
 /// T_c(n): the cos(nt) part of dg (rows of g: g_xi 0..3, g_t 3..6, g_xixi 6..9,
 /// g_xit 9..12, g_tt 12..15; see the module documentation for dg_t etc.).
-const G_COS: [Term; 12] = [
+pub(crate) const G_COS: [Term; 12] = [
     t(0, A1, 0, 1.0),   // dg_xi,r = a_xi
     t(2, C1, 0, 1.0),   // dg_xi,z = c_xi
     t(4, A0, 0, 1.0),   // dg_t,t = n b + a
@@ -806,7 +821,7 @@ const G_COS: [Term; 12] = [
 ];
 
 /// T_s(n): the sin(nt) part of dg.
-const G_SIN: [Term; 11] = [
+pub(crate) const G_SIN: [Term; 11] = [
     t(1, B1, 0, 1.0),   // dg_xi,t = b_xi
     t(3, A0, 1, -1.0),  // dg_t,r = -n a - b
     t(3, B0, 0, -1.0),  //
@@ -822,7 +837,7 @@ const G_SIN: [Term; 11] = [
 
 /// The cos part of the volume density's arguments (y1, y2, g_xi, g_t): y1 = a C and the
 /// g_xi, g_t rows of T_c.
-const V_COS: [Term; 5] = [
+pub(crate) const V_COS: [Term; 5] = [
     t(0, A0, 0, 1.0),
     t(2, A1, 0, 1.0),
     t(4, C1, 0, 1.0),
@@ -831,7 +846,7 @@ const V_COS: [Term; 5] = [
 ];
 
 /// The sin part: y2 = b S and the g_xi, g_t rows of T_s.
-const V_SIN: [Term; 5] = [
+pub(crate) const V_SIN: [Term; 5] = [
     t(1, B0, 0, 1.0),
     t(3, B1, 0, 1.0),
     t(5, A0, 1, -1.0),
@@ -923,7 +938,7 @@ impl ElementMoments {
 
 /// The Hermite basis values [N, N_xi, N_xixi] of the four functions (A, A', B, B') from
 /// a Gauss point's B map, whose r rows hold them at the r columns (4 end + derivative).
-fn basis_of(b: &crate::element::BMat) -> [[f64; 4]; 3] {
+pub(crate) fn basis_of(b: &crate::element::BMat) -> [[f64; 4]; 3] {
     std::array::from_fn(|d| std::array::from_fn(|f| b[(d, 4 * (f / 2) + f % 2)]))
 }
 

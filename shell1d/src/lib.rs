@@ -32,12 +32,14 @@ pub mod element;
 pub mod fourier;
 pub mod hermite;
 pub mod jet;
+pub mod koiter;
 pub mod loads;
 pub mod mesh;
 pub mod model;
 pub mod observe;
 pub mod params;
 pub mod strains;
+pub mod taylor;
 
 pub use model::{Assembly, Energies, Loads, NodeDofs, ShellModel};
 pub use observe::{FieldSample, MeridianPoint, Observables};

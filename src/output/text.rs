@@ -242,6 +242,32 @@ pub fn single(case: &Case, r: &CapResult) -> String {
             });
         }
     }
+    if let Some(pb) = r.shell().and_then(|s| s.postbuckling.as_ref()) {
+        out.push(match (pb.b, &pb.note) {
+            (Some(b), _) if b > 0.0 => format!(
+                "  post-buckling (Koiter, n = {}): b = {b:+.4} > 0, stable: the cap ovalises and can carry more",
+                pb.mode_n
+            ),
+            (Some(b), _) => {
+                let mut line = format!(
+                    "  post-buckling (Koiter, n = {}): b = {b:+.4} < 0, unstable: it snaps at {}",
+                    pb.mode_n,
+                    value(pb.value)
+                );
+                if let Some(k) = pb.knockdown.last() {
+                    line.push_str(&format!(
+                        ", and an imperfection xi_bar = {} h of the mode lowers it to {} ({:.3} of it)",
+                        k.xi_bar,
+                        value(k.value),
+                        k.value / pb.value
+                    ));
+                }
+                line
+            }
+            (None, Some(note)) => format!("  post-buckling (Koiter, n = {}): {note}", pb.mode_n),
+            (None, None) => format!("  post-buckling (Koiter, n = {}): b not given", pb.mode_n),
+        });
+    }
     if r.folds.len() > 1 {
         // kappa R on a stimulus path (the folds are kappa there, also for a laminate), the
         // load otherwise.

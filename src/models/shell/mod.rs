@@ -3,6 +3,7 @@
 //! record fields (every fold, the load at the fold, the symmetry check), and its path and
 //! profile sampled into record rows.
 
+pub mod postbuckling;
 pub mod sampling;
 pub mod symmetry;
 
@@ -316,6 +317,10 @@ impl CapModel for ShellProblem {
             load_parameter: self.path_parameter(),
             load_c: path.first_fold().map(|f| f.lambda),
             bifurcation: symmetry.loss.as_ref().map(Into::into),
+            postbuckling: symmetry
+                .loss
+                .as_ref()
+                .map(|l| postbuckling::postbuckling(self, l, path.first_fold().map(|f| f.lambda))),
             modes_checked: symmetry.modes_checked,
             shell_modulus: self.modulus_note.clone(),
             eps_c: path
