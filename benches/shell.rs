@@ -192,11 +192,49 @@ fn bench_fold_analysis(c: &mut Criterion) {
     }
 }
 
+/// Koiter's b at the located first bifurcation (issue 24): a depth-6 cap with an active
+/// edge of 0.6 theta (n = 3, a split-stretch interface: the rate of K_n by differences)
+/// and a clamped cap under an apex force (Fitch's lambda = 10, n = 3, no interface).
+fn bench_postbuckling(c: &mut Criterion) {
+    let mut deep = ShellParams::reference_cap().with_active(Config::Edge, 0.6);
+    deep.theta = 1.2;
+    deep.theta_a = 0.72;
+    let mut apex = ShellParams::reference_cap();
+    apex.radius = 1000.0;
+    apex.nu = 0.3;
+    apex.theta = 10.0 / (3.0f64 * 0.91).powf(0.25) * 1e-3f64.sqrt();
+    apex.theta_a = apex.theta;
+    apex.support = shell1d::Support::Clamped;
+    apex.parameter = shell1d::LoadParameter::ApexForce;
+    for (name, p) in [
+        ("postbuckling/edge_0.6_depth6", deep),
+        ("postbuckling/apex_lambda10", apex),
+    ] {
+        let mut s = default_settings(&p);
+        s.stop_at_first_fold = true;
+        let run = run_shell(p.clone(), &s, &mut |_| {}).unwrap();
+        let loss =
+            snapcap::models::shell::symmetry::first_bifurcation(&run.model, &run.path, 16, &s)
+                .expect("a bifurcation");
+        let fold = run.snap.as_ref().map(|f| f.value);
+        let pb = snapcap::models::shell::postbuckling::postbuckling(&run.model, &loss, fold);
+        eprintln!("{name}: n = {}, b = {:?}", pb.mode_n, pb.b);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(snapcap::models::shell::postbuckling::postbuckling(
+                    &run.model, &loss, fold,
+                ))
+            })
+        });
+    }
+}
+
 criterion_group!(
     benches,
     bench_kappa_c,
     bench_symmetry_check,
     bench_parts,
-    bench_fold_analysis
+    bench_fold_analysis,
+    bench_postbuckling
 );
 criterion_main!(benches);

@@ -1,6 +1,6 @@
 //! The shell model through the harness's library: paths and folds, mesh convergence, the
 //! source paper's findings, loads and supports, classical clamped caps, the edge moment's
-//! thin limit and the symmetry check. One test binary, one module per category.
+//! thin limit, the symmetry check and Koiter's b. One test binary, one module per category.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -19,6 +19,8 @@ mod findings;
 mod loads;
 #[path = "shell/path.rs"]
 mod path;
+#[path = "shell/postbuckling.rs"]
+mod postbuckling;
 #[path = "shell/preload.rs"]
 mod preload;
 #[path = "shell/snaps.rs"]

@@ -631,9 +631,31 @@ impl ShellModel {
         else {
             return None;
         };
-        let em = i - 1;
-        let a = self.element_dofs(em, u);
-        let el = &self.elements[em];
+        let force = self.element_force(i - 1, u, kappa, loads);
+        let (sp, cp) = u[phi].sin_cos();
+        let lp = u[lam_plus];
+        Some(InterfaceTerm {
+            m: (force[5] * -sp + force[7] * -cp) / lp,
+            lm: u[lam_minus],
+            lp,
+            r: u[r],
+            sp,
+            cp,
+        })
+    }
+
+    /// Element `e`'s axisymmetric internal force on its eight dofs (r, r', z, z' at both
+    /// ends; N or N mm per unit of the dof) at the state `u` under `kappa` and a pressure
+    /// of `loads` (the edge moment and the apex force act on nodes, not elements).
+    pub(crate) fn element_force(
+        &self,
+        e: usize,
+        u: &[f64],
+        kappa: f64,
+        loads: &Loads,
+    ) -> crate::element::Vec8 {
+        let a = self.element_dofs(e, u);
+        let el = &self.elements[e];
         let mut ko = crate::element::ElementOutput::default();
         let want = crate::element::Want {
             residual: true,
@@ -655,15 +677,37 @@ impl ShellModel {
                 None,
             );
         }
-        let (sp, cp) = u[phi].sin_cos();
-        let lp = u[lam_plus];
-        Some(InterfaceTerm {
-            m: (force[5] * -sp + force[7] * -cp) / lp,
-            lm: u[lam_minus],
-            lp,
-            r: u[r],
-            sp,
-            cp,
+        force
+    }
+
+    /// Element `e`'s K_m over its 12 local dofs (a, a', b, b', c, c' at both ends): the
+    /// Hessian of the element's 2D energy (with a follower pressure's volume) in the
+    /// amplitudes of harmonic m, at the axisymmetric state `u` under `kappa`.
+    pub(crate) fn element_harmonic_matrix(
+        &self,
+        e: usize,
+        u: &[f64],
+        kappa: f64,
+        loads: &Loads,
+        m: usize,
+    ) -> SMatrix<f64, NL, NL> {
+        let pressure = if loads.pressure_kind == crate::params::PressureKind::Follower {
+            loads.pressure
+        } else {
+            0.0
+        };
+        let mut mom = ElementMoments {
+            with_q: m == 0,
+            ..Default::default()
+        };
+        self.element_moments(e, u, kappa, pressure, &mut mom);
+        let pi = std::f64::consts::PI;
+        if m == 0 {
+            return mom.q * (2.0 * pi);
+        }
+        let mf = m as f64;
+        (0..5).fold(SMatrix::zeros(), |acc, p| {
+            acc + mom.p[p] * (pi * mf.powi(p as i32))
         })
     }
 

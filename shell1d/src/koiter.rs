@@ -52,8 +52,12 @@ pub struct ModeExpansion {
     pub quartic: f64,
     /// D2 Pi[phi, phi] = phi^T K_n phi (zero at the bifurcation: a check).
     pub stiffness: f64,
-    /// d(phi^T K_n phi)/dlambda along the path ([`PathRate`]).
-    pub stiffness_rate: f64,
+    /// d(phi^T K_n phi)/dlambda along the path ([`PathRate`]), the mode's local values
+    /// held; None at a split-stretch interface, whose images move with the state (the
+    /// rate is then that of K_n in the harmonic's unknowns, by the caller).
+    pub stiffness_rate: Option<f64>,
+    /// The same rate, accumulated (the local values held).
+    rate_held: f64,
 }
 
 /// A density over D components, written once over [`Real`].
@@ -178,8 +182,7 @@ fn point_terms<const D: usize>(
     let (_, tpp) = cubic(w, g0, &add(xc, xs, 1.0));
     let tcs: [f64; D] = std::array::from_fn(|i| 0.5 * (tpp[i] - tcc[i] - tss[i]));
     out.stiffness += weight * PI * (d2c + d2s);
-    out.stiffness_rate +=
-        weight * PI * (dot(&add(&tcc, &tss, 1.0), dg0) + d2_rate(xc) + d2_rate(xs));
+    out.rate_held += weight * PI * (dot(&add(&tcc, &tss, 1.0), dg0) + d2_rate(xc) + d2_rate(xs));
 
     // Harmonic 0: Y = T_c(0) psi.
     let v0: [f64; D] = std::array::from_fn(|i| PI * (tcc[i] + tss[i]));
@@ -221,24 +224,12 @@ fn cdiv(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
 }
 
 impl ShellModel {
-    /// Why the post-buckling expansion cannot be formed for this model, if it cannot: at
-    /// a split-stretch interface the perturbation's images depend on the state and the
-    /// interface's constraint is curved, and its third and fourth variations are not
-    /// derived.
-    pub fn expansion_refusal(&self) -> Option<String> {
-        (self.interface_node.is_some() && !self.params.continuous_stretch).then(|| {
-            "the split-stretch interface between the active and passive regions: its \
-             constraint's third and fourth variations are not derived (a cap without an \
-             interface, or shell.continuous_stretch = true, gives b)"
-                .to_string()
-        })
-    }
-
     /// The third and fourth variations of the 2D energy at the axisymmetric state `u`
     /// under `kappa` and `loads`, in the mode `mode` of harmonic `n` (local element values
     /// (a, a', b, b', c, c') at both ends per element, as
     /// [`crate::fourier::Harmonic::local_values`]), and the rate of phi^T K_n phi along the
-    /// path `rate` (module documentation). Err: [`ShellModel::expansion_refusal`].
+    /// path `rate` (module documentation); at a split-stretch interface, with its
+    /// constraint's terms ([`ShellModel::add_interface_terms`]).
     pub fn mode_expansion(
         &self,
         u: &[f64],
@@ -247,10 +238,7 @@ impl ShellModel {
         n: usize,
         mode: &[Vec<f64>],
         rate: &PathRate,
-    ) -> Result<ModeExpansion, String> {
-        if let Some(why) = self.expansion_refusal() {
-            return Err(why);
-        }
+    ) -> ModeExpansion {
         assert!(n >= 1, "a mode of harmonic n >= 1");
         let ne = self.n_elements();
         let mut out = ModeExpansion {
@@ -258,7 +246,8 @@ impl ShellModel {
             cubic: [vec![[0.0; NL]; ne], vec![[0.0; NL]; ne]],
             quartic: 0.0,
             stiffness: 0.0,
-            stiffness_rate: 0.0,
+            stiffness_rate: None,
+            rate_held: 0.0,
         };
         let nf = n as f64;
         let follower = loads.pressure_kind == PressureKind::Follower;
@@ -334,7 +323,11 @@ impl ShellModel {
         if loads.edge_moment != 0.0 || rate.dloads.edge_moment != 0.0 {
             self.add_edge_moment_terms(u, loads, rate, mode, &mut out);
         }
-        Ok(out)
+        match self.split_interface(u) {
+            Some(ifc) => self.add_interface_terms(u, kappa, loads, n, mode, &ifc, &mut out),
+            None => out.stiffness_rate = Some(out.rate_held),
+        }
+        out
     }
 
     /// The edge moment's potential (coef / 2 pi) Int arg(z(t)) dt, z = r_S - i z_S at the
@@ -363,7 +356,7 @@ impl ShellModel {
         let im = |x: (f64, f64)| x.1;
         out.quartic += c * 0.75 * PI * im(cmul(q2, q2)) * -6.0;
         out.stiffness += c * PI * -im(q2);
-        out.stiffness_rate += c * PI * 2.0 * im(cmul(q2, cdiv(dz_state, z))) + dc * PI * -im(q2);
+        out.rate_held += c * PI * 2.0 * im(cmul(q2, cdiv(dz_state, z))) + dc * PI * -im(q2);
         for (k, share) in [(0, PI), (1, 0.5 * PI)] {
             for (dof, dzpsi) in [(7, (1.0, 0.0)), (11, (0.0, -1.0))] {
                 out.cubic[k][e][dof] += c * share * 2.0 * im(cmul(q2, cdiv(dzpsi, z)));
@@ -372,20 +365,244 @@ impl ShellModel {
     }
 
     /// The largest normal displacement of a mode (local element values) about the
-    /// axisymmetric state `u`, over the nodes: |a n_r + c n_z| with n the normal of the
-    /// deformed meridian (mm per unit amplitude).
+    /// axisymmetric state `u`: max over the meridian of |a n_r + c n_z|, n the unit normal
+    /// of the deformed meridian, on the Hermite interpolants (mm per unit amplitude). Each
+    /// element is sampled at 16 points and its largest sample refined by golden sections
+    /// to 1e-10 of the element, so that the normalisation, and b with it, does not depend
+    /// on where the nodes fall.
     pub fn mode_normal_amplitude(&self, u: &[f64], mode: &[Vec<f64>]) -> f64 {
-        let mut m: f64 = 0.0;
+        let mut best: f64 = 0.0;
         for (e, dofs) in mode.iter().enumerate() {
             let a = self.element_dofs(e, u);
-            for end in 0..2 {
-                let (rs, zs) = (a[4 * end + 1], a[4 * end + 3]);
-                let len = rs.hypot(zs);
-                let (ma, mc) = (dofs[6 * end], dofs[6 * end + 4]);
-                m = m.max(((-zs * ma + rs * mc) / len).abs());
+            let le = self.element_length(e);
+            let w = |xi: f64| {
+                let b = hermite_basis(xi, le);
+                let h = |f: &[f64; 4], v: [f64; 4]| (0..4).map(|i| f[i] * v[i]).sum::<f64>();
+                let (rs, zs) = (
+                    h(&b.d1, [a[0], a[1], a[4], a[5]]),
+                    h(&b.d1, [a[2], a[3], a[6], a[7]]),
+                );
+                let ma = h(&b.n, [dofs[0], dofs[1], dofs[6], dofs[7]]);
+                let mc = h(&b.n, [dofs[4], dofs[5], dofs[10], dofs[11]]);
+                ((-zs * ma + rs * mc) / rs.hypot(zs)).abs()
+            };
+            const SAMPLES: usize = 16;
+            let (j, wj) = (0..=SAMPLES)
+                .map(|j| (j, w(j as f64 / SAMPLES as f64)))
+                .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+            let step = 1.0 / SAMPLES as f64;
+            let (mut lo, mut hi) = (
+                (j as f64 - 1.0).max(0.0) * step,
+                (j as f64 + 1.0).min(SAMPLES as f64) * step,
+            );
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            while hi - lo > 1e-10 {
+                let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if w(x1) > w(x2) {
+                    hi = x2;
+                } else {
+                    lo = x1;
+                }
+            }
+            best = best.max(wj).max(w(0.5 * (lo + hi)));
+        }
+        best
+    }
+}
+
+/// The split-stretch interface at an axisymmetric state: its node, the rotation phi, the
+/// stretches lambda-/+ and the radius r.
+#[derive(Clone, Copy, Debug)]
+pub struct SplitInterface {
+    pub node: usize,
+    pub phi: f64,
+    pub lm: f64,
+    pub lp: f64,
+    pub r: f64,
+}
+
+/// A harmonic field's values at the interface: the minus side's end derivatives (a', b',
+/// c'), the plus side's, and the position (a, b, c), with its harmonic k.
+#[derive(Clone, Copy, Debug)]
+struct InterfaceValues {
+    k: usize,
+    dm: [f64; 3],
+    dp: [f64; 3],
+    pos: [f64; 3],
+}
+
+impl InterfaceValues {
+    fn of(k: usize, minus: &[f64], plus: &[f64]) -> Self {
+        InterfaceValues {
+            k,
+            dm: [minus[7], minus[9], minus[11]],
+            dp: [plus[1], plus[3], plus[5]],
+            pos: [plus[0], plus[2], plus[4]],
+        }
+    }
+}
+
+impl SplitInterface {
+    /// The amplitudes (alpha, beta) of a field in g_xi+ = alpha g_xi- + beta g_t (the exact
+    /// parametrisation of the constraint, [`ShellModel::mode_expansion`]): alpha (cos kt)
+    /// and beta (sin kt) from the first-order images, d+ - alpha0 d- = alpha lambda- tau +
+    /// beta r e_t with tau = (cos phi, 0, -sin phi) and alpha0 = lambda+/lambda-.
+    fn alpha_beta(&self, f: &InterfaceValues) -> (f64, f64) {
+        let a0 = self.lp / self.lm;
+        let (s, c) = self.phi.sin_cos();
+        let d: [f64; 3] = std::array::from_fn(|i| f.dp[i] - a0 * f.dm[i]);
+        ((c * d[0] - s * d[2]) / self.lm, d[1] / self.r)
+    }
+
+    /// X''[f, g](t): the second derivative of the plus side's end derivative vector
+    /// (e_r, e_t, e_z) in the two fields, at azimuth t.
+    fn second(&self, f: &InterfaceValues, g: &InterfaceValues, t: f64) -> [f64; 3] {
+        let parts = |x: &InterfaceValues| {
+            let kf = x.k as f64;
+            let (c, s) = ((kf * t).cos(), (kf * t).sin());
+            let (al, be) = self.alpha_beta(x);
+            let dgm = [x.dm[0] * c, x.dm[1] * s, x.dm[2] * c];
+            let [a, b, cc] = x.pos;
+            let dgt = [-(kf * a + b) * s, (kf * b + a) * c, -kf * cc * s];
+            (al * c, be * s, dgm, dgt)
+        };
+        let (af, bf, mf, tf) = parts(f);
+        let (ag, bg, mg, tg) = parts(g);
+        std::array::from_fn(|i| af * mg[i] + ag * mf[i] + bf * tg[i] + bg * tf[i])
+    }
+
+    /// The amplitudes of harmonic m (a cos, b sin, c cos) of X''[f, g], as a local vector
+    /// of the plus element (its first end's a', b', c'), by an azimuthal rule exact for the
+    /// harmonics present.
+    fn second_in(&self, f: &InterfaceValues, g: &InterfaceValues, m: usize) -> [f64; NL] {
+        let pts = 4 * (f.k + g.k + m) + 8;
+        let mf = m as f64;
+        let norm = if m == 0 { 1.0 } else { 2.0 } / pts as f64;
+        let mut amp = [0.0; 3];
+        for j in 0..pts {
+            let t = 2.0 * PI * j as f64 / pts as f64;
+            let y = self.second(f, g, t);
+            let (c, s) = ((mf * t).cos(), (mf * t).sin());
+            amp[0] += norm * y[0] * c;
+            amp[1] += norm * y[1] * s;
+            amp[2] += norm * y[2] * c;
+        }
+        let mut out = [0.0; NL];
+        out[1] = amp[0];
+        out[3] = amp[1];
+        out[5] = amp[2];
+        out
+    }
+}
+
+fn dot12(a: &[f64; NL], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn mat_vec(k: &nalgebra::SMatrix<f64, NL, NL>, x: &[f64; NL]) -> [f64; NL] {
+    std::array::from_fn(|i| (0..NL).map(|j| k[(i, j)] * x[j]).sum())
+}
+
+impl ShellModel {
+    /// The split-stretch interface at the state `u`, if the model has one.
+    pub fn split_interface(&self, u: &[f64]) -> Option<SplitInterface> {
+        let node = self
+            .interface_node
+            .filter(|_| !self.params.continuous_stretch)?;
+        let crate::model::NodeDofs::Interface {
+            r,
+            phi,
+            lam_minus,
+            lam_plus,
+            ..
+        } = self.node_dofs[node]
+        else {
+            return None;
+        };
+        Some(SplitInterface {
+            node,
+            phi: u[phi],
+            lm: u[lam_minus],
+            lp: u[lam_plus],
+            r: u[r],
+        })
+    }
+
+    /// The interface's share of the expansion. The unknowns' images make the plus side's
+    /// end derivative d+ linear in them; the constraint (both sides' tangents and g_t
+    /// coplanar) holds exactly for g_xi+ = alpha g_xi- + beta g_t, whose first-order part
+    /// is that image and whose second-order part X''[q, q] (products of first-order
+    /// fields) lives on d+ alone. For Pi o X with X quadratic:
+    ///
+    /// ```text
+    /// D2 = Pi''[x, x] + Pi'[X''[phi, phi]]
+    /// D3[phi, phi, psi] = Pi'''[x, x, X psi] + Pi''[X''[phi, phi], X psi] + 2 Pi''[x, X''[phi, psi]]
+    /// D4 = Pi''''[x^4] + 6 Pi'''[x, x, X''[phi, phi]] + 3 Pi''[X''[phi, phi], X''[phi, phi]]
+    /// ```
+    ///
+    /// (x = X phi), the Pi'' of the plus element alone (X'' touches only its dofs), Pi' its
+    /// axisymmetric force on (r', z').
+    #[allow(clippy::too_many_arguments)]
+    fn add_interface_terms(
+        &self,
+        u: &[f64],
+        kappa: f64,
+        loads: &Loads,
+        n: usize,
+        mode: &[Vec<f64>],
+        ifc: &SplitInterface,
+        out: &mut ModeExpansion,
+    ) {
+        let (em, ep) = (ifc.node - 1, ifc.node);
+        let phi = InterfaceValues::of(n, &mode[em], &mode[ep]);
+        let harmonics = [0, 2 * n];
+        let kloc = harmonics.map(|m| self.element_harmonic_matrix(ep, u, kappa, loads, m));
+        let kn = self.element_harmonic_matrix(ep, u, kappa, loads, n);
+        // z_k: X''[phi, phi] in harmonics 0 and 2n.
+        let z = harmonics.map(|m| ifc.second_in(&phi, &phi, m));
+        let pure = [out.cubic[0][ep], out.cubic[1][ep]];
+        for s in 0..2 {
+            let kz = mat_vec(&kloc[s], &z[s]);
+            out.quartic += 6.0 * dot12(&pure[s], &z[s]) + 3.0 * dot12(&kz, &z[s]);
+            for (c, x) in out.cubic[s][ep].iter_mut().zip(kz) {
+                *c += x;
             }
         }
-        m
+        // 2 Pi''[x, X''[phi, psi]]: f = K_n x on the plus element, against the harmonic-n
+        // part of X''[phi, psi] for psi each interface value of harmonic k.
+        let mut mode_p = [0.0; NL];
+        mode_p.copy_from_slice(&mode[ep][..NL]);
+        let f = mat_vec(&kn, &mode_p);
+        // (element, local dof) of each interface value: the minus side's derivatives on
+        // the minus element, the plus side's and the position on the plus one.
+        let slots = [
+            (em, 7),
+            (em, 9),
+            (em, 11),
+            (ep, 1),
+            (ep, 3),
+            (ep, 5),
+            (ep, 0),
+            (ep, 2),
+            (ep, 4),
+        ];
+        for (s, &k) in harmonics.iter().enumerate() {
+            for (j, &(e, dof)) in slots.iter().enumerate() {
+                let mut v = [[0.0; 3]; 3];
+                v[j / 3][j % 3] = 1.0;
+                let psi = InterfaceValues {
+                    k,
+                    dm: v[0],
+                    dp: v[1],
+                    pos: v[2],
+                };
+                let y = ifc.second_in(&phi, &psi, n);
+                out.cubic[s][e][dof] += 2.0 * dot12(&y, &f);
+            }
+        }
+        // Pi'[X''[phi, phi]]: the plus element's force on (r', z') against z_0's (a', c').
+        let force = self.element_force(ep, u, kappa, loads);
+        out.stiffness += force[1] * z[0][1] + force[3] * z[0][5];
     }
 }
 

@@ -9,11 +9,11 @@
 
 mod common;
 
-use common::{dense, dense_tangent};
+use common::{dense, dense_tangent, equilibrium};
 use shell1d::fourier::density_2d;
 use shell1d::hermite::{gauss_legendre, hermite_basis};
 use shell1d::strains::{RefPoint, Section};
-use shell1d::{Assembly, ShellModel, ShellParams};
+use shell1d::{ShellModel, ShellParams};
 
 fn model() -> ShellModel {
     let mut p = ShellParams::reference_cap();
@@ -59,56 +59,6 @@ fn k0_is_the_dense_tangent() {
     let worst = max_diff(&k0, &kt);
     println!("K_0 vs axisymmetric tangent: {worst:e} of {scale:e}");
     assert!(worst < 1e-11 * scale);
-}
-
-/// An equilibrium under `kappa` by Newton from the reference state (dense solves).
-fn equilibrium(m: &ShellModel, kappa: f64) -> Vec<f64> {
-    let n = m.ndof();
-    let mut u = m.reference_state();
-    for _ in 0..30 {
-        let mut r = vec![0.0; n];
-        let mut vals = vec![0.0; m.tangent_pattern().len()];
-        m.assemble(
-            &u,
-            kappa,
-            Assembly {
-                residual: Some(&mut r),
-                tangent: Some(&mut vals),
-                residual_kappa: None,
-            },
-        );
-        let mut k = dense(n, m.tangent_pattern(), &vals);
-        // Gaussian elimination with partial pivoting on [K | -r].
-        let mut x: Vec<f64> = r.iter().map(|v| -v).collect();
-        for col in 0..n {
-            let piv = (col..n)
-                .max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))
-                .unwrap();
-            k.swap(col, piv);
-            x.swap(col, piv);
-            for row in col + 1..n {
-                let f = k[row][col] / k[col][col];
-                for j in col..n {
-                    k[row][j] -= f * k[col][j];
-                }
-                x[row] -= f * x[col];
-            }
-        }
-        for col in (0..n).rev() {
-            let v = (col + 1..n).map(|j| k[col][j] * x[j]).sum::<f64>();
-            x[col] = (x[col] - v) / k[col][col];
-        }
-        let step = x
-            .iter()
-            .zip(m.unknown_scales())
-            .map(|(d, s)| (d / s).abs())
-            .fold(0.0, f64::max);
-        u.iter_mut().zip(&x).for_each(|(a, d)| *a += d);
-        if step < 1e-13 {
-            return u;
-        }
-    }
-    panic!("Newton did not converge")
 }
 
 #[test]

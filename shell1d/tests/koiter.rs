@@ -8,6 +8,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
 use shell1d::fourier::density_2d;
 use shell1d::hermite::{gauss_legendre, hermite_basis};
 use shell1d::jet::Real;
@@ -43,10 +45,119 @@ struct Field<'a, T> {
     amp: T,
 }
 
+/// A value and its first two azimuthal derivatives.
+#[derive(Clone, Copy)]
+struct InT<T> {
+    v: T,
+    t: T,
+    tt: T,
+}
+
+impl<T: Real> InT<T> {
+    fn mul(self, o: InT<T>) -> InT<T> {
+        InT {
+            v: self.v * o.v,
+            t: self.t * o.v + self.v * o.t,
+            tt: self.tt * o.v + self.t * o.t * 2.0 + self.v * o.tt,
+        }
+    }
+    fn add(self, o: InT<T>) -> InT<T> {
+        InT {
+            v: self.v + o.v,
+            t: self.t + o.t,
+            tt: self.tt + o.tt,
+        }
+    }
+    fn scale(self, s: f64) -> InT<T> {
+        InT {
+            v: self.v * s,
+            t: self.t * s,
+            tt: self.tt * s,
+        }
+    }
+}
+
+/// sum_f amp_f x_f cos(k_f t) (or sin) with its t-derivatives.
+fn trig<T: Real>(
+    fields: &[Field<T>],
+    x: impl Fn(&Field<T>) -> f64,
+    cosine: bool,
+    t: f64,
+) -> InT<T> {
+    let zero = fields[0].amp * 0.0;
+    let mut out = InT {
+        v: zero,
+        t: zero,
+        tt: zero,
+    };
+    for f in fields {
+        let k = f.k as f64;
+        let (c, s) = ((k * t).cos(), (k * t).sin());
+        let (v, d, dd) = if cosine {
+            (c, -k * s, -k * k * c)
+        } else {
+            (s, k * c, -k * k * s)
+        };
+        let a = x(f);
+        out = out.add(InT {
+            v: f.amp * (a * v),
+            t: f.amp * (a * d),
+            tt: f.amp * (a * dd),
+        });
+    }
+    out
+}
+
+/// At a split-stretch interface the plus side's end derivative (local dofs 1, 3, 5 of the
+/// element after the interface node) is not a field's linear image but the exact
+/// parametrisation of the coplanarity constraint, written here from its definition:
+/// g_xi+ = alpha g_xi- + beta g_t, alpha = lambda+/lambda- + d_alpha, beta = d_beta, with
+/// (d_alpha, d_beta) the first-order images' components along tau and e_t of
+/// d+ - (lambda+/lambda-) d-. Returns g_xi+ - g_xi+0 and its t-derivatives (e_r, e_t, e_z).
+fn plus_derivative<T: Real>(m: &ShellModel, u: &[f64], fields: &[Field<T>], t: f64) -> [InT<T>; 3] {
+    let ifc = m.split_interface(u).unwrap();
+    let (em, ep) = (ifc.node - 1, ifc.node);
+    let a0 = ifc.lp / ifc.lm;
+    let (sp, cp) = ifc.phi.sin_cos();
+    let am = m.element_dofs(em, u);
+    let gm0 = [am[5], 0.0, am[7]];
+    let gt0 = [0.0, ifc.r, 0.0];
+    let dm = |f: &Field<T>, i: usize| f.local[em][7 + 2 * i];
+    let dp = |f: &Field<T>, i: usize| f.local[ep][1 + 2 * i];
+    let pos = |f: &Field<T>, i: usize| f.local[ep][2 * i];
+    let alpha = trig(
+        fields,
+        |f| (cp * (dp(f, 0) - a0 * dm(f, 0)) - sp * (dp(f, 2) - a0 * dm(f, 2))) / ifc.lm,
+        true,
+        t,
+    );
+    let beta = trig(fields, |f| (dp(f, 1) - a0 * dm(f, 1)) / ifc.r, false, t);
+    let dgm = [
+        trig(fields, |f| dm(f, 0), true, t),
+        trig(fields, |f| dm(f, 1), false, t),
+        trig(fields, |f| dm(f, 2), true, t),
+    ];
+    // g_t = y_t + J y at the interface: (-(k a + b) S, (k b + a) C, -k c S).
+    let dgt = [
+        trig(fields, |f| -(f.k as f64 * pos(f, 0) + pos(f, 1)), false, t),
+        trig(fields, |f| f.k as f64 * pos(f, 1) + pos(f, 0), true, t),
+        trig(fields, |f| -(f.k as f64) * pos(f, 2), false, t),
+    ];
+    std::array::from_fn(|i| {
+        dgm[i]
+            .scale(a0)
+            .add(alpha.scale(gm0[i]))
+            .add(beta.scale(gt0[i]))
+            .add(alpha.mul(dgm[i]))
+            .add(beta.mul(dgt[i]))
+    })
+}
+
 /// Pi = Int Int (w + p v) by Gauss in xi (4 points for w, 5 for the volume v) and an
 /// M-point trapezoid in t, for the surface y = y0 + sum amp (a C, b S, c C) (C = cos kt,
 /// S = sin kt) built in the rotating frame from scratch: g_t = y_t + J y, g_xit = y_xit +
-/// J y_xi, g_tt = y_tt + 2 J y_t + J^2 y.
+/// J y_xi, g_tt = y_tt + 2 J y_t + J^2 y; at a split-stretch interface with the plus side's
+/// end derivative of [`plus_derivative`].
 fn energy_2d<T: Real>(
     m: &ShellModel,
     u: &[f64],
@@ -58,6 +169,7 @@ fn energy_2d<T: Real>(
     let zero = fields[0].amp * 0.0;
     let mut total = zero;
     let rad = m.params.radius;
+    let split = m.split_interface(u);
     for e in 0..m.n_elements() {
         let kappa = if m.element_active(e) { kappa } else { 0.0 };
         let sec = *m.element_section(e);
@@ -109,11 +221,25 @@ fn energy_2d<T: Real>(
                     let mut yt = [zero; 3];
                     let mut yxt = [zero; 3];
                     let mut ytt = [zero; 3];
+                    let plus_side = split.is_some_and(|s| s.node == e);
+                    if plus_side {
+                        let dg = plus_derivative(m, u, fields, t);
+                        for i in 0..3 {
+                            y[i] = y[i] + dg[i].v * b.n[1];
+                            yx[i] = yx[i] + dg[i].v * b.d1[1];
+                            yxx[i] = yxx[i] + dg[i].v * b.d2[1];
+                            yt[i] = yt[i] + dg[i].t * b.n[1];
+                            yxt[i] = yxt[i] + dg[i].t * b.d1[1];
+                            ytt[i] = ytt[i] + dg[i].tt * b.n[1];
+                        }
+                    }
                     for fld in fields {
                         let ve = &fld.local[e];
+                        // The plus side's end derivative came above.
+                        let own = if plus_side { 0.0 } else { 1.0 };
                         let f = |field: usize, d: &[f64; 4]| -> f64 {
                             d[0] * ve[2 * field]
-                                + d[1] * ve[2 * field + 1]
+                                + own * d[1] * ve[2 * field + 1]
                                 + d[2] * ve[6 + 2 * field]
                                 + d[3] * ve[6 + 2 * field + 1]
                         };
@@ -183,13 +309,28 @@ fn follower(pressure: f64) -> Loads {
     }
 }
 
+/// A free and a clamped fully active cap, and a clamped edge cap (active edge half the cap,
+/// another modulus) with its split-stretch interface.
+fn models() -> Vec<(&'static str, ShellModel)> {
+    let mut edge = ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.5);
+    edge.elements = 10;
+    edge.e_active = 1.7;
+    edge.support = shell1d::Support::Clamped;
+    let edge = ShellModel::new(edge).unwrap();
+    assert!(edge.interface_node.is_some());
+    vec![
+        ("free", model(shell1d::Support::Free)),
+        ("clamped", model(shell1d::Support::Clamped)),
+        ("edge, split interface", edge),
+    ]
+}
+
 /// D4Pi[phi^4], D2Pi[phi, phi] and D3Pi[phi, phi, psi] for psi in harmonics 0 and 2n, each
-/// against the Taylor coefficients of the directly evaluated energy, for n = 2, 3 on a free
-/// and a clamped cap, with and without a follower pressure.
+/// against the Taylor coefficients of the directly evaluated energy, for n = 2, 3 on the
+/// three caps of [`models`], with and without a follower pressure.
 #[test]
 fn the_expansion_is_the_taylor_series_of_the_2d_energy() {
-    for support in [shell1d::Support::Free, shell1d::Support::Clamped] {
-        let m = model(support);
+    for (name, m) in models() {
         let u = deformed(&m);
         let kappa = 0.05;
         let fac = m.interface_factors(&u);
@@ -202,9 +343,7 @@ fn the_expansion_is_the_taylor_series_of_the_2d_energy() {
             for n in [2usize, 3] {
                 let h = m.harmonic(n);
                 let phi = h.local_values(&unknowns(h.ndof, 0.7), &fac);
-                let exp = m
-                    .mode_expansion(&u, kappa, &follower(pressure), n, &phi, &zero_rate)
-                    .unwrap();
+                let exp = m.mode_expansion(&u, kappa, &follower(pressure), n, &phi, &zero_rate);
                 // Exact in t for the quartic's trigonometric degree 4n (and 4n + ... for psi).
                 let mpts = 4 * n + 9;
                 let series = energy_2d(
@@ -221,7 +360,7 @@ fn the_expansion_is_the_taylor_series_of_the_2d_energy() {
                 );
                 let (d2, d4) = (2.0 * series.c[2], 24.0 * series.c[4]);
                 println!(
-                    "{support:?} p {pressure} n {n}: D2 {:.10e} vs {d2:.10e}; D4 {:.10e} vs {d4:.10e}",
+                    "{name} p {pressure} n {n}: D2 {:.10e} vs {d2:.10e}; D4 {:.10e} vs {d4:.10e}",
                     exp.stiffness, exp.quartic
                 );
                 assert!((exp.stiffness - d2).abs() < 1e-10 * d2.abs());
@@ -289,9 +428,7 @@ fn the_stiffness_rate_is_the_derivative_of_kn_along_the_path() {
     let x = unknowns(h.ndof, 0.7);
     let fac = m.interface_factors(&u);
     let phi = h.local_values(&x, &fac);
-    let exp = m
-        .mode_expansion(&u, kappa, &follower(pressure), n, &phi, &rate)
-        .unwrap();
+    let exp = m.mode_expansion(&u, kappa, &follower(pressure), n, &phi, &rate);
     let quad = |s: f64| {
         let us: Vec<f64> = u.iter().zip(&du).map(|(a, b)| a + s * b).collect();
         let vals = m
@@ -316,12 +453,12 @@ fn the_stiffness_rate_is_the_derivative_of_kn_along_the_path() {
     let fd = (-quad(2.0 * s) + 8.0 * quad(s) - 8.0 * quad(-s) + quad(-2.0 * s)) / (12.0 * s);
     println!(
         "rate {:.10e} vs differences {fd:.10e}; x^T K x {:.10e} vs {:.10e}",
-        exp.stiffness_rate,
+        exp.stiffness_rate.unwrap(),
         exp.stiffness,
         quad(0.0)
     );
     assert!((exp.stiffness - quad(0.0)).abs() < 1e-10 * quad(0.0).abs());
-    assert!((exp.stiffness_rate - fd).abs() < 1e-7 * fd.abs());
+    assert!((exp.stiffness_rate.unwrap() - fd).abs() < 1e-7 * fd.abs());
 }
 
 /// The edge moment's potential r0 M Int atan2(-z_S, r_S) dt (the work of M on the edge
@@ -369,10 +506,7 @@ fn the_edge_moment_terms_match_differences_of_its_potential() {
             * r0
             * moment
     };
-    let exp = |mm: f64, dm: f64| {
-        m.mode_expansion(&u, 0.0, &with(mm), n, &phi, &rate(dm))
-            .unwrap()
-    };
+    let exp = |mm: f64, dm: f64| m.mode_expansion(&u, 0.0, &with(mm), n, &phi, &rate(dm));
     let (on, off) = (exp(moment, 0.0), exp(0.0, 0.0));
     // The edge moment's quartic share against a fourth central difference.
     let hq = 0.5;
@@ -386,7 +520,7 @@ fn the_edge_moment_terms_match_differences_of_its_potential() {
     let k2 = on.stiffness - off.stiffness;
     assert!((k2 - d2).abs() < 2e-3 * d2.abs(), "{k2:e} vs {d2:e}");
     // Its share of the rate under dM: D2 of the potential per unit moment.
-    let kr = exp(moment, 1.0).stiffness_rate - on.stiffness_rate;
+    let kr = exp(moment, 1.0).stiffness_rate.unwrap() - on.stiffness_rate.unwrap();
     assert!((kr * moment - k2).abs() < 1e-10 * k2.abs());
     for (slot, k) in [(0usize, 0usize), (1, 2 * n)] {
         let hk = m.harmonic(k);
@@ -408,5 +542,41 @@ fn the_edge_moment_terms_match_differences_of_its_potential() {
         let d3 = (second(hd) - second(-hd)) / (2.0 * hd);
         println!("  harmonic {k}: edge moment D3 {rx:.8e} vs differences {d3:.8e}");
         assert!((rx - d3).abs() < 2e-3 * d3.abs());
+    }
+}
+
+/// At an equilibrium the second variation does not depend on how the constraint is
+/// parametrised beyond first order: the expansion's D2 at the split-stretch interface
+/// (its exact parametrisation's Pi'[X''[phi, phi]] included) equals x^T K_n x of the
+/// harmonic operator, whose interface term comes from the constraint's multiplier.
+#[test]
+fn at_an_equilibrium_the_interface_parametrisation_gives_kn() {
+    let (_, m) = models().pop().unwrap();
+    let kappa = 0.05;
+    let u = common::equilibrium(&m, kappa);
+    let fac = m.interface_factors(&u);
+    let zero = vec![0.0; m.ndof()];
+    let rate = PathRate {
+        du: &zero,
+        dkappa: 0.0,
+        dloads: follower(0.0),
+    };
+    for n in [2usize, 3, 5] {
+        let h = m.harmonic(n);
+        let x = unknowns(h.ndof, 0.7);
+        let exp = m.mode_expansion(&u, kappa, &m.loads, n, &h.local_values(&x, &fac), &rate);
+        let kn = common::dense(h.ndof, &h.pattern, &m.harmonic_tangent(&h, &u, kappa));
+        let quad: f64 = (0..h.ndof)
+            .map(|i| (0..h.ndof).map(|j| x[i] * kn[i][j] * x[j]).sum::<f64>())
+            .sum();
+        println!(
+            "n = {n}: D2 {:.12e} vs x^T K_n x {quad:.12e}",
+            exp.stiffness
+        );
+        assert!((exp.stiffness - quad).abs() < 1e-9 * quad.abs());
+        assert!(
+            exp.stiffness_rate.is_none(),
+            "the images move with the state"
+        );
     }
 }

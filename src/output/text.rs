@@ -254,9 +254,9 @@ pub fn single(case: &Case, r: &CapResult) -> String {
                     pb.mode_n,
                     value(pb.value)
                 );
-                if let Some(k) = pb.knockdown.last() {
+                if let Some(k) = pb.knockdown.iter().rev().find(|k| k.within_expansion) {
                     line.push_str(&format!(
-                        ", and an imperfection xi_bar = {} h of the mode lowers it to {} ({:.3} of it)",
+                        ", and an imperfection xi_bar = {} h of the mode lowers it to {} ({:.3} of it, Koiter's law)",
                         k.xi_bar,
                         value(k.value),
                         k.value / pb.value

@@ -137,6 +137,10 @@ pub struct Postbuckling {
 pub struct Knockdown {
     pub xi_bar: f64,
     pub value: f64,
+    /// Whether the knockdown 1 - value/lambda_b is smaller than the distance to the fold
+    /// (and the value positive): the one-mode law's range. Beyond it the number is the
+    /// law's, not the cap's.
+    pub within_expansion: bool,
 }
 
 /// A content hash of a case and the models it asks for (FNV-1a of their canonical JSON):

@@ -17,7 +17,7 @@
 use shell1d::koiter::PathRate;
 
 use super::ShellProblem;
-use super::symmetry::bifurcation_mode;
+use super::symmetry::bifurcation_mode_unknowns;
 use crate::continuation::Equilibrium;
 use crate::continuation::scan::ModeLoss;
 use crate::linalg::SkylineLdlt;
@@ -39,6 +39,16 @@ pub const IMPERFECTIONS: [f64; 3] = [0.01, 0.05, 0.1];
 /// (1 - lambda_s/lambda_b)^(3/2) = (3 sqrt(3)/2) sqrt(-b) |xi_bar|. Returns lambda_s/lambda_b.
 pub fn koiter_knockdown(b: f64, xi_bar: f64) -> f64 {
     1.0 - (1.5 * 3f64.sqrt() * (-b).sqrt() * xi_bar.abs()).powf(2.0 / 3.0)
+}
+
+/// A fraction in per cent with two significant figures.
+fn percent(d: f64) -> String {
+    let x = 100.0 * d;
+    if x >= 0.1 {
+        format!("{x:.2} %")
+    } else {
+        format!("{x:.1e} %")
+    }
 }
 
 /// The post-buckling analysis at the first bifurcation `loss` of `problem`'s path (`fold`:
@@ -64,9 +74,9 @@ pub fn postbuckling(problem: &ShellProblem, loss: &ModeLoss, fold: Option<f64>) 
             out.parts = Some(parts);
             if let Some(d) = fold_distance.filter(|&d| d < NEAR_FOLD) {
                 out.note = Some(format!(
-                    "the bifurcation lies {:.2} % below the fold: the one-mode expansion does \
+                    "the bifurcation lies {} below the fold: the one-mode expansion does \
                      not hold there (the fold's mode interacts), so b is not given",
-                    100.0 * d
+                    percent(d)
                 ));
             } else {
                 out.b = Some(b);
@@ -74,9 +84,14 @@ pub fn postbuckling(problem: &ShellProblem, loss: &ModeLoss, fold: Option<f64>) 
                 if b < 0.0 {
                     out.knockdown = IMPERFECTIONS
                         .iter()
-                        .map(|&xi_bar| Knockdown {
-                            xi_bar,
-                            value: lambda_b * koiter_knockdown(b, xi_bar),
+                        .map(|&xi_bar| {
+                            let ratio = koiter_knockdown(b, xi_bar);
+                            Knockdown {
+                                xi_bar,
+                                value: lambda_b * ratio,
+                                within_expansion: ratio > 0.0
+                                    && fold_distance.is_none_or(|d| 1.0 - ratio < d),
+                            }
                         })
                         .collect();
                 }
@@ -86,55 +101,107 @@ pub fn postbuckling(problem: &ShellProblem, loss: &ModeLoss, fold: Option<f64>) 
     out
 }
 
+/// What the expansion needs at a located bifurcation: the mode (in the harmonic's
+/// unknowns and as local element values, scaled so that its largest normal displacement
+/// is h) and the path's rate there.
+pub struct ModeAtBifurcation {
+    pub harmonic: shell1d::fourier::Harmonic,
+    pub unknowns: Vec<f64>,
+    pub local: Vec<Vec<f64>>,
+    /// du/dlambda: K du = -R_lambda at the bifurcation state.
+    pub du: Vec<f64>,
+    pub kappa: f64,
+    pub loads: shell1d::Loads,
+    /// The stimulus's and loads' rates per unit of lambda (they are affine in it).
+    pub dkappa: f64,
+    pub dloads: shell1d::Loads,
+}
+
+impl ModeAtBifurcation {
+    pub fn new(problem: &ShellProblem, loss: &ModeLoss) -> Result<Self, String> {
+        let m = &problem.model;
+        let (u, lambda_b) = (&loss.state, loss.value);
+        let (harmonic, mut x) = bifurcation_mode_unknowns(problem, loss)
+            .ok_or("the bifurcation mode's inverse iteration did not converge")?;
+        let factors = m.interface_factors(u);
+        let amplitude = m.mode_normal_amplitude(u, &harmonic.local_values(&x, &factors));
+        let scale = m.params.h / amplitude;
+        x.iter_mut().for_each(|v| *v *= scale);
+        let local = harmonic.local_values(&x, &factors);
+        let dim = problem.dim();
+        let mut tangent = vec![0.0; problem.tangent_pattern().len()];
+        let mut du = vec![0.0; dim];
+        problem.evaluate(u, lambda_b, None, Some(&mut tangent), Some(&mut du));
+        let mut k = SkylineLdlt::from_pattern(dim, problem.tangent_pattern());
+        k.load(&tangent);
+        k.factor()
+            .map_err(|e| format!("the axisymmetric tangent at the bifurcation: {e}"))?;
+        du.iter_mut().for_each(|x| *x = -*x);
+        k.solve_in_place(&mut du);
+        let (kappa, loads) = problem.loads_at(lambda_b);
+        let (kappa1, loads1) = problem.loads_at(lambda_b + 1.0);
+        Ok(ModeAtBifurcation {
+            harmonic,
+            unknowns: x,
+            local,
+            du,
+            kappa,
+            loads,
+            dkappa: kappa1 - kappa,
+            dloads: shell1d::Loads {
+                pressure: loads1.pressure - loads.pressure,
+                edge_moment: loads1.edge_moment - loads.edge_moment,
+                apex_force: loads1.apex_force - loads.apex_force,
+                ..loads
+            },
+        })
+    }
+
+    /// The energy's variations in the mode ([`shell1d::koiter`]).
+    pub fn expansion(
+        &self,
+        problem: &ShellProblem,
+        loss: &ModeLoss,
+    ) -> shell1d::koiter::ModeExpansion {
+        let rate = PathRate {
+            du: &self.du,
+            dkappa: self.dkappa,
+            dloads: self.dloads,
+        };
+        problem.model.mode_expansion(
+            &loss.state,
+            self.kappa,
+            &self.loads,
+            loss.n,
+            &self.local,
+            &rate,
+        )
+    }
+}
+
 /// b's three shares (the quartic term, the second-order field in harmonic 0 and in
 /// harmonic 2n), or why it cannot be formed.
 pub fn koiter_b(problem: &ShellProblem, loss: &ModeLoss) -> Result<[f64; 3], String> {
     let m = &problem.model;
-    if let Some(why) = m.expansion_refusal() {
-        return Err(format!("b is not computed at {why}"));
-    }
     if loss.value == 0.0 || problem.ramp {
         return Err("b is not defined for a bifurcation at the path's start".into());
     }
     let (n, u, lambda_b) = (loss.n, &loss.state, loss.value);
-    let mut mode = bifurcation_mode(problem, loss)
-        .ok_or("the bifurcation mode's inverse iteration did not converge")?;
-    let amplitude = m.mode_normal_amplitude(u, &mode);
-    let scale = m.params.h / amplitude;
-    mode.iter_mut().flatten().for_each(|x| *x *= scale);
-
-    // The path's rate: K du/dlambda = -R_lambda; the stimulus and loads are affine in
-    // lambda, so their rates are differences.
-    let dim = problem.dim();
-    let mut tangent = vec![0.0; problem.tangent_pattern().len()];
-    let mut du = vec![0.0; dim];
-    problem.evaluate(u, lambda_b, None, Some(&mut tangent), Some(&mut du));
-    let mut k = SkylineLdlt::from_pattern(dim, problem.tangent_pattern());
-    k.load(&tangent);
-    k.factor()
-        .map_err(|e| format!("the axisymmetric tangent at the bifurcation: {e}"))?;
-    du.iter_mut().for_each(|x| *x = -*x);
-    k.solve_in_place(&mut du);
-    let (kappa, loads) = problem.loads_at(lambda_b);
-    let (kappa1, loads1) = problem.loads_at(lambda_b + 1.0);
-    let rate = PathRate {
-        du: &du,
-        dkappa: kappa1 - kappa,
-        dloads: shell1d::Loads {
-            pressure: loads1.pressure - loads.pressure,
-            edge_moment: loads1.edge_moment - loads.edge_moment,
-            apex_force: loads1.apex_force - loads.apex_force,
-            ..loads
-        },
+    let at = ModeAtBifurcation::new(problem, loss)?;
+    let exp = at.expansion(problem, loss);
+    let stiffness_rate = match exp.stiffness_rate {
+        Some(r) => r,
+        None => {
+            stiffness_rate_by_differences(problem, &at.harmonic, &at.unknowns, u, &at.du, lambda_b)
+        }
     };
-    let exp = m.mode_expansion(u, kappa, &loads, n, &mode, &rate)?;
-    if exp.stiffness_rate == 0.0 {
+    if stiffness_rate == 0.0 {
         return Err("phi^T K_n phi does not change along the path at the bifurcation".into());
     }
 
     // The second-order field: K_k v_k = -r_k / 2, and D3Pi[phi, phi, v2] = sum r_k . v_k.
     let hs = [m.harmonic(0), m.harmonic(2 * n)];
-    let streams = m.harmonic_tangents_with(&hs, u, kappa, &loads);
+    let streams = m.harmonic_tangents_with(&hs, u, at.kappa, &at.loads);
     let factors = m.interface_factors(u);
     let mut shares = [0.0; 2];
     for (i, (h, vals)) in hs.iter().zip(&streams).enumerate() {
@@ -155,10 +222,53 @@ pub fn koiter_b(problem: &ShellProblem, loss: &ModeLoss) -> Result<[f64; 3], Str
         // r . v2 with v2 = -K^-1 r / 2.
         shares[i] = -0.5 * r.iter().zip(&v).map(|(a, b)| a * b).sum::<f64>();
     }
-    let denom = exp.stiffness_rate * lambda_b;
+    let denom = stiffness_rate * lambda_b;
     Ok([
         -(exp.quartic / 6.0) / denom,
         -shares[0] / denom,
         -shares[1] / denom,
     ])
+}
+
+/// d(x^T K_n x)/dlambda along the path's tangent (u + s du, lambda + s) by a fourth-order
+/// central difference in s (x in the harmonic's unknowns, whose images move with the
+/// state at a split-stretch interface). The step is 1e-3 of the parameter's scale: the
+/// truncation error is then some 1e-12 of the rate, and the round-off of x^T K_n x, a
+/// near-cancelling sum of stiff membrane terms at the bifurcation, stays some 1e-8 of it
+/// on fine meshes (a second-order difference, with its smaller step, lets it reach 1e-5).
+pub fn stiffness_rate_by_differences(
+    problem: &ShellProblem,
+    h: &shell1d::fourier::Harmonic,
+    x: &[f64],
+    u: &[f64],
+    du: &[f64],
+    lambda_b: f64,
+) -> f64 {
+    let m = &problem.model;
+    let ds = 1e-3 * problem.lambda_scale();
+    let quad = |s: f64| {
+        let us: Vec<f64> = u.iter().zip(du).map(|(a, b)| a + s * b).collect();
+        let (kappa, loads) = problem.loads_at(lambda_b + s);
+        let vals = m
+            .harmonic_tangents_with(std::slice::from_ref(h), &us, kappa, &loads)
+            .pop()
+            .expect("one harmonic");
+        quadratic_form(&h.pattern, &vals, x)
+    };
+    (-quad(2.0 * ds) + 8.0 * quad(ds) - 8.0 * quad(-ds) + quad(-2.0 * ds)) / (12.0 * ds)
+}
+
+/// x^T K x for K given by its lower-triangle stream on `pattern` (duplicates summed).
+pub fn quadratic_form(pattern: &[(usize, usize)], vals: &[f64], x: &[f64]) -> f64 {
+    pattern
+        .iter()
+        .zip(vals)
+        .map(|(&(i, j), v)| {
+            if i == j {
+                v * x[i] * x[i]
+            } else {
+                2.0 * v * x[i] * x[j]
+            }
+        })
+        .sum()
 }

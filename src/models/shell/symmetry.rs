@@ -230,6 +230,15 @@ pub fn first_bifurcation_among(
 /// when it does not converge), as local element values
 /// (a, a', b, b', c, c' at both ends) per element.
 pub fn bifurcation_mode(problem: &ShellProblem, b: &ModeLoss) -> Option<Vec<Vec<f64>>> {
+    let (h, x) = bifurcation_mode_unknowns(problem, b)?;
+    Some(h.local_values(&x, &problem.model.interface_factors(&b.state)))
+}
+
+/// As [`bifurcation_mode`], in the harmonic's own unknowns (with its dof map).
+pub fn bifurcation_mode_unknowns(
+    problem: &ShellProblem,
+    b: &ModeLoss,
+) -> Option<(Harmonic, Vec<f64>)> {
     let m = &problem.model;
     let h = m.harmonic(b.n);
     let (kappa, loads) = problem.loads_at(b.value);
@@ -240,8 +249,7 @@ pub fn bifurcation_mode(problem: &ShellProblem, b: &ModeLoss) -> Option<Vec<Vec<
     f.load(&vals);
     f.factor().ok()?;
     let ii = inverse_iteration(&f, h.ndof, MODE_TOLERANCE, 10 * MAX_INVERSE_ITERATIONS)?;
-    ii.converged
-        .then(|| h.local_values(&ii.vector, &m.interface_factors(&b.state)))
+    ii.converged.then_some((h, ii.vector))
 }
 
 /// The lowest eigenvalue (signed, by inverse iteration and its Rayleigh quotient, in the
