@@ -580,3 +580,90 @@ fn at_an_equilibrium_the_interface_parametrisation_gives_kn() {
         );
     }
 }
+
+/// The energy along the expansion's own path, u0 + xi phi + xi^2 v2, evaluated directly
+/// (from scratch, [`energy_2d`], Taylor in xi): its xi^4 coefficient is
+/// D4Pi/24 + D3Pi[phi, phi, v]/2 + v^T K v / 2, smallest at v2 = -K^-1 D3Pi[phi, phi, .]/2
+/// (K = K_0, K_2n), where it is D4Pi/24 - r^T K^-1 r / 8: what lambda_2 phi^T K_n' phi =
+/// -4 e4 rests on. Checked at an equilibrium (where K_k, with the interface's multiplier
+/// term, is the second variation) on a clamped cap and on the edge cap with its split
+/// interface, for v2 and for v2 perturbed (the coefficient rises by w^T K w / 2), and the
+/// quantity's scaling with the mode (e4 times s^4 for s phi, the sign of phi immaterial).
+#[test]
+fn the_energy_along_the_second_order_path_is_smallest_at_the_second_order_field() {
+    let all = models();
+    for (name, m) in all.into_iter().skip(1) {
+        let kappa = 0.05;
+        let u = common::equilibrium(&m, kappa);
+        let fac = m.interface_factors(&u);
+        let zero = vec![0.0; m.ndof()];
+        let rate = PathRate {
+            du: &zero,
+            dkappa: 0.0,
+            dloads: follower(0.0),
+        };
+        let n = 3;
+        let hn = m.harmonic(n);
+        let phi = hn.local_values(&unknowns(hn.ndof, 0.7), &fac);
+        let exp = m.mode_expansion(&u, kappa, &m.loads, n, &phi, &rate);
+        let hs = [m.harmonic(0), m.harmonic(2 * n)];
+        let mut v_local = Vec::new();
+        let mut w_local = Vec::new();
+        let mut predicted = exp.quartic / 24.0;
+        let mut rise = 0.0;
+        for (slot, h) in hs.iter().enumerate() {
+            let k = common::dense(h.ndof, &h.pattern, &m.harmonic_tangent(h, &u, kappa));
+            let r = h.assemble_local(&exp.cubic[slot], &fac);
+            let v = common::solve_dense(k.clone(), r.iter().map(|x| -0.5 * x).collect());
+            predicted += 0.25 * r.iter().zip(&v).map(|(a, b)| a * b).sum::<f64>();
+            let w = unknowns(h.ndof, 2.1 + slot as f64);
+            rise += 0.5
+                * (0..h.ndof)
+                    .map(|i| (0..h.ndof).map(|j| w[i] * k[i][j] * w[j]).sum::<f64>())
+                    .sum::<f64>();
+            let vw: Vec<f64> = v.iter().zip(&w).map(|(a, b)| a + b).collect();
+            v_local.push(h.local_values(&v, &fac));
+            w_local.push(h.local_values(&vw, &fac));
+        }
+        let xi = Taylor::<f64, 5>::line(0.0, 1.0);
+        let xi2 = xi * xi;
+        let e4 = |second: &[Vec<Vec<f64>>], sign: f64| {
+            let fields = [
+                Field {
+                    k: n,
+                    local: &phi,
+                    amp: xi * sign,
+                },
+                Field {
+                    k: 0,
+                    local: &second[0],
+                    amp: xi2,
+                },
+                Field {
+                    k: 2 * n,
+                    local: &second[1],
+                    amp: xi2,
+                },
+            ];
+            energy_2d(&m, &u, kappa, 0.0, &fields, 8 * n + 8).c[4]
+        };
+        let (at_v2, perturbed, flipped) =
+            (e4(&v_local, 1.0), e4(&w_local, 1.0), e4(&v_local, -1.0));
+        println!(
+            "{name}: e4 {at_v2:.10e} vs predicted {predicted:.10e}; perturbed {perturbed:.10e} \
+             (rise {:.6e} vs w^T K w / 2 {rise:.6e})",
+            perturbed - at_v2
+        );
+        assert!((at_v2 - predicted).abs() < 1e-8 * predicted.abs());
+        assert!((perturbed - at_v2 - rise).abs() < 1e-6 * rise.abs());
+        assert!((flipped - at_v2).abs() < 1e-12 * at_v2.abs());
+        // s phi: D4 scales as s^4, the second-order field's share too.
+        let s = 2.0;
+        let phi2: Vec<Vec<f64>> = phi
+            .iter()
+            .map(|e| e.iter().map(|x| s * x).collect())
+            .collect();
+        let exp2 = m.mode_expansion(&u, kappa, &m.loads, n, &phi2, &rate);
+        assert!((exp2.quartic - s.powi(4) * exp.quartic).abs() < 1e-12 * exp2.quartic.abs());
+    }
+}

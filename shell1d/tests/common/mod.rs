@@ -51,27 +51,8 @@ pub fn equilibrium(m: &ShellModel, kappa: f64) -> Vec<f64> {
                 residual_kappa: None,
             },
         );
-        let mut k = dense(n, m.tangent_pattern(), &vals);
-        // Gaussian elimination with partial pivoting on [K | -r].
-        let mut x: Vec<f64> = r.iter().map(|v| -v).collect();
-        for col in 0..n {
-            let piv = (col..n)
-                .max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))
-                .unwrap();
-            k.swap(col, piv);
-            x.swap(col, piv);
-            for row in col + 1..n {
-                let f = k[row][col] / k[col][col];
-                for j in col..n {
-                    k[row][j] -= f * k[col][j];
-                }
-                x[row] -= f * x[col];
-            }
-        }
-        for col in (0..n).rev() {
-            let v = (col + 1..n).map(|j| k[col][j] * x[j]).sum::<f64>();
-            x[col] = (x[col] - v) / k[col][col];
-        }
+        let k = dense(n, m.tangent_pattern(), &vals);
+        let x = solve_dense(k, r.iter().map(|v| -v).collect());
         let step = x
             .iter()
             .zip(m.unknown_scales())
@@ -83,4 +64,29 @@ pub fn equilibrium(m: &ShellModel, kappa: f64) -> Vec<f64> {
         }
     }
     panic!("Newton did not converge")
+}
+
+/// x with K x = b, by Gaussian elimination with partial pivoting.
+#[allow(dead_code)]
+pub fn solve_dense(mut k: Vec<Vec<f64>>, mut x: Vec<f64>) -> Vec<f64> {
+    let n = x.len();
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))
+            .unwrap();
+        k.swap(col, piv);
+        x.swap(col, piv);
+        for row in col + 1..n {
+            let f = k[row][col] / k[col][col];
+            for j in col..n {
+                k[row][j] -= f * k[col][j];
+            }
+            x[row] -= f * x[col];
+        }
+    }
+    for col in (0..n).rev() {
+        let v = (col + 1..n).map(|j| k[col][j] * x[j]).sum::<f64>();
+        x[col] = (x[col] - v) / k[col][col];
+    }
+    x
 }
