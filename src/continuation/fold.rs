@@ -83,7 +83,7 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         if singular {
             // K exactly singular in floating point: we stand on the fold if the previous
             // Newton step was already small (quadratic convergence makes the next tiny).
-            if res <= settings.residual_tolerance && last_step < 1e-3 {
+            if ws.residual_converged(p, &u, settings.residual_tolerance) && last_step < 1e-3 {
                 return Some(Augmented {
                     u,
                     lambda,
@@ -104,7 +104,9 @@ pub(crate) fn solve_augmented<P: Equilibrium>(
         }
         let vh: Vec<f64> = v.iter().map(|x| x / nv).collect();
         null.clone_from(&vh);
-        if res <= settings.residual_tolerance && last_step < FOLD_STEP_TOLERANCE {
+        if ws.residual_converged(p, &u, settings.residual_tolerance)
+            && last_step < FOLD_STEP_TOLERANCE
+        {
             return Some(Augmented {
                 u,
                 lambda,

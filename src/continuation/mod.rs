@@ -388,7 +388,7 @@ pub fn follow<P: Equilibrium>(
         );
     }
     let r0 = ws.residual_norm(p);
-    if r0 > 1e3 * settings.residual_tolerance {
+    if !ws.residual_converged(p, &u0, 1e3 * settings.residual_tolerance) {
         return finish(
             path,
             ws,

@@ -5,6 +5,11 @@
 use super::{Equilibrium, Timings};
 use crate::linalg::{LinalgError, SymmetricSolver};
 
+/// The residual's round-off, measured against its single-rounding estimate
+/// [`Workspace::residual_floor`]: 0.2 to 0.6 of it on the thin caps where it matters; each
+/// element force carries a few roundings, hence the margin.
+pub(crate) const ROUNDOFF_FACTOR: f64 = 4.0;
+
 /// Scratch space and the factorisation, sized once per model.
 pub(crate) struct Workspace {
     pub ldlt: Box<dyn SymmetricSolver>,
@@ -75,6 +80,39 @@ impl Workspace {
         } else {
             own
         };
+    }
+
+    /// The residual's round-off floor at `u`, scaled as [`Workspace::residual_norm`]:
+    /// max_i c_i eps sum_j |K_ij| |u_j| / force_scale, with |K_ij| each element's own
+    /// contribution (the stream's entries before they are summed). The internal forces are
+    /// sums of terms of that size that cancel (membrane forces against positions of order
+    /// R: the strain (|x'|^2 / |X'|^2 - 1) / 2 keeps only eps of each), so no residual
+    /// below it can be told from zero.
+    pub fn residual_floor<P: Equilibrium>(&self, p: &P, u: &[f64]) -> f64 {
+        let mut terms = vec![0.0; u.len()];
+        for (&(i, j), k) in p.tangent_pattern().iter().zip(&self.k) {
+            terms[i] += k.abs() * u[j].abs();
+            if i != j {
+                terms[j] += k.abs() * u[i].abs();
+            }
+        }
+        terms
+            .iter()
+            .zip(p.unknown_scales())
+            .map(|(t, c)| t * c)
+            .fold(0.0, f64::max)
+            * f64::EPSILON
+            / self.force_scale
+    }
+
+    /// Whether the residual at `u` (last linearised) meets `tolerance`, or lies within
+    /// [`ROUNDOFF_FACTOR`] times its round-off floor ([`Workspace::residual_floor`]):
+    /// on fine meshes of thin caps the floor exceeds the tolerance (R/h = 1000 at 320
+    /// elements: 0.25 of the force scale, the residuals 0.04 to 0.1 with corrections of
+    /// 1e-12), and no Newton iteration can reach below it.
+    pub fn residual_converged<P: Equilibrium>(&self, p: &P, u: &[f64], tolerance: f64) -> bool {
+        let res = self.residual_norm(p);
+        res < tolerance || res < ROUNDOFF_FACTOR * self.residual_floor(p, u)
     }
 
     /// Scaled residual norm max_i |R_i c_i| / force_scale; NaN when any component is

@@ -57,3 +57,53 @@ fn thin_caps_solve_down_to_the_limit_and_converge_to_the_shallow_limit() {
         );
     }
 }
+
+/// On fine meshes of thin caps the residual's round-off floor (membrane forces against
+/// positions of order R, each keeping eps of its terms) rose above the residual tolerance:
+/// a clamped cap at R/h = 1000 under pressure failed at the first step from 320 elements
+/// on ("Newton failed ... after lambda = 0", its corrections 1e-12). Newton now stops at
+/// the floor (continuation::workspace). The snap pressure must go on converging at the
+/// Hermite elements' fourth order through those meshes: successive differences falling
+/// by about 16 down to round-off.
+#[test]
+fn fine_meshes_of_thin_caps_converge_to_the_roundoff_floor() {
+    let theta = 6.0 / (3.0f64 * 0.91).powf(0.25) * 1e-3f64.sqrt();
+    let p_c = |elements: i64| {
+        let case = Case::load(
+            None,
+            &[
+                ("cap.R".into(), toml::Value::Float(1000.0)),
+                ("cap.h".into(), toml::Value::Float(1.0)),
+                ("cap.theta".into(), toml::Value::Float(theta)),
+                ("material.nu".into(), toml::Value::Float(0.3)),
+                ("edge.support".into(), toml::Value::String("clamped".into())),
+                (
+                    "load.parameter".into(),
+                    toml::Value::String("pressure".into()),
+                ),
+                ("shell.elements".into(), toml::Value::Integer(elements)),
+                ("shell.modes".into(), toml::Value::Integer(0)),
+            ],
+        )
+        .unwrap();
+        snapcap::harness::solve::<snapcap::models::shell::ShellProblem>(
+            &case,
+            &snapcap::harness::RunOptions {
+                error_estimates: false,
+                keep_path: false,
+                after_fold: false,
+            },
+            &mut |_| {},
+        )
+        .unwrap()
+        .result
+        .critical()
+        .1
+        .expect("a snap pressure")
+    };
+    let p: Vec<f64> = [80, 160, 320, 640].iter().map(|&n| p_c(n)).collect();
+    let d: Vec<f64> = p.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+    println!("p_c {p:?}, differences {d:?}");
+    assert!(d[0] / d[1] > 10.0, "{d:?}");
+    assert!(d[2] < 1e-8 * p[3], "{d:?}");
+}
