@@ -193,7 +193,9 @@ def shell(case: CaseLike = None, *, path: bool = False, modes: Optional[int] = N
     ``kappa_c`` (1/mm; None without a fold), ``kappa_c_R``, ``prefactor``
     C = kappa_c R (1 + nu) sqrt(h/R) / theta, ``depth`` theta/sqrt(h/R), ``dbeta_out``,
     ``dbeta_in`` (rad), ``apex_deflection`` (mm), ``kappa_c_full``, ``kappa_c_error``,
-    ``bifurcation`` ({value, n, before_fold} or None), ``load_parameter`` and
+    ``bifurcation`` ({value, n, before_fold} or None), ``postbuckling`` (Koiter's b
+    there: {b, stable, mode_n, value, fold_distance, parts, knockdown, note}; absent without
+    a bifurcation), ``load_parameter`` and
     ``load_c`` (the path parameter at the fold), ``dbeta_eq``, ``eps_c`` (a laminate, a bilayer
     or ``stimulus.layers``: the layered section's stimulus at the fold), ``stimulus_c`` (with a calibration), ...
 

@@ -618,27 +618,14 @@ impl ShellModel {
     /// The interface constraint's data at the state `u` ([`InterfaceTerm`]); None
     /// without a split-stretch interface.
     fn interface_term(&self, u: &[f64], kappa: f64, loads: &Loads) -> Option<InterfaceTerm> {
-        let i = self
-            .interface_node
-            .filter(|_| !self.params.continuous_stretch)?;
-        let crate::model::NodeDofs::Interface {
-            r,
-            phi,
-            lam_minus,
-            lam_plus,
-            ..
-        } = self.node_dofs[i]
-        else {
-            return None;
-        };
-        let force = self.element_force(i - 1, u, kappa, loads);
-        let (sp, cp) = u[phi].sin_cos();
-        let lp = u[lam_plus];
+        let ifc = self.split_interface(u)?;
+        let force = self.element_force(ifc.node - 1, u, kappa, loads);
+        let (sp, cp) = ifc.phi.sin_cos();
         Some(InterfaceTerm {
-            m: (force[5] * -sp + force[7] * -cp) / lp,
-            lm: u[lam_minus],
-            lp,
-            r: u[r],
+            m: (force[5] * -sp + force[7] * -cp) / ifc.lp,
+            lm: ifc.lm,
+            lp: ifc.lp,
+            r: ifc.r,
             sp,
             cp,
         })

@@ -38,6 +38,10 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
         "stimulus_quantity",
         "stimulus_c_shell",
         "stimulus_c_solid",
+        "bifurcation_n_shell",
+        "kappa_b_shell",
+        "koiter_b_shell",
+        "postbuckling_shell",
         "error",
     ];
     // The physical stimulus at the fold, "(extrapolated)" when outside the table.
@@ -63,6 +67,17 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
             .map(|k| k.name().to_string())
             .unwrap_or_default()
     };
+    // The shell's first bifurcation: its harmonic, kappa there (1/mm; empty on a path that
+    // does not follow kappa), Koiter's b and the verdict ("stable", "unstable", or
+    // "withheld" with b next to the fold or not formed).
+    let verdict = |pb: &crate::record::Postbuckling| match pb.stable {
+        Some(true) => "stable".to_string(),
+        Some(false) => "unstable".to_string(),
+        None => "withheld".to_string(),
+    };
+    fn shell_extras(x: Option<&crate::record::CapResult>) -> Option<&crate::record::ShellExtras> {
+        x.and_then(|x| x.shell())
+    }
     let mut rows = Vec::new();
     for r in records {
         let (radius, h, theta, ta, config) = geometry(r);
@@ -113,6 +128,21 @@ pub(super) fn write_tables(records: &[CaseRecord], dir: &Path) -> Result<(), Str
                 .unwrap_or_default(),
             stimulus_c(sh),
             stimulus_c(so),
+            shell_extras(sh)
+                .and_then(|e| e.bifurcation.as_ref())
+                .map(|b| b.n.to_string())
+                .unwrap_or_default(),
+            f(shell_extras(sh)
+                .filter(|e| e.load_parameter == crate::record::PathParameter::Kappa)
+                .and_then(|e| e.bifurcation.as_ref())
+                .map(|b| b.value)),
+            f(shell_extras(sh)
+                .and_then(|e| e.postbuckling.as_ref())
+                .and_then(|p| p.b)),
+            shell_extras(sh)
+                .and_then(|e| e.postbuckling.as_ref())
+                .map(verdict)
+                .unwrap_or_default(),
             err.join("; "),
         ]);
     }

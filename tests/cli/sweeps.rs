@@ -587,3 +587,58 @@ fn report_maps_the_symmetry_check_of_both_models() {
     let ratio = row["ratio"].as_f64().unwrap();
     assert!((ratio - 1.0).abs() < 1e-2, "{ratio}");
 }
+
+/// The report's cases.csv carries the shell's first bifurcation and Koiter's b as the
+/// records hold them: the source paper's design (edge 0.6 theta) bifurcates into n = 2
+/// next to its fold (b withheld), a depth-6 cap with the same edge into n = 3 with b < 0;
+/// kappa_b in 1/mm as the record's bifurcation value.
+#[test]
+fn the_report_table_carries_the_bifurcation_and_koiters_b() {
+    let dir = crate::common::tmp("report-koiter");
+    let (code, err, results) = crate::common::run_sweep(
+        &dir,
+        "koiter",
+        "[active]\nconfig = \"edge\"\nfraction = 0.6\n[sweep]\n\"cap.theta\" = [0.8, 1.2]\nmodels = [\"shell\"]\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    let rep = dir.join("report");
+    let (code, _, err) = run(&["report", s(&results), "--out", s(&rep)]);
+    assert_eq!(code, 0, "{err}");
+    let records: Vec<serde_json::Value> = std::fs::read_to_string(&results)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let mut rows = csv::Reader::from_path(rep.join("cases.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let mut verdicts = Vec::new();
+    for row in rows.records() {
+        let row = row.unwrap();
+        let rec = records
+            .iter()
+            .find(|r| r["case_id"] == row[col("case_id")])
+            .expect("the row's record");
+        let sh = &rec["shell"];
+        assert_eq!(
+            row[col("bifurcation_n_shell")].parse::<u64>().unwrap(),
+            sh["bifurcation"]["n"].as_u64().unwrap()
+        );
+        let kb: f64 = row[col("kappa_b_shell")].parse().unwrap();
+        assert!((kb - sh["bifurcation"]["value"].as_f64().unwrap()).abs() < 1e-8);
+        let b = &row[col("koiter_b_shell")];
+        match sh["postbuckling"]["b"].as_f64() {
+            Some(v) => assert!((b.parse::<f64>().unwrap() - v).abs() < 1e-8),
+            None => assert!(b.is_empty()),
+        }
+        verdicts.push((
+            sh["bifurcation"]["n"].as_u64().unwrap(),
+            row[col("postbuckling_shell")].to_string(),
+        ));
+    }
+    verdicts.sort();
+    assert_eq!(
+        verdicts,
+        vec![(2, "withheld".to_string()), (3, "unstable".to_string())]
+    );
+}

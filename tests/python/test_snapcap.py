@@ -495,3 +495,21 @@ def test_a_worker_that_dies_loses_no_case(tmp_path):
 
     assert pickle.loads(pickle.dumps(snapcap.shell)) is snapcap.shell
     assert pickle.loads(pickle.dumps(records)) == records
+
+
+def test_shell_carries_koiters_b_as_the_cli():
+    # A depth-6 cap with an active edge of 0.6 theta: n = 3 well before the fold,
+    # b < 0 through the split interface, Koiter's knockdowns below lambda_b; the same
+    # numbers as `snapcap shell --json`.
+    keys = dict(theta=1.2, active={"config": "edge", "fraction": 0.6},
+                error_estimates=False, stop_at_fold=True)
+    r = snapcap.shell(**keys)
+    pb = r["postbuckling"]
+    assert pb["mode_n"] == r["bifurcation"]["n"] == 3
+    assert pb["b"] < 0 and pb["stable"] is False and pb["note"] is None
+    assert sum(pb["parts"]) == pytest.approx(pb["b"], rel=1e-12)
+    values = [k["value"] for k in pb["knockdown"]]
+    assert all(v < pb["value"] for v in values) and values == sorted(values, reverse=True)
+    c = cli("shell", "--theta", "1.2", "--config", "edge", "--fraction", "0.6",
+            "--no-error-estimate", "--stop-at-fold")
+    assert c["postbuckling"] == pb
