@@ -256,12 +256,12 @@ impl ShellModel {
         } else {
             (0.0, 0.0)
         };
+        // The element dofs are affine in u (no interface): their rate is the difference
+        // of the images of u + du and u.
+        let plus: Vec<f64> = u.iter().zip(rate.du).map(|(x, d)| x + d).collect();
         for e in 0..ne {
             let el = &self.elements[e].data;
             let a = self.element_dofs(e, u);
-            // The element dofs are affine in u (no interface): their rate is the
-            // difference of two images.
-            let plus: Vec<f64> = u.iter().zip(rate.du).map(|(x, d)| x + d).collect();
             let da = self.element_dofs(e, &plus) - a;
             let dofs = &mode[e];
             for gp in &el.points {
@@ -321,7 +321,7 @@ impl ShellModel {
             }
         }
         if loads.edge_moment != 0.0 || rate.dloads.edge_moment != 0.0 {
-            self.add_edge_moment_terms(u, loads, rate, mode, &mut out);
+            self.add_edge_moment_terms(u, &plus, loads, rate, mode, &mut out);
         }
         match self.split_interface(u) {
             Some(ifc) => self.add_interface_terms(u, kappa, loads, n, mode, &ifc, &mut out),
@@ -336,6 +336,7 @@ impl ShellModel {
     fn add_edge_moment_terms(
         &self,
         u: &[f64],
+        plus: &[f64],
         loads: &Loads,
         rate: &PathRate,
         mode: &[Vec<f64>],
@@ -343,8 +344,7 @@ impl ShellModel {
     ) {
         let e = self.n_elements() - 1;
         let a = self.element_dofs(e, u);
-        let plus: Vec<f64> = u.iter().zip(rate.du).map(|(x, d)| x + d).collect();
-        let da = self.element_dofs(e, &plus) - a;
+        let da = self.element_dofs(e, plus) - a;
         let r0 = self.params.radius * self.params.theta.sin();
         let c = r0 * loads.edge_moment;
         let dc = r0 * rate.dloads.edge_moment;

@@ -34,7 +34,6 @@ pub(crate) fn correct<P: Equilibrium>(
         if !res.is_finite() {
             return None;
         }
-        let u_res = u.clone();
         let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
         let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
         let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
@@ -54,7 +53,8 @@ pub(crate) fn correct<P: Equilibrium>(
         // Quadratic convergence: after a correction of size `step` the error is of order
         // step^2, so a small correction ends the iteration without another evaluation.
         if step < settings.step_tolerance
-            && ws.residual_converged(p, &u_res, settings.residual_tolerance)
+            // The floor at the corrected u: it moved by less than the step tolerance.
+            && ws.residual_converged(p, &u, settings.residual_tolerance)
         {
             return Some(Corrected {
                 u,
