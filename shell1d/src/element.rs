@@ -136,6 +136,56 @@ pub struct ElementOutput {
     pub residual_kappa: Vec8,
 }
 
+/// The B columns of the r dofs `(r_a, r'_a, r_b, r'_b)`, which feed q's rows 0..3
+/// (r, r_xi, r_xixi), and of the z dofs, which feed rows 3..5 (z_xi, z_xixi): B is block
+/// sparse, and the kernel's products use only its blocks.
+const R_COLS: [usize; 4] = [0, 1, 4, 5];
+const Z_COLS: [usize; 4] = [2, 3, 6, 7];
+
+/// The rows of q that local dof `c` feeds.
+#[cfg(test)]
+fn rows_of(c: usize) -> std::ops::Range<usize> {
+    if R_COLS.contains(&c) { 0..3 } else { 3..NQ }
+}
+
+/// q = B a (q = (r, r_xi, r_xixi, z_xi, z_xixi)) from B's two blocks.
+fn q_of(b: &BMat, a: &Vec8) -> [f64; NQ] {
+    let r = |i: usize| R_COLS.iter().map(|&c| b[(i, c)] * a[c]).sum();
+    let z = |i: usize| Z_COLS.iter().map(|&c| b[(i, c)] * a[c]).sum();
+    [r(0), r(1), r(2), z(3), z(4)]
+}
+
+/// out += w B^T g.
+fn add_bt_g(b: &BMat, g: &[f64; NQ], w: f64, out: &mut Vec8) {
+    for c in R_COLS {
+        out[c] += w * (b[(0, c)] * g[0] + b[(1, c)] * g[1] + b[(2, c)] * g[2]);
+    }
+    for c in Z_COLS {
+        out[c] += w * (b[(3, c)] * g[3] + b[(4, c)] * g[4]);
+    }
+}
+
+/// out += w B^T h B, by blocks: hb = h B from each column's own rows of B, then B^T hb.
+fn add_bt_h_b(b: &BMat, h: &[[f64; NQ]; NQ], w: f64, out: &mut Mat8) {
+    let mut hb = [[0.0; 8]; NQ];
+    for (i, hb_i) in hb.iter_mut().enumerate() {
+        for c in R_COLS {
+            hb_i[c] = w * (h[i][0] * b[(0, c)] + h[i][1] * b[(1, c)] + h[i][2] * b[(2, c)]);
+        }
+        for c in Z_COLS {
+            hb_i[c] = w * (h[i][3] * b[(3, c)] + h[i][4] * b[(4, c)]);
+        }
+    }
+    for d in 0..8 {
+        for c in R_COLS {
+            out[(c, d)] += b[(0, c)] * hb[0][d] + b[(1, c)] * hb[1][d] + b[(2, c)] * hb[2][d];
+        }
+        for c in Z_COLS {
+            out[(c, d)] += b[(3, c)] * hb[3][d] + b[(4, c)] * hb[4][d];
+        }
+    }
+}
+
 /// Energy (and derivatives, as asked) of one element at dofs `a` under stimulus `kappa`.
 pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &mut ElementOutput) {
     out.membrane = 0.0;
@@ -145,19 +195,17 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
     out.residual_kappa.fill(0.0);
     let derivatives = want.residual || want.tangent || want.residual_kappa;
     for gp in &el.points {
-        let qv = gp.b * a;
+        let q = q_of(&gp.b, a);
         let k_loc = kappa * gp.kappa_factor;
         let sec = gp.section_at(k_loc);
         let sec = sec.as_ref();
         if !derivatives {
-            let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
             let e = strains(&q, &gp.reference);
             let (wm, wb) = energy_density(&e, k_loc, sec);
             out.membrane += gp.weight * wm;
             out.bending += gp.weight * wb;
             continue;
         }
-        let q = [qv[0], qv[1], qv[2], qv[3], qv[4]];
         let d = strain_derivatives(&q, &gp.reference);
         let (wm, wb) = energy_density(&d.e, k_loc, sec);
         out.membrane += gp.weight * wm;
@@ -166,39 +214,26 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
         // sigma = S e - s F, and d2w/dq2 = sum_ij S_ij de_i/dq de_j/dq^T + sum_i sigma_i d2e_i/dq2.
         let stiff = sec.stiffness_1d();
         let sigma = sec.stresses_1d(&d.e, k_loc);
-        let mut g = SVector::<f64, NQ>::zeros();
-        for k in 0..4 {
-            for i in 0..NQ {
-                g[i] += sigma[k] * d.g[k][i];
-            }
-        }
+        let g: [f64; NQ] = std::array::from_fn(|i| (0..4).map(|k| sigma[k] * d.g[k][i]).sum());
         if want.residual {
-            out.residual += gp.b.transpose() * g * gp.weight;
+            add_bt_g(&gp.b, &g, gp.weight, &mut out.residual);
         }
         if want.tangent {
-            let mut h = SMatrix::<f64, NQ, NQ>::zeros();
-            for a in 0..4 {
-                for b in 0..4 {
-                    if stiff[a][b] == 0.0 {
-                        continue;
-                    }
-                    for i in 0..NQ {
-                        for j in 0..NQ {
-                            h[(i, j)] += stiff[a][b] * d.g[a][i] * d.g[b][j];
-                        }
-                    }
+            // S G first (4 x NQ), then h = G^T (S G) + sum_k sigma_k H_k, upper triangle.
+            let sg: [[f64; NQ]; 4] = std::array::from_fn(|a| {
+                std::array::from_fn(|j| (0..4).map(|b| stiff[a][b] * d.g[b][j]).sum())
+            });
+            let mut h = [[0.0; NQ]; NQ];
+            for i in 0..NQ {
+                for j in i..NQ {
+                    let v = (0..4)
+                        .map(|k| d.g[k][i] * sg[k][j] + sigma[k] * d.h[k][i][j])
+                        .sum();
+                    h[i][j] = v;
+                    h[j][i] = v;
                 }
             }
-            for k in 0..4 {
-                if sigma[k] != 0.0 {
-                    for i in 0..NQ {
-                        for j in 0..NQ {
-                            h[(i, j)] += sigma[k] * d.h[k][i][j];
-                        }
-                    }
-                }
-            }
-            out.tangent += gp.b.transpose() * h * gp.b * gp.weight;
+            add_bt_h_b(&gp.b, &h, gp.weight, &mut out.tangent);
         }
         if want.residual_kappa && gp.kappa_factor != 0.0 {
             // d sigma / d s = -F, so dR/ds = -sum_i F_i de_i/dq (times the shape factor); a
@@ -214,10 +249,53 @@ pub fn element_kernel(el: &ElementData, a: &Vec8, kappa: f64, want: Want, out: &
                     })
                 }
             };
-            let gk = SVector::<f64, NQ>::from_fn(|i, _| {
-                (0..4).map(|k| dsigma[k] * d.g[k][i]).sum::<f64>()
-            });
-            out.residual_kappa += gp.b.transpose() * gk * (gp.weight * gp.kappa_factor);
+            let gk: [f64; NQ] =
+                std::array::from_fn(|i| (0..4).map(|k| dsigma[k] * d.g[k][i]).sum());
+            add_bt_g(
+                &gp.b,
+                &gk,
+                gp.weight * gp.kappa_factor,
+                &mut out.residual_kappa,
+            );
         }
+    }
+}
+
+#[cfg(test)]
+mod block_tests {
+    use super::*;
+
+    /// B's block structure is what the kernel's products assume: every entry outside the
+    /// two blocks is zero, and the block products equal the dense ones.
+    #[test]
+    fn block_products_equal_the_dense_ones() {
+        let b = b_map(0.3, 1.7);
+        for c in 0..8 {
+            for i in 0..NQ {
+                if !rows_of(c).contains(&i) {
+                    assert_eq!(b[(i, c)], 0.0, "B[{i}][{c}]");
+                }
+            }
+        }
+        let a = Vec8::from_fn(|i, _| (i as f64 * 0.37).sin() + 0.2);
+        let qd = b * a;
+        let qb = q_of(&b, &a);
+        let g = [0.3, -1.1, 0.7, 2.0, -0.4];
+        let mut h = [[0.0; NQ]; NQ];
+        for i in 0..NQ {
+            for j in 0..NQ {
+                h[i][j] = ((i + 2 * j) as f64).cos() + ((j + 2 * i) as f64).cos();
+            }
+        }
+        let (mut r, mut k) = (Vec8::zeros(), Mat8::zeros());
+        add_bt_g(&b, &g, 0.7, &mut r);
+        add_bt_h_b(&b, &h, 0.7, &mut k);
+        let gv = SVector::<f64, NQ>::from_row_slice(&g);
+        let hm = SMatrix::<f64, NQ, NQ>::from_fn(|i, j| h[i][j]);
+        let (rd, kd) = (b.transpose() * gv * 0.7, b.transpose() * hm * b * 0.7);
+        for i in 0..NQ {
+            assert!((qd[i] - qb[i]).abs() < 1e-15);
+        }
+        assert!((r - rd).amax() < 1e-14 && (k - kd).amax() < 1e-13);
     }
 }
