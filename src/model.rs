@@ -111,7 +111,8 @@ pub trait CapModel: Equilibrium + Sized {
     /// Observables at state `u`.
     fn observe(&self, u: &[f64]) -> CapObservables;
 
-    /// Why state `u` is inadmissible (the meridian touching the axis or itself), if it is.
+    /// Why state `u` is inadmissible (the meridian touching the axis or itself, or folded
+    /// over onto itself through a vanishing stretch), if it is.
     fn self_contact(&self, u: &[f64]) -> Option<String>;
 
     /// Whether this is a general body rather than a cap: the record's cap-derived fields

@@ -91,6 +91,43 @@ impl ShellModel {
         }
     }
 
+    /// Checks that the meridian of state `u` keeps its orientation where a node carries
+    /// its stretch as an unknown: the interface's two stretches lambda-, lambda+ (each
+    /// side's (r', z') = lambda (cos phi, -sin phi)) and a clamped edge's lambda must stay
+    /// positive. The membrane strain (lambda^2 - 1)/2 cannot tell lambda from -lambda, so
+    /// the discrete energy has equilibria through lambda = 0 (the meridian squeezed to a
+    /// point and turned back on itself, the same curve as (phi + pi, -lambda)) that no
+    /// material reaches; a path that finds them goes round spurious loops of folds.
+    /// Returns a description of the first violation. (An ordinary node's (r', z') would
+    /// have to pass through the origin of its plane to turn back, which a path does not
+    /// do generically.)
+    pub fn folded_over(&self, u: &[f64]) -> Option<String> {
+        use crate::model::NodeDofs;
+        self.node_dofs
+            .iter()
+            .enumerate()
+            .find_map(|(i, nd)| {
+                let stretches: Vec<(&str, usize)> = match *nd {
+                    NodeDofs::Interface {
+                        lam_minus,
+                        lam_plus,
+                        ..
+                    } => vec![("lambda-", lam_minus), ("lambda+", lam_plus)],
+                    NodeDofs::EdgeClamped { lam } => vec![("lambda", lam)],
+                    _ => Vec::new(),
+                };
+                stretches
+                    .into_iter()
+                    .find(|&(_, k)| u[k] <= 0.0)
+                    .map(|(name, k)| {
+                        format!(
+                            "the meridian folds over at S = {:.4} mm: its stretch {name} = {:.4e} is not positive (the material there would be squeezed to a point and turned inside out)",
+                            self.nodes_s[i], u[k]
+                        )
+                    })
+            })
+    }
+
     /// Checks that the revolved surface of state `u` does not pass through itself: the
     /// meridian stays off the axis (r > 0 away from the pole) and does not cross itself.
     /// Returns a description of the first violation.

@@ -117,3 +117,69 @@ fn the_record_says_where_the_path_ended_and_why() {
         cut.outcome
     );
 }
+
+/// GOAL: the membrane strain (lambda^2 - 1)/2 cannot tell a stretch from its negative, so
+/// the interface's split stretches admit states the material never reaches (the meridian
+/// squeezed to a point and turned back on itself, the same curve as (phi + pi, -lambda)).
+/// A path that passed through lambda = 0 used to go round a loop of such states for
+/// ever: the bulk cap below listed its 14 folds four times over and ended at the step
+/// limit (1534 points). Now such a state ends the path as inadmissible, every point kept
+/// has positive stretches, and every fold is listed once.
+/// PARAMETERS: R = 25 mm, h = 2 mm, theta = 0.8 rad, nu = 0.3, active bulk 0.5125 theta.
+#[test]
+fn a_meridian_folded_over_through_a_vanishing_stretch_ends_the_path() {
+    use shell1d::model::NodeDofs;
+    let p = ShellParams::full_cap(25.0, 2.0, 0.8, 0.3).with_active(Config::Bulk, 0.5125);
+    let run = run_shell(p.clone(), &default_settings(&p), &mut |_| {}).unwrap();
+    let model = &run.model.model;
+    let Some(NodeDofs::Interface {
+        phi,
+        lam_minus,
+        lam_plus,
+        ..
+    }) = model.interface_node.map(|i| model.node_dofs[i])
+    else {
+        panic!("a split interface")
+    };
+    // The spurious symmetry itself: (phi + pi, -lambda-, -lambda+) is the same meridian,
+    // with the same energy, at any state.
+    let q = &run.path.points[run.path.points.len() / 2];
+    let mut mirrored = q.u.clone();
+    mirrored[phi] += std::f64::consts::PI;
+    mirrored[lam_minus] = -mirrored[lam_minus];
+    mirrored[lam_plus] = -mirrored[lam_plus];
+    let (e, e_m) = (
+        model.energy(&q.u, q.lambda),
+        model.energy(&mirrored, q.lambda),
+    );
+    assert!((e - e_m).abs() <= 1e-12 * e.abs(), "{e} vs {e_m}");
+    assert!(model.folded_over(&mirrored).is_some());
+
+    match &run.path.termination {
+        Termination::Inadmissible(why) => assert!(why.contains("folds over"), "{why}"),
+        t => panic!("the path should end where the meridian folds over, not at {t:?}"),
+    }
+    assert!(
+        run.path
+            .points
+            .iter()
+            .all(|q| q.u[lam_minus] > 0.0 && q.u[lam_plus] > 0.0)
+    );
+    let folds: Vec<f64> = run.path.folds.iter().map(|f| f.lambda).collect();
+    for (i, a) in folds.iter().enumerate() {
+        for b in &folds[i + 1..] {
+            assert!(
+                (a - b).abs() > 1e-9 * a.abs(),
+                "a fold listed twice: {folds:?}"
+            );
+        }
+    }
+    // The snap itself is unchanged: the first fold, landing inverted.
+    assert!(run.path.folds.len() >= 2 && run.path.points.len() < 500);
+    println!(
+        "{} folds, {} points, kappa_c = {:.10e}",
+        folds.len(),
+        run.path.points.len(),
+        folds[0]
+    );
+}

@@ -269,7 +269,9 @@ impl CapModel for ShellProblem {
     }
 
     fn self_contact(&self, u: &[f64]) -> Option<String> {
-        self.model.self_contact(u)
+        self.model
+            .folded_over(u)
+            .or_else(|| self.model.self_contact(u))
     }
 
     fn kappa_per_parameter(&self) -> Option<f64> {
