@@ -246,6 +246,14 @@ enum NodeKind {
 }
 
 impl Harmonic {
+    /// Harmonic `n`'s dof map from harmonic `self.n`'s, both at least 3: the images of a
+    /// node's perturbation unknowns depend on n only through n = 0, 1, 2 (the pole's
+    /// conditions, the free b of n >= 1), so every harmonic n >= 3 has the same unknowns,
+    /// pattern and scatter, and only n itself differs. None when either is below 3.
+    pub fn renamed(&self, n: usize) -> Option<Harmonic> {
+        (self.n >= 3 && n >= 3).then(|| Harmonic { n, ..self.clone() })
+    }
+
     /// The stream index of the unknowns' pair (gi, gj) (any order) in element e's block.
     fn stream_index(&self, e: usize, gi: usize, gj: usize) -> usize {
         let (img, off) = &self.maps[e];

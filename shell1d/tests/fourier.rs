@@ -627,3 +627,30 @@ fn harmonics_with_equal_keys_are_equal() {
         );
     }
 }
+
+/// Every harmonic n >= 3 has harmonic 3's dof map (what a sweep's cache copies instead
+/// of building): the same K_n stream as the map built for n itself, for every support
+/// and with the split interface; below 3 the maps differ and nothing is renamed.
+#[test]
+fn harmonics_from_three_on_share_one_dof_map() {
+    use shell1d::params::Support;
+    for support in [Support::Free, Support::Hinged, Support::Clamped] {
+        let mut p = ShellParams::reference_cap().with_active(shell1d::Config::Edge, 0.6);
+        p.elements = 10;
+        p.support = support;
+        let m = ShellModel::new(p).unwrap();
+        let u = deformed(&m);
+        let three = m.harmonic(3);
+        for n in [4, 7, 16] {
+            let (own, renamed) = (m.harmonic(n), three.renamed(n).unwrap());
+            assert_eq!(format!("{own:?}"), format!("{renamed:?}"), "n = {n}");
+            let k = m.harmonic_tangents(&[own, renamed], &u, 0.05);
+            assert_eq!(k[0], k[1]);
+        }
+        assert!(three.renamed(2).is_none() && m.harmonic(2).renamed(5).is_none());
+        assert_ne!(
+            format!("{:?}", m.harmonic(2).pattern),
+            format!("{:?}", three.pattern)
+        );
+    }
+}

@@ -35,8 +35,17 @@ impl HarmonicCache {
         if let Some((h, f)) = self.entries.get(&key) {
             return (Arc::clone(h), f.clone());
         }
-        let h = Arc::new(model.harmonic(n));
-        let f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
+        // Every harmonic n >= 3 has the n = 3 harmonic's dof map and pattern
+        // (Harmonic::renamed): copied, not built again.
+        let three = (n > 3)
+            .then(|| self.entries.get(&model.harmonic_key(3)))
+            .flatten()
+            .and_then(|(h3, f3)| Some((Arc::new(h3.renamed(n)?), f3.clone())));
+        let (h, f) = three.unwrap_or_else(|| {
+            let h = Arc::new(model.harmonic(n));
+            let f = SkylineLdlt::from_pattern(h.ndof, &h.pattern);
+            (h, f)
+        });
         if self.order.len() >= HARMONIC_CACHE_SIZE
             && let Some(old) = self.order.pop_front()
         {
