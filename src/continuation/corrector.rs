@@ -9,6 +9,10 @@ pub(crate) struct Corrected {
     pub u: Vec<f64>,
     pub lambda: f64,
     pub iterations: usize,
+    /// The iterations in full-Newton terms, for the step-size control: `iterations`, or
+    /// half of them where the corrector kept a factorisation over its iterations
+    /// (modified Newton converges linearly, each iteration a solve, not a factorisation).
+    pub effort: usize,
     pub u_pred: Vec<f64>,
     pub lambda_pred: f64,
 }
@@ -27,6 +31,15 @@ pub(crate) enum Patience {
 /// Predictor (2) from `from` along the unit tangent `(tu, tl)` by `ds`, then Newton on
 /// (3) with block elimination on K. On success `ws` holds the factorisation of the last
 /// Newton iterate (a correction below `step_tolerance` away from the point).
+///
+/// For a model that [`Equilibrium::reuses_factorisation`] a step's corrector is modified
+/// Newton: it starts from the factorisation of `from` (the previous point's, kept by the
+/// last step) and keeps a factorisation while each correction is under half the one
+/// before (linear convergence at a rate below 1/2, so the last correction bounds the
+/// error), factorising afresh at the iterate where it is not; at convergence it factorises
+/// at the corrected point itself, whose tangent, inertia and factorisation the follower
+/// and the next step then use. Each iteration then costs an assembly and two solves
+/// instead of a factorisation.
 pub(crate) fn correct<P: Equilibrium>(
     p: &P,
     ws: &mut Workspace,
@@ -48,8 +61,20 @@ pub(crate) fn correct<P: Equilibrium>(
     // round-off floor, are not counted.
     let mut previous_step = f64::INFINITY;
     let mut not_halving = 0;
-    for it in 0..settings.max_newton {
-        ws.linearise(p, &u, lambda).ok()?;
+    let reuse = patience == Patience::Step && p.reuses_factorisation();
+    // Whether this iteration solves with a factorisation of an earlier point.
+    let mut kept = reuse && ws.factorised_at(&from.u, from.lambda);
+    let max_newton = if reuse {
+        2 * settings.max_newton
+    } else {
+        settings.max_newton
+    };
+    for it in 0..max_newton {
+        if kept {
+            ws.evaluate(p, &u, lambda);
+        } else {
+            ws.linearise(p, &u, lambda).ok()?;
+        }
         let res = ws.residual_norm(p);
         if !res.is_finite() {
             return None;
@@ -71,14 +96,23 @@ pub(crate) fn correct<P: Equilibrium>(
         if !step.is_finite() || step > 10.0 * ds.abs().max(0.1) {
             return None;
         }
-        if patience == Patience::Step
-            && step >= settings.step_tolerance
-            && step > 0.5 * previous_step
-        {
-            not_halving += 1;
-            if not_halving >= 2 {
-                return None;
+        if kept {
+            // A kept factorisation that no longer halves the correction is refreshed at
+            // the next iterate (not counted as the corrector wandering).
+            if step >= settings.step_tolerance && step > 0.5 * previous_step {
+                kept = false;
             }
+        } else {
+            if patience == Patience::Step
+                && step >= settings.step_tolerance
+                && step > 0.5 * previous_step
+            {
+                not_halving += 1;
+                if not_halving >= 2 {
+                    return None;
+                }
+            }
+            kept = reuse;
         }
         previous_step = step;
         // Quadratic convergence: after a correction of size `step` the error is of order
@@ -87,10 +121,15 @@ pub(crate) fn correct<P: Equilibrium>(
             // The floor at the corrected u: it moved by less than the step tolerance.
             && ws.residual_converged(p, &u, settings.residual_tolerance)
         {
+            if reuse {
+                ws.linearise(p, &u, lambda).ok()?;
+                ws.keep_point(&u, lambda);
+            }
             return Some(Corrected {
                 u,
                 lambda,
                 iterations: it + 1,
+                effort: if reuse { (it + 2) / 2 } else { it + 1 },
                 u_pred: up,
                 lambda_pred: lp,
             });

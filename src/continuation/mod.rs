@@ -76,6 +76,12 @@ pub trait Equilibrium {
     );
     /// Whether the path may go on from this equilibrium.
     fn check(&self, u: &[f64], lambda: f64) -> Verdict;
+    /// Whether a step's corrector keeps a factorisation over its iterations (modified
+    /// Newton, [`correct`]): for a model whose factorisation costs far more than an
+    /// assembly and a solve. By default: no (full Newton).
+    fn reuses_factorisation(&self) -> bool {
+        false
+    }
     /// The factorisation of the tangent, its pattern fixed: by default the skyline in
     /// the pattern's own order (a model numbered along a strip, the shell).
     fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
@@ -417,9 +423,16 @@ pub fn follow<P: Equilibrium>(
         // Predictor (2) and corrector (3).
         let corrected = correct(p, &mut ws, &prev, (&tu, tl), ds, settings, Patience::Step);
         let converged = corrected.is_some();
-        let (u, lambda, iterations, up, lp) = match corrected {
-            Some(c) => (c.u, c.lambda, c.iterations, c.u_pred, c.lambda_pred),
-            None => (Vec::new(), 0.0, 0, Vec::new(), 0.0),
+        let (u, lambda, iterations, effort, up, lp) = match corrected {
+            Some(c) => (
+                c.u,
+                c.lambda,
+                c.iterations,
+                c.effort,
+                c.u_pred,
+                c.lambda_pred,
+            ),
+            None => (Vec::new(), 0.0, 0, 0, Vec::new(), 0.0),
         };
         if !converged {
             log::debug!("path: ds {ds:.3e} no convergence");
@@ -540,7 +553,7 @@ pub fn follow<P: Equilibrium>(
             land_on_range_end(p, &mut path, settings);
             return finish(path, ws, Termination::LambdaRange);
         }
-        let factor = (settings.target_newton as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
+        let factor = (settings.target_newton as f64 / effort.max(1) as f64).clamp(0.5, 2.0);
         ds = (ds * factor).min(settings.ds_max);
         // Anticipate a fold: when d lambda/ds, extrapolated linearly in s, vanishes within
         // the next step, solve the augmented system from here rather than stepping through

@@ -211,6 +211,97 @@ mod tests {
         }
     }
 
+    /// A problem as `P`, whose correctors keep their factorisation (modified Newton).
+    struct Reusing<P>(P);
+
+    impl<P: Equilibrium> Equilibrium for Reusing<P> {
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn tangent_pattern(&self) -> &[(usize, usize)] {
+            self.0.tangent_pattern()
+        }
+        fn unknown_scales(&self) -> &[f64] {
+            self.0.unknown_scales()
+        }
+        fn lambda_scale(&self) -> f64 {
+            self.0.lambda_scale()
+        }
+        fn initial_state(&self) -> Vec<f64> {
+            self.0.initial_state()
+        }
+        fn evaluate(
+            &self,
+            u: &[f64],
+            lambda: f64,
+            residual: Option<&mut [f64]>,
+            tangent: Option<&mut [f64]>,
+            residual_lambda: Option<&mut [f64]>,
+        ) {
+            self.0
+                .evaluate(u, lambda, residual, tangent, residual_lambda)
+        }
+        fn check(&self, u: &[f64], lambda: f64) -> Verdict {
+            self.0.check(u, lambda)
+        }
+        fn reuses_factorisation(&self) -> bool {
+            true
+        }
+    }
+
+    /// Modified Newton finds the same folds as full Newton (the exact ones: lambda_c = 1/2
+    /// on the chain, g at its extrema on the S-curve), every point an equilibrium with the
+    /// same inertia as full Newton's there, with fewer factorisations.
+    #[test]
+    fn kept_factorisations_find_the_same_folds_with_fewer_factorisations() {
+        let g = |x: f64| x * x * x - 3.0 * x * x + 2.5 * x;
+        let (x1, x2) = (1.0 - 1.0 / 6f64.sqrt(), 1.0 + 1.0 / 6f64.sqrt());
+        let chain = follow(&SoftChain::new(30, 0.5), &Settings::default(), &mut |_| {});
+        let chain_kept = follow(
+            &Reusing(SoftChain::new(30, 0.5)),
+            &Settings::default(),
+            &mut |_| {},
+        );
+        let curve = || Scalar::new(g, |x| 3.0 * x * x - 6.0 * x + 2.5, 2.5);
+        let s_full = follow(&curve(), &Settings::default(), &mut |_| {});
+        let s_kept = follow(&Reusing(curve()), &Settings::default(), &mut |_| {});
+        for (full, kept, exact) in [
+            (&chain, &chain_kept, vec![0.5]),
+            (&s_full, &s_kept, vec![g(x1), g(x2)]),
+        ] {
+            assert_eq!(kept.folds.len(), exact.len());
+            for (f, l) in kept.folds.iter().zip(&exact) {
+                assert!(
+                    f.located && (f.lambda - l).abs() < 1e-12,
+                    "{} vs {l}",
+                    f.lambda
+                );
+            }
+            assert_eq!(kept.termination, full.termination);
+            assert!(
+                kept.factorisations < full.factorisations,
+                "{} vs {}",
+                kept.factorisations,
+                full.factorisations
+            );
+            println!(
+                "factorisations: full Newton {}, kept {}",
+                full.factorisations, kept.factorisations
+            );
+        }
+        // Every kept point is an equilibrium whose inertia is the exact one there: the
+        // chain is stable before its fold and has one negative eigenvalue after it.
+        let f = chain_kept.first_fold().unwrap();
+        for (i, q) in chain_kept.points.iter().enumerate() {
+            let mut r = vec![0.0; q.u.len()];
+            SoftChain::new(30, 0.5).evaluate(&q.u, q.lambda, Some(&mut r), None, None);
+            assert!(r.iter().all(|x| x.abs() < 1e-6), "point {i}: {r:?}");
+            if !q.is_fold {
+                assert_eq!(q.negative_pivots, usize::from(i >= f.after), "point {i}");
+            }
+        }
+    }
+
     /// g(x) = x^3 - 3 x^2 + 2.5 x has a maximum at x = 1 - 1/sqrt(6) and a minimum at
     /// 1 + 1/sqrt(6): two folds; the first is the maximum.
     #[test]

@@ -21,6 +21,9 @@ pub(crate) struct Workspace {
     pub force_scale: f64,
     pub timings: Timings,
     pub factorisations: usize,
+    /// The point the factorisation was taken at, where a corrector keeps it for the next
+    /// step ([`Workspace::keep_point`]); cleared by every linearisation.
+    kept_at: Option<(Vec<f64>, f64)>,
 }
 
 impl Workspace {
@@ -42,6 +45,7 @@ impl Workspace {
             force_scale: 1.0,
             timings: Timings::default(),
             factorisations: 0,
+            kept_at: None,
         })
     }
 
@@ -61,12 +65,33 @@ impl Workspace {
             Some(&mut self.rl),
         );
         let t1 = std::time::Instant::now();
+        self.kept_at = None;
         self.ldlt.load(&self.k);
         let res = self.ldlt.factor();
         self.factorisations += 1;
         self.timings.assembly += (t1 - t0).as_secs_f64();
         self.timings.factorisation += t1.elapsed().as_secs_f64();
         res
+    }
+
+    /// Residual and R_lambda at (u, lambda), the factorisation left as it is.
+    pub fn evaluate<P: Equilibrium>(&mut self, p: &P, u: &[f64], lambda: f64) {
+        let t0 = std::time::Instant::now();
+        p.evaluate(u, lambda, Some(&mut self.r), None, Some(&mut self.rl));
+        self.timings.assembly += t0.elapsed().as_secs_f64();
+    }
+
+    /// Records that the factorisation (just taken) is at (u, lambda).
+    pub fn keep_point(&mut self, u: &[f64], lambda: f64) {
+        self.kept_at = Some((u.to_vec(), lambda));
+    }
+
+    /// Whether the factorisation is at (u, lambda), as recorded by
+    /// [`Workspace::keep_point`] and not linearised since.
+    pub fn factorised_at(&self, u: &[f64], lambda: f64) -> bool {
+        self.kept_at
+            .as_ref()
+            .is_some_and(|(v, l)| *l == lambda && v.as_slice() == u)
     }
 
     /// The force of a unit scaled parameter at the point last linearised,

@@ -228,3 +228,96 @@ fn auto_chooses_by_profile() {
         SolverChoice::Sparse
     );
 }
+
+/// The solid problem with its correctors keeping their factorisation (modified Newton),
+/// as a large mesh's do ([`snapcap::models::solid::REUSE_FACTORISATION_DIM`]).
+struct Kept(snapcap::models::solid::SolidProblem);
+
+impl snapcap::continuation::Equilibrium for Kept {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn tangent_pattern(&self) -> &[(usize, usize)] {
+        self.0.tangent_pattern()
+    }
+    fn unknown_scales(&self) -> &[f64] {
+        self.0.unknown_scales()
+    }
+    fn lambda_scale(&self) -> f64 {
+        self.0.lambda_scale()
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.0.initial_state()
+    }
+    fn evaluate(
+        &self,
+        u: &[f64],
+        lambda: f64,
+        residual: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
+        residual_lambda: Option<&mut [f64]>,
+    ) {
+        self.0
+            .evaluate(u, lambda, residual, tangent, residual_lambda)
+    }
+    fn check(&self, u: &[f64], lambda: f64) -> snapcap::continuation::Verdict {
+        self.0.check(u, lambda)
+    }
+    fn solver(&self) -> Result<Box<dyn SymmetricSolver>, snapcap::linalg::LinalgError> {
+        self.0.solver()
+    }
+    fn reuses_factorisation(&self) -> bool {
+        true
+    }
+}
+
+/// Modified Newton (the correctors of meshes from 100k unknowns on) follows the mixed
+/// solid's path to the same located fold as full Newton, with the same inertia on both
+/// sides of it, in fewer factorisations; the small caps here stand in for the large ones
+/// the bench measures (docs/VALIDATION.md).
+#[test]
+fn kept_factorisations_reach_the_same_fold() {
+    use snapcap::continuation::{Equilibrium, follow};
+    // Each cap twice (gmsh meshes the same geometry the same way).
+    for ((name, cap), (_, twin)) in caps().into_iter().zip(caps()) {
+        let mut s = default_settings(&cap.params);
+        s.stop_at_first_fold = false;
+        let pressures = cap.model.n_pressure();
+        let full = snapcap::models::solid::SolidProblem::stimulus(twin, SolverChoice::Auto);
+        assert!(
+            !full.reuses_factorisation(),
+            "{name}: full Newton below the threshold"
+        );
+        let kept = Kept(snapcap::models::solid::SolidProblem::stimulus(
+            cap,
+            SolverChoice::Auto,
+        ));
+        let (a, b) = (
+            follow(&full, &s, &mut |_| {}),
+            follow(&kept, &s, &mut |_| {}),
+        );
+        let (fa, fb) = (a.first_fold().unwrap(), b.first_fold().unwrap());
+        assert!(fa.located && fb.located, "{name}");
+        assert!(
+            (fa.lambda - fb.lambda).abs() <= 1e-10 * fa.lambda,
+            "{name}: {} vs {}",
+            fa.lambda,
+            fb.lambda
+        );
+        let pts = &b.points;
+        assert!(
+            pts[..fb.after]
+                .iter()
+                .all(|q| q.negative_pivots == pressures),
+            "{name}"
+        );
+        let beyond = pts[fb.after..].iter().find(|q| !q.is_fold).unwrap();
+        assert_eq!(beyond.negative_pivots, pressures + 1, "{name}");
+        assert_eq!(a.folds.len(), b.folds.len(), "{name}");
+        println!(
+            "{name}: kappa_c {:.12e} / {:.12e}, factorisations {} -> {}",
+            fa.lambda, fb.lambda, a.factorisations, b.factorisations
+        );
+        assert!(b.factorisations < a.factorisations, "{name}");
+    }
+}

@@ -179,6 +179,9 @@ impl Equilibrium for SolidPreload<'_> {
     fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
         self.problem.solver()
     }
+    fn reuses_factorisation(&self) -> bool {
+        self.problem.reuses_factorisation()
+    }
 }
 
 /// The end of every solid path where its material loses stability: a state with a
@@ -206,6 +209,16 @@ pub fn material_verdict(
 /// times at 77 000 to 124 000 (docs/VALIDATION.md, "Linear solvers";
 /// `cargo run --release --example solver_scaling`).
 pub const AUTO_SPARSE_DIM: usize = 30_000;
+
+/// From this many unknowns on a solid path's correctors keep a factorisation over their
+/// iterations (modified Newton, [`crate::continuation::Equilibrium::reuses_factorisation`]):
+/// the sparse factorisation grows like n^1.44 on gmsh meshes and the assembly like n, so
+/// on large meshes iterations that only assemble and solve pay even at a linear rate.
+/// Measured on the Tri6 thick cap to its fold (whole processes, docs/VALIDATION.md): at
+/// 32k unknowns it does not pay (165 -> 130 factorisations of 0.04 s each, but more
+/// steps and solves: 15.8 -> 18.0 s); at 124k it does (81 -> 52 factorisations, 54.0 ->
+/// 39.4 s), and at 277k (58 -> 47, 128.7 -> 95.1 s). Below it, full Newton as before.
+pub const REUSE_FACTORISATION_DIM: usize = 100_000;
 
 /// Below [`AUTO_SPARSE_DIM`], `auto` still takes the sparse factorisation when the
 /// skyline's profile (its factor's size in the mesh's numbering) exceeds this many times
@@ -302,6 +315,9 @@ impl Equilibrium for SolidProblem {
     }
     fn solver(&self) -> Result<Box<dyn SymmetricSolver>, LinalgError> {
         solid_solver(&self.cap.model, self.solver)
+    }
+    fn reuses_factorisation(&self) -> bool {
+        self.dim() >= REUSE_FACTORISATION_DIM
     }
 }
 
