@@ -38,8 +38,9 @@ pub(crate) enum Patience {
 /// before (linear convergence at a rate below 1/2, so the last correction bounds the
 /// error), factorising afresh at the iterate where it is not; at convergence it factorises
 /// at the corrected point itself, whose tangent, inertia and factorisation the follower
-/// and the next step then use. Each iteration then costs an assembly and two solves
-/// instead of a factorisation.
+/// and the next step then use. The whole Jacobian (K, R_lambda) is frozen with the
+/// factorisation, so K^-1 R_lambda is solved once per factorisation and each further
+/// iteration costs an assembly and one solve instead of a factorisation.
 pub(crate) fn correct<P: Equilibrium>(
     p: &P,
     ws: &mut Workspace,
@@ -69,11 +70,15 @@ pub(crate) fn correct<P: Equilibrium>(
     } else {
         settings.max_newton
     };
+    // K^-1 R_lambda with the kept factorisation: the whole Jacobian (K, R_lambda) is
+    // frozen with it, so this solve is done once per factorisation, not per iteration.
+    let mut b_kept: Option<Vec<f64>> = None;
     for it in 0..max_newton {
         if kept {
             ws.evaluate(p, &u, lambda);
         } else {
             ws.linearise(p, &u, lambda).ok()?;
+            b_kept = None;
         }
         let res = ws.residual_norm(p);
         if !res.is_finite() {
@@ -83,10 +88,19 @@ pub(crate) fn correct<P: Equilibrium>(
         let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
         let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
         ws.solve(&mut a);
-        let mut b = ws.rl.clone();
-        ws.solve(&mut b);
+        let b = match b_kept.take() {
+            Some(b) => b,
+            None => {
+                let mut b = ws.rl.clone();
+                ws.solve(&mut b);
+                b
+            }
+        };
         let dl = (-c - ws.dot_u(tu, &a)) / (tl * ws.wl - ws.dot_u(tu, &b));
         let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
+        if reuse {
+            b_kept = Some(b);
+        }
         let step = ws.norm(&du, dl);
         for i in 0..n {
             u[i] += du[i];
