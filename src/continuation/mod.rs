@@ -30,6 +30,7 @@
 mod corrector;
 pub mod fold;
 pub mod illinois;
+pub mod kept;
 pub mod landing;
 pub mod preload;
 #[cfg(test)]

@@ -211,43 +211,7 @@ mod tests {
         }
     }
 
-    /// A problem as `P`, whose correctors keep their factorisation (modified Newton).
-    struct Reusing<P>(P);
-
-    impl<P: Equilibrium> Equilibrium for Reusing<P> {
-        fn dim(&self) -> usize {
-            self.0.dim()
-        }
-        fn tangent_pattern(&self) -> &[(usize, usize)] {
-            self.0.tangent_pattern()
-        }
-        fn unknown_scales(&self) -> &[f64] {
-            self.0.unknown_scales()
-        }
-        fn lambda_scale(&self) -> f64 {
-            self.0.lambda_scale()
-        }
-        fn initial_state(&self) -> Vec<f64> {
-            self.0.initial_state()
-        }
-        fn evaluate(
-            &self,
-            u: &[f64],
-            lambda: f64,
-            residual: Option<&mut [f64]>,
-            tangent: Option<&mut [f64]>,
-            residual_lambda: Option<&mut [f64]>,
-        ) {
-            self.0
-                .evaluate(u, lambda, residual, tangent, residual_lambda)
-        }
-        fn check(&self, u: &[f64], lambda: f64) -> Verdict {
-            self.0.check(u, lambda)
-        }
-        fn reuses_factorisation(&self) -> bool {
-            true
-        }
-    }
+    use super::kept::KeptFactorisation as Reusing;
 
     /// Modified Newton finds the same folds as full Newton (the exact ones: lambda_c = 1/2
     /// on the chain, g at its extrema on the S-curve), every point an equilibrium with the

@@ -229,48 +229,6 @@ fn auto_chooses_by_profile() {
     );
 }
 
-/// The solid problem with its correctors keeping their factorisation (modified Newton),
-/// as a large mesh's do ([`snapcap::models::solid::REUSE_FACTORISATION_DIM`]).
-struct Kept(snapcap::models::solid::SolidProblem);
-
-impl snapcap::continuation::Equilibrium for Kept {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn tangent_pattern(&self) -> &[(usize, usize)] {
-        self.0.tangent_pattern()
-    }
-    fn unknown_scales(&self) -> &[f64] {
-        self.0.unknown_scales()
-    }
-    fn lambda_scale(&self) -> f64 {
-        self.0.lambda_scale()
-    }
-    fn initial_state(&self) -> Vec<f64> {
-        self.0.initial_state()
-    }
-    fn evaluate(
-        &self,
-        u: &[f64],
-        lambda: f64,
-        residual: Option<&mut [f64]>,
-        tangent: Option<&mut [f64]>,
-        residual_lambda: Option<&mut [f64]>,
-    ) {
-        self.0
-            .evaluate(u, lambda, residual, tangent, residual_lambda)
-    }
-    fn check(&self, u: &[f64], lambda: f64) -> snapcap::continuation::Verdict {
-        self.0.check(u, lambda)
-    }
-    fn solver(&self) -> Result<Box<dyn SymmetricSolver>, snapcap::linalg::LinalgError> {
-        self.0.solver()
-    }
-    fn reuses_factorisation(&self) -> bool {
-        true
-    }
-}
-
 /// Modified Newton (the correctors of meshes from 100k unknowns on) follows the mixed
 /// solid's path to the same located fold as full Newton, with the same inertia on both
 /// sides of it, in fewer factorisations; the small caps here stand in for the large ones
@@ -288,10 +246,9 @@ fn kept_factorisations_reach_the_same_fold() {
             !full.reuses_factorisation(),
             "{name}: full Newton below the threshold"
         );
-        let kept = Kept(snapcap::models::solid::SolidProblem::stimulus(
-            cap,
-            SolverChoice::Auto,
-        ));
+        let kept = snapcap::continuation::kept::KeptFactorisation(
+            snapcap::models::solid::SolidProblem::stimulus(cap, SolverChoice::Auto),
+        );
         let (a, b) = (
             follow(&full, &s, &mut |_| {}),
             follow(&kept, &s, &mut |_| {}),
