@@ -1036,6 +1036,11 @@ fn add_transformed(
     let local = |v: usize, f: usize| 6 * (f / 2) + 2 * v + f % 2;
     for v in 0..3 {
         for w in v..3 {
+            // The higher powers of n reach few field values (n^4 only a and c): blocks
+            // of m that are zero add nothing.
+            if (0..3).all(|d| (0..3).all(|e| m[3 * v + d][3 * w + e] == 0.0)) {
+                continue;
+            }
             // tmp[d][g] = sum_e m[(v, d), (w, e)] basis[e][g]
             let mut tmp = [[0.0; 4]; 3];
             for d in 0..3 {
