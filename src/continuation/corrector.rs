@@ -32,13 +32,16 @@ pub(crate) enum Patience {
 /// (3) with block elimination on K. On success `ws` holds the factorisation of the last
 /// Newton iterate (a correction below `step_tolerance` away from the point).
 ///
-/// For a model that [`Equilibrium::reuses_factorisation`] a step's corrector is modified
-/// Newton: it starts from the factorisation of `from` (the previous point's, kept by the
-/// last step) and keeps a factorisation while each correction is under half the one
+/// For a model that [`Equilibrium::reuses_factorisation`] the corrector is modified
+/// Newton: it starts from the factorisation of `from` where the workspace has it (a step
+/// from the previous point, kept by the last step) and keeps a factorisation while each
+/// correction is under half the one
 /// before (linear convergence at a rate below 1/2, so the last correction bounds the
-/// error), factorising afresh at the iterate where it is not; at convergence it factorises
-/// at the corrected point itself, whose tangent, inertia and factorisation the follower
-/// and the next step then use. The whole Jacobian (K, R_lambda) is frozen with the
+/// error), factorising afresh at the iterate where it is not; at convergence after a kept
+/// iteration it factorises at the corrected point and takes one full Newton correction
+/// from there (so the point is as exact as full Newton's), and the follower and the next
+/// step use that factorisation, its tangent and inertia. Fold locations and chords use
+/// the same correctors. The whole Jacobian (K, R_lambda) is frozen with the
 /// factorisation, so K^-1 R_lambda is solved once per factorisation and each further
 /// iteration costs an assembly and one solve instead of a factorisation.
 pub(crate) fn correct<P: Equilibrium>(
@@ -62,7 +65,7 @@ pub(crate) fn correct<P: Equilibrium>(
     // round-off floor, are not counted.
     let mut previous_step = f64::INFINITY;
     let mut not_halving = 0;
-    let reuse = patience == Patience::Step && p.reuses_factorisation();
+    let reuse = p.reuses_factorisation();
     // Whether this iteration solves with a factorisation of an earlier point.
     let mut kept = reuse && ws.factorised_at(&from.u, from.lambda);
     let max_newton = if reuse {
@@ -74,6 +77,7 @@ pub(crate) fn correct<P: Equilibrium>(
     // frozen with it, so this solve is done once per factorisation, not per iteration.
     let mut b_kept: Option<Vec<f64>> = None;
     for it in 0..max_newton {
+        let kept_last = kept;
         if kept {
             ws.evaluate(p, &u, lambda);
         } else {
@@ -84,20 +88,7 @@ pub(crate) fn correct<P: Equilibrium>(
         if !res.is_finite() {
             return None;
         }
-        let du_pred: Vec<f64> = u.iter().zip(&up).map(|(a, b)| a - b).collect();
-        let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
-        let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
-        ws.solve(&mut a);
-        let b = match b_kept.take() {
-            Some(b) => b,
-            None => {
-                let mut b = ws.rl.clone();
-                ws.solve(&mut b);
-                b
-            }
-        };
-        let dl = (-c - ws.dot_u(tu, &a)) / (tl * ws.wl - ws.dot_u(tu, &b));
-        let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
+        let (du, dl, b) = bordered_correction(ws, (tu, tl), (&u, lambda), (&up, lp), b_kept.take());
         if reuse {
             b_kept = Some(b);
         }
@@ -135,8 +126,18 @@ pub(crate) fn correct<P: Equilibrium>(
             // The floor at the corrected u: it moved by less than the step tolerance.
             && ws.residual_converged(p, &u, settings.residual_tolerance)
         {
-            if reuse {
+            if reuse && kept_last {
+                // The factorisation at the corrected point (its tangent and inertia, and
+                // the next step's start), and with it one full Newton correction: the
+                // kept iterations converge linearly (the point within about the last
+                // correction), this one quadratically, so the point is as exact as full
+                // Newton's, its factorisation a correction away as there.
                 ws.linearise(p, &u, lambda).ok()?;
+                let (du, dl, _) = bordered_correction(ws, (tu, tl), (&u, lambda), (&up, lp), None);
+                u.iter_mut().zip(&du).for_each(|(x, d)| *x += d);
+                lambda += dl;
+            }
+            if reuse {
                 ws.keep_point(&u, lambda);
             }
             return Some(Corrected {
@@ -150,6 +151,33 @@ pub(crate) fn correct<P: Equilibrium>(
         }
     }
     None
+}
+
+/// The Newton correction (du, dlambda) of the corrector (3) at (u, lambda) with the
+/// residual, R_lambda and factorisation in `ws`, by block elimination on K:
+/// du = a - dlambda b with K a = -R, K b = R_lambda, and dlambda from the arclength
+/// equation <t, y - y_p>_W = 0 along the tangent (tu, tl) from the predictor (up, lp).
+/// `b` is reused when given (a kept factorisation freezes R_lambda with K); returned for
+/// the next iteration.
+fn bordered_correction(
+    ws: &mut Workspace,
+    (tu, tl): (&[f64], f64),
+    (u, lambda): (&[f64], f64),
+    (up, lp): (&[f64], f64),
+    b: Option<Vec<f64>>,
+) -> (Vec<f64>, f64, Vec<f64>) {
+    let du_pred: Vec<f64> = u.iter().zip(up).map(|(a, b)| a - b).collect();
+    let c = ws.dot_u(tu, &du_pred) + tl * (lambda - lp) * ws.wl;
+    let mut a: Vec<f64> = ws.r.iter().map(|v| -v).collect();
+    ws.solve(&mut a);
+    let b = b.unwrap_or_else(|| {
+        let mut b = ws.rl.clone();
+        ws.solve(&mut b);
+        b
+    });
+    let dl = (-c - ws.dot_u(tu, &a)) / (tl * ws.wl - ws.dot_u(tu, &b));
+    let du: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a - dl * b).collect();
+    (du, dl, b)
 }
 
 /// The equilibrium at the fixed parameter `lambda` near `u0`, by Newton's method on

@@ -256,7 +256,7 @@ fn kept_factorisations_reach_the_same_fold() {
         let (fa, fb) = (a.first_fold().unwrap(), b.first_fold().unwrap());
         assert!(fa.located && fb.located, "{name}");
         assert!(
-            (fa.lambda - fb.lambda).abs() <= 1e-10 * fa.lambda,
+            (fa.lambda - fb.lambda).abs() <= 1e-12 * fa.lambda,
             "{name}: {} vs {}",
             fa.lambda,
             fb.lambda
