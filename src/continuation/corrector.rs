@@ -35,9 +35,8 @@ pub(crate) enum Patience {
 /// For a model that [`Equilibrium::reuses_factorisation`] the corrector is modified
 /// Newton: it starts from the factorisation of `from` where the workspace has it (a step
 /// from the previous point, kept by the last step) and keeps a factorisation while each
-/// correction is under half the one
-/// before (linear convergence at a rate below 1/2, so the last correction bounds the
-/// error), factorising afresh at the iterate where it is not; at convergence after a kept
+/// correction is under half the one before (linear convergence at a rate below 1/2, so
+/// the last correction bounds the error), factorising afresh at the iterate where it is not; at convergence after a kept
 /// iteration it factorises at the corrected point and takes one full Newton correction
 /// from there (so the point is as exact as full Newton's), and the follower and the next
 /// step use that factorisation, its tangent and inertia. Fold locations and chords use

@@ -21,8 +21,9 @@ pub(crate) struct Workspace {
     pub force_scale: f64,
     pub timings: Timings,
     pub factorisations: usize,
-    /// The point the factorisation was taken at, where a corrector keeps it for the next
-    /// step ([`Workspace::keep_point`]); cleared by every linearisation.
+    /// The corrected point whose step may start from the factorisation (taken there, or
+    /// one final Newton correction away: [`Workspace::keep_point`]); cleared by every
+    /// linearisation.
     kept_at: Option<(Vec<f64>, f64)>,
 }
 
